@@ -1,0 +1,12 @@
+vtk_add_test_cxx(VDLSFiltersCxxTests tests
+  NO_VALID
+  TestHomoRegionFilter.cxx)
+vtk_test_cxx_executable(VDLSFiltersCxxTests tests)
+
+# The algorithm core's own test: built from the core's sources alone, without VTK.
+add_executable(vdlsHomoRegionsCoreTest
+  vdlsHomoRegionsCoreTest.cxx
+  "${CMAKE_CURRENT_SOURCE_DIR}/../../vdlsHomoRegions.cxx")
+target_include_directories(vdlsHomoRegionsCoreTest PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../..")
+add_test(NAME VDLSFilters-vdlsHomoRegionsCoreTest COMMAND vdlsHomoRegionsCoreTest)
+set_tests_properties(VDLSFilters-vdlsHomoRegionsCoreTest PROPERTIES TIMEOUT 300)

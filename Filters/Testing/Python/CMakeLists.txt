@@ -1,0 +1,2 @@
+vdls_add_python_test(VDLSFilters.TestHomoRegionBruteForce
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestHomoRegionBruteForce.py")

@@ -1,0 +1,294 @@
+/**
+ * @file   vdlsHomoRegions.h
+ * @brief  Homo-region extraction and visible-box queries (View Dependent Layer Sampling, 4.1).
+ *
+ * This is the toolkit-free algorithm core behind the VDLS homo-region filter. It depends on the
+ * C++17 standard library only: no VTK, no OpenGL, no threads.
+ *
+ * A *homo-region* is a maximal set of voxels that fall into the same scalar bucket (the paper's
+ * "iso-value list") and are connected through faces (6-connectivity). ComputeHomoRegions() finds
+ * every homo-region of a volume and reports, per region, its bucket, inclusive index bounding box,
+ * voxel count and scalar value range. The companion queries decide which regions a transfer
+ * function leaves non-transparent (ComputeVisibleRegions(), ComputeVisibleBuckets()) and cover
+ * those regions with a small number of disjoint boxes (ComputeVisibleBoxes()) for space leaping.
+ *
+ * Conventions used throughout:
+ * - Volumes are contiguous single-component arrays, x fastest:
+ *   `index = i + nx * (j + ny * k)`.
+ * - Extents are inclusive and written `{i0, i1, j0, j1, k0, k1}` in the caller's index
+ *   coordinates, i.e. voxel (i, j, k) of the array is reported as
+ *   (origin[0] + i, origin[1] + j, origin[2] + k). Origins may be zero, positive or negative.
+ * - Scalar values (including 64-bit integers) are converted to double for bucketing and for the
+ *   reported value ranges; 64-bit integers beyond 2^53 therefore lose precision.
+ * - NaN and +/-Inf voxels are *non-finite*: they belong to no region, never join two regions and
+ *   are labelled -1 in the optional label output.
+ */
+
+#ifndef vdlsHomoRegions_h
+#define vdlsHomoRegions_h
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace vdls
+{
+
+/**
+ * Scalar type of the volume handed to ComputeHomoRegions(). The enumerators map one to one onto
+ * the fixed-width C++ types int8_t, uint8_t, int16_t, uint16_t, int32_t, uint32_t, int64_t,
+ * uint64_t, float and double.
+ */
+enum class ScalarKind
+{
+  Int8,
+  UInt8,
+  Int16,
+  UInt16,
+  Int32,
+  UInt32,
+  Int64,
+  UInt64,
+  Float32,
+  Float64
+};
+
+/** Size in bytes of one value of @p kind. */
+std::size_t ScalarKindSize(ScalarKind kind);
+
+/** True for the eight integer kinds, false for Float32 and Float64. */
+bool IsIntegerKind(ScalarKind kind);
+
+/** Outcome of ComputeHomoRegions(). */
+enum class HomoRegionStatus
+{
+  Success,     ///< Regions were computed.
+  Aborted,     ///< The Abort callback returned true; the result holds no regions.
+  InvalidInput ///< Bad arguments; HomoRegionSet::ErrorMessage says why; no regions.
+};
+
+/**
+ * Options of ComputeHomoRegions(). The defaults give the paper's setting: 256 buckets, 8-bit data
+ * bucketed by value, wider data bucketed over its finite scalar range.
+ */
+struct HomoRegionOptions
+{
+  /**
+   * Number of equal-width buckets for range bucketing, 1..65535. Ignored for 8-bit data unless
+   * ForceRangeBuckets is set (8-bit data uses one bucket per value).
+   */
+  int NumberOfBuckets = 256;
+
+  /**
+   * When true, range bucketing spans BucketRange instead of the data's finite scalar range.
+   * Values outside the range are clamped into the first or last bucket. BucketRange[1] must not
+   * be below BucketRange[0]; equal bounds put every finite voxel into bucket 0. Ignored in 8-bit
+   * value-bucket mode.
+   */
+  bool UseBucketRange = false;
+  std::array<double, 2> BucketRange{ { 0.0, 0.0 } };
+
+  /** Use range bucketing (NumberOfBuckets, BucketRange) for int8/uint8 data too. */
+  bool ForceRangeBuckets = false;
+
+  /**
+   * Optional per-voxel output of nx*ny*nz region ids (index into the HomoRegionSet vectors), -1
+   * for non-finite voxels. Written only when non-null, which costs the caller 4 bytes per voxel.
+   * Left untouched when the computation fails or is aborted part way (contents then undefined).
+   */
+  std::int32_t* LabelOutput = nullptr;
+
+  /**
+   * Optional progress callback, called from the computing thread roughly 100 times with a
+   * non-decreasing fraction in [0, 1] (and once with 1 on success).
+   */
+  std::function<void(double)> Progress;
+
+  /**
+   * Optional abort check, polled about as often as Progress. Returning true stops the
+   * computation; the result then has Status Aborted and no regions.
+   */
+  std::function<bool()> Abort;
+};
+
+/**
+ * Homo-regions of one volume (output of ComputeHomoRegions()), or one box per non-empty bucket
+ * (output of ComputeBucketBoxes()). Region r is described by entry r of the four per-region
+ * vectors, which always have equal length.
+ *
+ * Region order is deterministic: regions are numbered by their first voxel in x-fastest scan
+ * order. Bucket boxes are numbered by increasing bucket.
+ */
+struct HomoRegionSet
+{
+  HomoRegionStatus Status = HomoRegionStatus::Success;
+  std::string ErrorMessage; ///< Empty unless Status is InvalidInput.
+
+  ScalarKind Kind = ScalarKind::UInt8; ///< Scalar type of the source volume.
+  /** Whole extent of the source volume, inclusive, in caller coordinates. */
+  std::array<int, 6> VolumeExtent{ { 0, -1, 0, -1, 0, -1 } };
+
+  /**
+   * True in 8-bit value-bucket mode: bucket b holds exactly the value BucketLo + b
+   * (uint8: value v -> bucket v; int8: value v -> bucket v + 128).
+   */
+  bool ValueBuckets = false;
+  /** Number of buckets (256 in value-bucket mode). */
+  int NumberOfBuckets = 0;
+  /**
+   * Bucketing range. In range mode a finite value v has bucket
+   * clamp(floor((v - BucketLo) * NumberOfBuckets / (BucketHi - BucketLo)), 0, NumberOfBuckets-1)
+   * (bucket 0 when BucketHi == BucketLo). In value mode BucketLo is the value of bucket 0 and
+   * BucketHi = BucketLo + 255.
+   */
+  double BucketLo = 0.0;
+  double BucketHi = 0.0;
+
+  /** Finite scalar range {min, max} of the volume; {0, 0} if it has no finite voxel. */
+  std::array<double, 2> DataRange{ { 0.0, 0.0 } };
+  std::int64_t NumberOfFiniteVoxels = 0;    ///< Voxels that belong to some region.
+  std::int64_t NumberOfNonFiniteVoxels = 0; ///< NaN and +/-Inf voxels.
+
+  std::vector<int> Bucket;                       ///< Bucket of each region.
+  std::vector<std::array<int, 6>> Extent;        ///< Inclusive {i0,i1,j0,j1,k0,k1} per region.
+  std::vector<std::int64_t> VoxelCount;          ///< Voxels per region.
+  std::vector<std::array<double, 2>> ValueRange; ///< {min, max} scalar value per region.
+
+  /** Number of regions (or bucket boxes). */
+  std::size_t GetNumberOfRegions() const { return this->Bucket.size(); }
+
+  /**
+   * Bucket of a scalar value under this set's bucketing, using exactly the formula of
+   * ComputeHomoRegions(); -1 for NaN/Inf and, in value mode, for values that are not one of the
+   * 256 bucket values.
+   */
+  int ComputeBucket(double value) const;
+
+  /**
+   * Nominal value interval {lo, hi} of bucket @p b: {BucketLo + b, BucketLo + b} in value mode,
+   * else the b-th of NumberOfBuckets equal slices of [BucketLo, BucketHi]. With a BucketRange
+   * override, clamped data below/above the range also lands in the first/last bucket; this
+   * function does not include that.
+   */
+  std::array<double, 2> GetBucketInterval(int b) const;
+};
+
+/**
+ * Finds all homo-regions of a volume.
+ *
+ * Works in a single thread, in time linear in the voxel count (plus near-constant union-find
+ * overhead) with a few sequential passes over the data: a finite-range pass, a run-counting pass,
+ * a pass that run-length encodes every x-row into runs of equal bucket and unites each run with
+ * overlapping same-bucket runs of the rows (j-1, k) and (j, k-1), and a pass that numbers the
+ * regions and accumulates their statistics. Working memory besides the result is about 6 bytes
+ * per run (8 when nx > 65536, 12 when the volume has 2^32 or more voxels) plus 4 bytes per row and
+ * per voxel of one xy-slice; the result takes about 52 bytes per region.
+ *
+ * It does not resample, smooth or threshold the data, does not merge regions of different buckets
+ * and does not treat multi-component data (pass one contiguous component).
+ *
+ * @param kind    scalar type of @p scalars
+ * @param scalars nx*ny*nz values, x fastest; may be null only when a dimension is 0
+ * @param dims    {nx, ny, nz}, each >= 0 (a zero dimension gives an empty result)
+ * @param origin  index of the first voxel in the caller's coordinates (the extent start)
+ * @param options bucketing, optional label output, progress and abort callbacks
+ * @return the regions; check Status first.
+ */
+HomoRegionSet ComputeHomoRegions(ScalarKind kind, const void* scalars, const int dims[3],
+  const int origin[3], const HomoRegionOptions& options = HomoRegionOptions());
+
+/**
+ * One box per non-empty bucket: the bounding box of the union of the bucket's regions, their
+ * summed voxel count and joint value range (the paper's 256-box space-leaping contour, tested
+ * with 6 comparisons per box). Entries are in increasing bucket order. The result is a
+ * HomoRegionSet whose "regions" are these bucket boxes; they are neither connected nor disjoint.
+ * It can be passed to the visibility and box queries below like a region set.
+ */
+HomoRegionSet ComputeBucketBoxes(const HomoRegionSet& regions);
+
+/** Opacity transfer function: scalar value -> opacity; any value > 0 counts as visible. */
+using OpacityFunction = std::function<double(double)>;
+
+/**
+ * Per-region visibility: entry r is 1 when @p opacity is positive somewhere on
+ * [ValueRange[r][0], ValueRange[r][1]] as far as sampling can tell, else 0. Never looks at voxels.
+ *
+ * Sampling: the opacity is evaluated once per call of this function on a grid over the set's
+ * DataRange (values outside it occur in no region); a region tests the grid points that lie in its
+ * value range.
+ * - Integer data with DataRange[1] - DataRange[0] <= max(65535, G), G = min(NumberOfBuckets *
+ *   samplesPerBucket, 2^20), and |values| <= 2^53 (always true for 8- and 16-bit data) is sampled
+ *   at every integer of DataRange, which is exact: a region is visible iff the opacity is
+ *   positive at some integer of its value range.
+ * - Otherwise the grid has G + 1 evenly spaced points,
+ *   both ends of DataRange included, and a region none of whose grid points is positive is also
+ *   tested at its exact min and max value (so single-valued regions are decided exactly). An
+ *   opacity peak narrower than the grid spacing that falls strictly inside a region's value
+ *   range, away from its ends, can be missed; raise samplesPerBucket if that matters.
+ * An empty (null) @p opacity makes every region visible.
+ *
+ * @param samplesPerBucket grid intervals per bucket width, clamped to [1, 4096]; default 16
+ */
+std::vector<std::uint8_t> ComputeVisibleRegions(
+  const HomoRegionSet& regions, const OpacityFunction& opacity, int samplesPerBucket = 16);
+
+/**
+ * Per-bucket visibility (size NumberOfBuckets): entry b is 1 when @p opacity is positive somewhere
+ * on the bucket's value interval as far as the sampling of ComputeVisibleRegions() can tell.
+ * The interval is the single value in value mode, else GetBucketInterval(b) extended to the data
+ * range for the first and last bucket, and clipped to DataRange. Buckets whose interval lies
+ * outside DataRange come out 0 (no voxel can be in them); other buckets may be 1 without data.
+ */
+std::vector<std::uint8_t> ComputeVisibleBuckets(
+  const HomoRegionSet& regions, const OpacityFunction& opacity, int samplesPerBucket = 16);
+
+/**
+ * Per-region visibility from per-bucket visibility: region r is visible iff
+ * bucketVisible[Bucket[r]] is non-zero. Buckets beyond the vector's end count as visible.
+ * Coarser than ComputeVisibleRegions() (a bucket is visible when any part of it is), never less
+ * conservative than the bucket vector it is given.
+ */
+std::vector<std::uint8_t> VisibleRegionsFromBuckets(
+  const HomoRegionSet& regions, const std::vector<std::uint8_t>& bucketVisible);
+
+/** Result of ComputeVisibleBoxes(). */
+struct VisibleBoxSet
+{
+  /** Inclusive boxes {i0,i1,j0,j1,k0,k1} in caller coordinates; pairwise disjoint. */
+  std::vector<std::array<int, 6>> Boxes;
+  /** Voxels inside the boxes (sum of box volumes, which equals the union since they are disjoint). */
+  std::int64_t CoveredVoxels = 0;
+  /** Voxels of the visible regions (the part of CoveredVoxels that is not empty space). */
+  std::int64_t VisibleVoxels = 0;
+  /** Number of visible regions. */
+  std::int64_t NumberOfVisibleRegions = 0;
+};
+
+/**
+ * Covers the bounding boxes of all visible regions with at most @p maxBoxes pairwise disjoint
+ * boxes of small total volume. Needs no voxel data: it works on the region boxes only.
+ *
+ * Guarantee: every voxel of every visible region (in fact every voxel of every visible region's
+ * bounding box) lies inside exactly one output box. No box is output when no region is visible.
+ *
+ * Method: the volume is split into a grid of about 16 * maxBoxes bricks (at most 32768; one voxel
+ * per brick for small volumes); each brick keeps the bounding box of the visible region boxes
+ * clipped to it. A k-d hierarchy over the bricks (split at the middle of the longest side) is then
+ * solved exactly by a tree knapsack: for every budget it picks, per node, either one box around
+ * the node's content or the best split of the budget between its halves, minimising the total
+ * box volume. Boxes are thus optimal under that hierarchy and brick resolution, not globally.
+ * Cost: O(visible regions * bricks touched) + O(bricks * min(maxBoxes, bricks)).
+ *
+ * @param regionVisible per-region flags (e.g. from ComputeVisibleRegions()); regions past its end
+ *                      count as visible
+ * @param maxBoxes      box budget; values below 1 are treated as 1
+ */
+VisibleBoxSet ComputeVisibleBoxes(const HomoRegionSet& regions,
+  const std::vector<std::uint8_t>& regionVisible, int maxBoxes = 512);
+
+} // namespace vdls
+
+#endif

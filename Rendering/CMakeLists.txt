@@ -1,0 +1,5 @@
+set(classes
+  vtkVDLSTransferFunctionTable)
+
+vtk_module_add_module(VDLS::Rendering
+  CLASSES ${classes})

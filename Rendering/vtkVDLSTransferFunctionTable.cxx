@@ -1,0 +1,69 @@
+#include "vtkVDLSTransferFunctionTable.h"
+
+#include "vtkColorTransferFunction.h"
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+
+#include <algorithm>
+#include <cmath>
+
+vtkStandardNewMacro(vtkVDLSTransferFunctionTable);
+
+vtkVDLSTransferFunctionTable::vtkVDLSTransferFunctionTable() = default;
+vtkVDLSTransferFunctionTable::~vtkVDLSTransferFunctionTable() = default;
+
+double vtkVDLSTransferFunctionTable::CorrectOpacity(
+  double alpha, double sampleDistance, double unitDistance)
+{
+  alpha = std::min(1.0, std::max(0.0, alpha));
+  if (!(sampleDistance > 0.0) || !(unitDistance > 0.0) || alpha >= 1.0)
+  {
+    return alpha;
+  }
+  return 1.0 - std::pow(1.0 - alpha, sampleDistance / unitDistance);
+}
+
+double vtkVDLSTransferFunctionTable::GetEntryValue(int e) const
+{
+  return this->Range[0] + (e + 0.5) * (this->Range[1] - this->Range[0]) / this->NumberOfEntries;
+}
+
+bool vtkVDLSTransferFunctionTable::Build(vtkColorTransferFunction* color,
+  vtkPiecewiseFunction* opacity, double sampleDistance, double unitDistance)
+{
+  if (!std::isfinite(this->Range[0]) || !std::isfinite(this->Range[1]) ||
+    !(this->Range[1] >= this->Range[0]))
+  {
+    vtkErrorMacro("Table range [" << this->Range[0] << ", " << this->Range[1]
+                                  << "] is not a finite, ordered interval.");
+    return false;
+  }
+  const int n = this->NumberOfEntries;
+  this->Table.assign(static_cast<size_t>(n) * 4, 1.0f);
+  for (int e = 0; e < n; ++e)
+  {
+    const double v = this->GetEntryValue(e);
+    double rgb[3] = { 1.0, 1.0, 1.0 };
+    if (color)
+    {
+      color->GetColor(v, rgb);
+    }
+    double a = opacity ? opacity->GetValue(v) : 1.0;
+    a = CorrectOpacity(a, sampleDistance, unitDistance);
+    float* entry = &this->Table[static_cast<size_t>(e) * 4];
+    for (int c = 0; c < 3; ++c)
+    {
+      entry[c] = static_cast<float>(std::min(1.0, std::max(0.0, rgb[c])));
+    }
+    entry[3] = static_cast<float>(a);
+  }
+  return true;
+}
+
+void vtkVDLSTransferFunctionTable::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "NumberOfEntries: " << this->NumberOfEntries << "\n";
+  os << indent << "Range: " << this->Range[0] << ", " << this->Range[1] << "\n";
+  os << indent << "Table size: " << this->Table.size() << "\n";
+}

@@ -1,0 +1,85 @@
+/**
+ * @class   vtkVDLSTransferFunctionTable
+ * @brief   Samples a volume property's colour and opacity functions into an RGBA table.
+ *
+ * The table is what the layer passes classify with: entry e holds the colour and the
+ * opacity of the scalar value lo + (e + 0.5) (hi - lo) / N, where [lo, hi] is the table
+ * range. When a sample distance d and a unit distance u are given, opacities get VTK's
+ * opacity correction for composite blending, alpha' = 1 - (1 - alpha)^(d / u), so that an
+ * image does not depend on the sample distance.
+ *
+ * The class holds no GL state: it only computes. It does not evaluate gradient opacity and
+ * it does not know blend modes; the mapper decides whether correction applies.
+ */
+#ifndef vtkVDLSTransferFunctionTable_h
+#define vtkVDLSTransferFunctionTable_h
+
+#include "VDLSRenderingModule.h" // For export macro
+#include "vtkObject.h"
+
+#include <vector> // For the table
+
+class vtkColorTransferFunction;
+class vtkPiecewiseFunction;
+
+class VDLSRENDERING_EXPORT vtkVDLSTransferFunctionTable : public vtkObject
+{
+public:
+  static vtkVDLSTransferFunctionTable* New();
+  vtkTypeMacro(vtkVDLSTransferFunctionTable, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Number of table entries (default 1024, clamped to [2, 65536]).
+   */
+  vtkSetClampMacro(NumberOfEntries, int, 2, 65536);
+  vtkGetMacro(NumberOfEntries, int);
+  ///@}
+
+  ///@{
+  /**
+   * Scalar range the table spans. Values outside it clamp to the end entries.
+   */
+  vtkSetVector2Macro(Range, double);
+  vtkGetVector2Macro(Range, double);
+  ///@}
+
+  /**
+   * Samples the functions into the table. `color` may be null (white); `opacity` may be
+   * null (opaque). When `sampleDistance` and `unitDistance` are both positive, opacity
+   * correction is applied; otherwise the raw opacity is stored. Returns false (and reports
+   * an error) when the range is empty or not finite.
+   */
+  bool Build(vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity,
+    double sampleDistance = 0.0, double unitDistance = 0.0);
+
+  /**
+   * The table: NumberOfEntries RGBA quadruples, each component in [0, 1].
+   */
+  const std::vector<float>& GetTable() const { return this->Table; }
+
+  /**
+   * VTK's opacity correction for one value.
+   */
+  static double CorrectOpacity(double alpha, double sampleDistance, double unitDistance);
+
+  /**
+   * The scalar value at the centre of entry e.
+   */
+  double GetEntryValue(int e) const;
+
+protected:
+  vtkVDLSTransferFunctionTable();
+  ~vtkVDLSTransferFunctionTable() override;
+
+  int NumberOfEntries = 1024;
+  double Range[2] = { 0.0, 1.0 };
+  std::vector<float> Table;
+
+private:
+  vtkVDLSTransferFunctionTable(const vtkVDLSTransferFunctionTable&) = delete;
+  void operator=(const vtkVDLSTransferFunctionTable&) = delete;
+};
+
+#endif

@@ -1,0 +1,37 @@
+# Project-wide tests: Python tests run by /usr/bin/python3 against the build tree, the
+# install-and-reuse test, and the formatting check. Module tests live in <module>/Testing.
+
+
+if (VDLS_WRAP_PYTHON)
+  vdls_add_python_test(vdlsPython.TestImport
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestImport.py")
+  vdls_add_python_test(vdlsPython.TestImageCompare
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestImageCompare.py"
+    BASELINE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baseline")
+  vdls_add_python_test(vdlsPython.TestDemo
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestDemo.py")
+endif ()
+
+# Install the build into a scratch prefix, then build and run a downstream project that
+# does find_package(VDLS), and import the installed Python package.
+add_test(NAME vdls.TestInstall
+  COMMAND "${CMAKE_COMMAND}"
+    -DVDLS_BINARY_DIR=${CMAKE_BINARY_DIR}
+    -DVDLS_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DVDLS_PYTHON_DESTINATION=${VDLS_PYTHON_DESTINATION}
+    -DVDLS_PYTHON_EXECUTABLE=${VDLS_PYTHON_EXECUTABLE}
+    -DVDLS_WRAP_PYTHON=${VDLS_WRAP_PYTHON}
+    -DVTK_DIR=${VTK_DIR}
+    -DCMAKE_GENERATOR=${CMAKE_GENERATOR}
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/Install/RunInstallTest.cmake")
+set_tests_properties(vdls.TestInstall PROPERTIES TIMEOUT 600 RUN_SERIAL ON)
+
+# The project's own sources must match .clang-format (VTK's style).
+find_program(VDLS_CLANG_FORMAT NAMES clang-format clang-format-14)
+if (VDLS_CLANG_FORMAT)
+  add_test(NAME vdls.TestClangFormat
+    COMMAND "${CMAKE_COMMAND}"
+      -DCLANG_FORMAT=${VDLS_CLANG_FORMAT}
+      -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+      -P "${CMAKE_CURRENT_SOURCE_DIR}/CMake/CheckFormat.cmake")
+endif ()

@@ -1,0 +1,130 @@
+"""Test helpers: capture a render window, compare against a baseline with an explicit
+threshold, save the test image and a difference image on failure, and PSNR.
+
+Baselines live in the directory named by VDLS_BASELINE_DIR (set by ctest); failed images
+go to VDLS_TEST_OUTPUT_DIR.
+"""
+
+import os
+import sys
+
+import numpy as np
+from vtkmodules.util import numpy_support
+from vtkmodules.vtkImagingCore import vtkImageExtractComponents
+from vtkmodules.vtkIOImage import vtkPNGReader, vtkPNGWriter
+from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+
+BASELINE_DIR = os.environ.get("VDLS_BASELINE_DIR", os.path.join(os.getcwd(), "Baseline"))
+OUTPUT_DIR = os.environ.get("VDLS_TEST_OUTPUT_DIR", os.getcwd())
+
+
+class ImageMismatch(AssertionError):
+    """An image differs from its baseline by more than the threshold."""
+
+
+def capture(window):
+    """The window's colour buffer as an RGB vtkImageData."""
+    window.Render()
+    grab = vtkWindowToImageFilter()
+    grab.SetInput(window)
+    grab.SetInputBufferTypeToRGB()
+    grab.ReadFrontBufferOff()
+    grab.Update()
+    image = grab.GetOutput()
+    out = type(image)()
+    out.DeepCopy(image)
+    return out
+
+
+def to_numpy(image):
+    """An image's scalars as a float array [rows, cols, components], row 0 at the bottom."""
+    dims = image.GetDimensions()
+    scalars = image.GetPointData().GetScalars()
+    arr = numpy_support.vtk_to_numpy(scalars).astype(np.float64)
+    return arr.reshape(dims[1], dims[0], -1)
+
+
+def read_png(path):
+    reader = vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    image = reader.GetOutput()
+    if image.GetNumberOfScalarComponents() > 3:
+        rgb = vtkImageExtractComponents()
+        rgb.SetInputData(image)
+        rgb.SetComponents(0, 1, 2)
+        rgb.Update()
+        image = rgb.GetOutput()
+    return image
+
+
+def write_png(image, path):
+    writer = vtkPNGWriter()
+    writer.SetFileName(path)
+    writer.SetInputData(image)
+    writer.Write()
+
+
+def psnr(a, b, peak=255.0):
+    """PSNR in dB between two images (vtkImageData or arrays of the same shape)."""
+    a = to_numpy(a) if not isinstance(a, np.ndarray) else a.astype(np.float64)
+    b = to_numpy(b) if not isinstance(b, np.ndarray) else b.astype(np.float64)
+    if a.shape != b.shape:
+        raise ValueError("shape mismatch %s vs %s" % (a.shape, b.shape))
+    mse = np.mean((a - b) ** 2)
+    return float("inf") if mse == 0 else 10.0 * np.log10(peak * peak / mse)
+
+
+def image_error(test, baseline):
+    """The error metric of a comparison: root-mean-square difference in 8-bit units
+    (0 = identical, 255 = black against white everywhere), and the largest channel error."""
+    a, b = to_numpy(test), to_numpy(baseline)
+    if a.shape != b.shape:
+        return float("inf"), float("inf")
+    d = np.abs(a - b)
+    return float(np.sqrt(np.mean(d * d))), float(d.max())
+
+
+def compare(test, name, threshold, baseline_dir=None):
+    """Compares `test` (vtkImageData or render window) with `<baseline_dir>/<name>.png`.
+
+    Passes when the RMS difference is at most `threshold` (8-bit units). Otherwise, and when
+    the baseline is missing or of another size, it writes `<name>.png` (the test image) and
+    `<name>.diff.png` (the absolute difference, amplified x4) to OUTPUT_DIR and raises
+    ImageMismatch. Returns the RMS error.
+    """
+    if not hasattr(test, "GetPointData"):
+        test = capture(test)
+    baseline_dir = baseline_dir or BASELINE_DIR
+    path = os.path.join(baseline_dir, name + ".png")
+    os.makedirs(OUTPUT_DIR, exist_ok=True)
+    out_test = os.path.join(OUTPUT_DIR, name + ".png")
+    if not os.path.exists(path):
+        write_png(test, out_test)
+        raise ImageMismatch("no baseline %s; test image written to %s" % (path, out_test))
+    baseline = read_png(path)
+    rms, worst = image_error(test, baseline)
+    if rms <= threshold:
+        return rms
+    write_png(test, out_test)
+    if rms != float("inf"):
+        diff = np.clip(4.0 * np.abs(to_numpy(test) - to_numpy(baseline)), 0, 255)
+        write_png(array_to_image(diff.astype(np.uint8)), os.path.join(OUTPUT_DIR, name + ".diff.png"))
+    raise ImageMismatch("%s: RMS error %.3f > threshold %.3f (max channel error %.0f); "
+                        "test image in %s" % (name, rms, threshold, worst, out_test))
+
+
+def array_to_image(arr):
+    """An array [rows, cols, components] as vtkImageData (row 0 at the bottom)."""
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    rows, cols, comps = arr.shape
+    image = vtkImageData()
+    image.SetDimensions(cols, rows, 1)
+    data = numpy_support.numpy_to_vtk(np.ascontiguousarray(arr).reshape(-1, comps), deep=True)
+    image.GetPointData().SetScalars(data)
+    return image
+
+
+def fail(message):
+    print("FAILED:", message, file=sys.stderr)
+    sys.exit(1)

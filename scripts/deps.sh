@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs the Debian packages VDLS needs, if any is missing. Root installs them; anyone else
+# gets the sudo line to run. Sourced by setup.sh and test.sh; safe to run on its own.
+set -euo pipefail
+
+vdls_packages=(
+  cmake ninja-build g++ git
+  paraview-dev python3-paraview libopenmpi-dev
+  libglm-dev
+  xvfb xauth x11-utils libgl1-mesa-dri libosmesa6-dev
+  clang-format
+  python3-numpy python3-scipy python3-matplotlib
+)
+
+missing=()
+for p in "${vdls_packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "vdls: all Debian packages present"
+  exit 0
+fi
+
+echo "vdls: installing missing Debian packages: ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "vdls: not root; run this, then rerun me:"
+  echo "  sudo apt-get update && sudo apt-get install -y ${missing[*]}"
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"

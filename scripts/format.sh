@@ -1,0 +1,5 @@
+#!/usr/bin/env bash
+# Formats the project's C++ sources in place with .clang-format.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+git ls-files '*.h' '*.cxx' | xargs clang-format -i --style=file
