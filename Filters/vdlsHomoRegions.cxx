@@ -324,10 +324,11 @@ public:
       out.ErrorMessage = "too many regions for 32-bit voxel labels";
       return HomoRegionStatus::InvalidInput;
     }
-    out.Bucket.resize(regions);
-    out.Extent.resize(regions);
-    out.VoxelCount.resize(regions);
-    out.ValueRange.resize(regions);
+    // Regions are created in id order, so the vectors grow by push_back within this capacity.
+    out.Bucket.reserve(regions);
+    out.Extent.reserve(regions);
+    out.VoxelCount.reserve(regions);
+    out.ValueRange.reserve(regions);
     if (!this->Finalize(labels, out))
     {
       return HomoRegionStatus::Aborted;
@@ -417,8 +418,8 @@ private:
         }
         if (k > 0)
         {
-          this->Sweep(
-            this->RowStart[row - ny], this->RowStart[row - ny + 1], previous + j * nx, first, end, b);
+          this->Sweep(this->RowStart[row - ny], this->RowStart[row - ny + 1], previous + j * nx,
+            first, end, b);
         }
         if (!this->Tick.Advance(RunWork))
         {
@@ -511,7 +512,7 @@ private:
     const std::size_t ny = this->G.Ny;
     const SIdx* start = this->Start.data();
     RIdx* parent = this->Parent.data();
-    int* bucketOut = out.Bucket.data();
+    // Stable: the vectors never outgrow the capacity reserved by Execute().
     std::array<int, 6>* extentOut = out.Extent.data();
     std::int64_t* countOut = out.VoxelCount.data();
     std::array<double, 2>* rangeOut = out.ValueRange.data();
@@ -560,11 +561,12 @@ private:
           if (p == r)
           {
             id = nextId++;
-            bucketOut[id] = this->Buckets(values[s]);
-            extentOut[id] = { { static_cast<int>(s), static_cast<int>(e - 1), static_cast<int>(j),
-              static_cast<int>(j), static_cast<int>(k), static_cast<int>(k) } };
-            countOut[id] = static_cast<std::int64_t>(e - s);
-            rangeOut[id] = { { vmin, vmax } };
+            out.Bucket.push_back(this->Buckets(values[s]));
+            out.Extent.push_back(
+              { { static_cast<int>(s), static_cast<int>(e - 1), static_cast<int>(j),
+                static_cast<int>(j), static_cast<int>(k), static_cast<int>(k) } });
+            out.VoxelCount.push_back(static_cast<std::int64_t>(e - s));
+            out.ValueRange.push_back({ { vmin, vmax } });
           }
           else
           {
@@ -988,10 +990,9 @@ private:
     }
     if (hi[axis] - lo[axis] <= 1)
     {
-      const Box& leaf =
-        this->Leaves[static_cast<std::size_t>(lo[0]) +
-          static_cast<std::size_t>(this->Grid[0]) *
-            (static_cast<std::size_t>(lo[1]) + static_cast<std::size_t>(this->Grid[1]) * lo[2])];
+      const Box& leaf = this->Leaves[static_cast<std::size_t>(lo[0]) +
+        static_cast<std::size_t>(this->Grid[0]) *
+          (static_cast<std::size_t>(lo[1]) + static_cast<std::size_t>(this->Grid[1]) * lo[2])];
       if (IsEmptyBox(leaf))
       {
         return -1;
@@ -1282,10 +1283,25 @@ VisibleBoxSet ComputeVisibleBoxes(
     }
   }
 
-  // Brick grid of at most 'target' bricks, as close to cubic bricks as the dims allow.
+  // Brick grid of at most 'target' bricks, as close to cubic bricks as the dims allow. The tree
+  // knapsack costs about bricks * min(budget, bricks) steps, so the brick count per box shrinks
+  // for large budgets: 16 per box up to 1024 boxes, then 2^24 / budget bricks, and from 4096
+  // boxes on as many bricks as boxes (then every brick box is output, no knapsack needed).
   const std::int64_t total = static_cast<std::int64_t>(dims[0]) * dims[1] * dims[2];
-  const std::int64_t target =
-    std::max<std::int64_t>(64, std::min<std::int64_t>(32768, 16 * static_cast<std::int64_t>(budget)));
+  std::int64_t target;
+  if (budget <= 1024)
+  {
+    target = 16 * static_cast<std::int64_t>(budget);
+  }
+  else if (budget < 4096)
+  {
+    target = (std::int64_t(1) << 24) / budget;
+  }
+  else
+  {
+    target = budget;
+  }
+  target = std::max<std::int64_t>(64, std::min<std::int64_t>(32768, target));
   int brick[3] = { 1, 1, 1 };
   int grid[3] = { dims[0], dims[1], dims[2] };
   if (total > target)
@@ -1359,13 +1375,28 @@ VisibleBoxSet ComputeVisibleBoxes(
     return result;
   }
 
-  BoxPacker packer(leaves, grid, budget);
-  const int root = packer.Build();
-  if (root < 0)
+  std::int64_t occupied = 0;
+  for (const Box& leaf : leaves)
   {
-    return result;
+    occupied += IsEmptyBox(leaf) ? 0 : 1;
   }
-  packer.Emit(root, std::min(budget, packer.RootBudget(root)), result.Boxes);
+  if (occupied <= budget)
+  {
+    // Every brick box fits the budget; merging could only add volume.
+    for (const Box& leaf : leaves)
+    {
+      if (!IsEmptyBox(leaf))
+      {
+        result.Boxes.push_back(leaf);
+      }
+    }
+  }
+  else
+  {
+    BoxPacker packer(leaves, grid, budget);
+    const int root = packer.Build();
+    packer.Emit(root, std::min(budget, packer.RootBudget(root)), result.Boxes);
+  }
   for (Box& b : result.Boxes)
   {
     for (int a = 0; a < 3; ++a)

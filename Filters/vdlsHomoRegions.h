@@ -3,7 +3,8 @@
  * @brief  Homo-region extraction and visible-box queries (View Dependent Layer Sampling, 4.1).
  *
  * This is the toolkit-free algorithm core behind the VDLS homo-region filter. It depends on the
- * C++17 standard library only: no VTK, no OpenGL, no threads.
+ * C++17 standard library only: no VTK, no OpenGL, no threads. All functions are reentrant (no
+ * global state), so different volumes may be processed on different threads.
  *
  * A *homo-region* is a maximal set of voxels that fall into the same scalar bucket (the paper's
  * "iso-value list") and are connected through faces (6-connectivity). ComputeHomoRegions() finds
@@ -97,7 +98,8 @@ struct HomoRegionOptions
   /**
    * Optional per-voxel output of nx*ny*nz region ids (index into the HomoRegionSet vectors), -1
    * for non-finite voxels. Written only when non-null, which costs the caller 4 bytes per voxel.
-   * Left untouched when the computation fails or is aborted part way (contents then undefined).
+   * Its contents are unspecified unless Status is Success (an abort may leave it half written).
+   * A volume with more than 2^31 - 1 regions cannot be labelled and gives InvalidInput.
    */
   std::int32_t* LabelOutput = nullptr;
 
@@ -183,9 +185,11 @@ struct HomoRegionSet
  * overhead) with a few sequential passes over the data: a finite-range pass, a run-counting pass,
  * a pass that run-length encodes every x-row into runs of equal bucket and unites each run with
  * overlapping same-bucket runs of the rows (j-1, k) and (j, k-1), and a pass that numbers the
- * regions and accumulates their statistics. Working memory besides the result is about 6 bytes
- * per run (8 when nx > 65536, 12 when the volume has 2^32 or more voxels) plus 4 bytes per row and
- * per voxel of one xy-slice; the result takes about 52 bytes per region.
+ * regions and accumulates their statistics. Working memory besides the result is 6 bytes per run
+ * (a 2-byte start, 4 bytes more when nx > 65536; a 4-byte union-find parent, 8 bytes when the
+ * volume has 2^32 or more voxels), i.e. at most 6 bytes per voxel on pure noise and about 2 on
+ * typical scans, plus 4 bytes per row and per voxel of one xy-slice. The result takes 52 bytes
+ * per region.
  *
  * It does not resample, smooth or threshold the data, does not merge regions of different buckets
  * and does not treat multi-component data (pass one contiguous component).
@@ -259,7 +263,7 @@ struct VisibleBoxSet
 {
   /** Inclusive boxes {i0,i1,j0,j1,k0,k1} in caller coordinates; pairwise disjoint. */
   std::vector<std::array<int, 6>> Boxes;
-  /** Voxels inside the boxes (sum of box volumes, which equals the union since they are disjoint). */
+  /** Voxels inside the boxes: the sum of their volumes (also the union's, as they are disjoint). */
   std::int64_t CoveredVoxels = 0;
   /** Voxels of the visible regions (the part of CoveredVoxels that is not empty space). */
   std::int64_t VisibleVoxels = 0;
@@ -274,20 +278,24 @@ struct VisibleBoxSet
  * Guarantee: every voxel of every visible region (in fact every voxel of every visible region's
  * bounding box) lies inside exactly one output box. No box is output when no region is visible.
  *
- * Method: the volume is split into a grid of about 16 * maxBoxes bricks (at most 32768; one voxel
- * per brick for small volumes); each brick keeps the bounding box of the visible region boxes
- * clipped to it. A k-d hierarchy over the bricks (split at the middle of the longest side) is then
- * solved exactly by a tree knapsack: for every budget it picks, per node, either one box around
- * the node's content or the best split of the budget between its halves, minimising the total
- * box volume. Boxes are thus optimal under that hierarchy and brick resolution, not globally.
- * Cost: O(visible regions * bricks touched) + O(bricks * min(maxBoxes, bricks)).
+ * Method: the volume is split into a grid of bricks (about 16 * maxBoxes for budgets up to 1024,
+ * fewer per box for larger budgets to bound the cost, never more than 32768, and one voxel per
+ * brick when the volume is that small); each brick keeps the bounding box of the visible region
+ * boxes clipped to it. If at most maxBoxes bricks are occupied their boxes are the answer.
+ * Otherwise a k-d hierarchy over the bricks (split at the middle of the longest side) is solved
+ * exactly by a tree knapsack: for every budget it picks, per node, either one box around the
+ * node's content or the best split of the budget between its halves, minimising the total box
+ * volume (ties go to fewer boxes). Boxes are thus optimal under that hierarchy and brick
+ * resolution, not globally.
+ * Cost: O(visible regions * bricks each touches) + O(bricks * min(maxBoxes, bricks)), a few
+ * milliseconds for a million regions and the default budget.
  *
  * @param regionVisible per-region flags (e.g. from ComputeVisibleRegions()); regions past its end
  *                      count as visible
  * @param maxBoxes      box budget; values below 1 are treated as 1
  */
-VisibleBoxSet ComputeVisibleBoxes(const HomoRegionSet& regions,
-  const std::vector<std::uint8_t>& regionVisible, int maxBoxes = 512);
+VisibleBoxSet ComputeVisibleBoxes(
+  const HomoRegionSet& regions, const std::vector<std::uint8_t>& regionVisible, int maxBoxes = 512);
 
 } // namespace vdls
 

@@ -2,7 +2,8 @@
 set(vdls_python_files
   __init__.py
   demo.py
-  phantoms.py)
+  phantoms.py
+  scenes.py)
 
 set(_vdls_py_dir "${CMAKE_BINARY_DIR}/${VDLS_PYTHON_DESTINATION}/vdls")
 set(_vdls_py_outputs)

@@ -1,5 +1,37 @@
 set(classes
-  vtkVDLSTransferFunctionTable)
+  vtkVDLSTransferFunctionTable
+  vtkVDLSVolumeMapper)
+
+# GL helpers of the mapper: not wrapped, not installed.
+set(private_classes
+  vtkVDLSLayerPass
+  vtkVDLSRaySetupPass
+  vtkVDLSVolumeTexture)
+
+# Pure geometry (GLM, no GL), unit-tested on its own.
+set(nowrap_classes
+  vdlsRayFrame)
+
+set(shader_files
+  shaders/vdlsLayerPassFS.glsl
+  shaders/vdlsProxyVS.glsl
+  shaders/vdlsRaySetupFS.glsl
+  shaders/vdlsResolveFS.glsl)
+set(shader_sources)
+set(shader_headers)
+foreach (shader IN LISTS shader_files)
+  vtk_encode_string(
+    INPUT         "${shader}"
+    HEADER_OUTPUT header
+    SOURCE_OUTPUT source)
+  list(APPEND shader_sources "${source}")
+  list(APPEND shader_headers "${header}")
+endforeach ()
 
 vtk_module_add_module(VDLS::Rendering
-  CLASSES ${classes})
+  CLASSES         ${classes}
+  PRIVATE_CLASSES ${private_classes}
+  NOWRAP_CLASSES  ${nowrap_classes}
+  SOURCES         ${shader_sources}
+  PRIVATE_HEADERS ${shader_headers})
+vtk_module_link(VDLS::Rendering PRIVATE glm::glm)

@@ -25,11 +25,11 @@ double vtkVDLSTransferFunctionTable::CorrectOpacity(
 
 double vtkVDLSTransferFunctionTable::GetEntryValue(int e) const
 {
-  return this->Range[0] + (e + 0.5) * (this->Range[1] - this->Range[0]) / this->NumberOfEntries;
+  return this->Range[0] + e * (this->Range[1] - this->Range[0]) / (this->NumberOfEntries - 1);
 }
 
 bool vtkVDLSTransferFunctionTable::Build(vtkColorTransferFunction* color,
-  vtkPiecewiseFunction* opacity, double sampleDistance, double unitDistance)
+  vtkPiecewiseFunction* opacity, double sampleDistance, double unitDistance, int correction)
 {
   if (!std::isfinite(this->Range[0]) || !std::isfinite(this->Range[1]) ||
     !(this->Range[1] >= this->Range[0]))
@@ -49,7 +49,14 @@ bool vtkVDLSTransferFunctionTable::Build(vtkColorTransferFunction* color,
       color->GetColor(v, rgb);
     }
     double a = opacity ? opacity->GetValue(v) : 1.0;
-    a = CorrectOpacity(a, sampleDistance, unitDistance);
+    if (correction == Exponential)
+    {
+      a = CorrectOpacity(a, sampleDistance, unitDistance);
+    }
+    else if (correction == Linear && sampleDistance > 0.0 && unitDistance > 0.0)
+    {
+      a = std::min(1.0, std::max(0.0, a * sampleDistance / unitDistance));
+    }
     float* entry = &this->Table[static_cast<size_t>(e) * 4];
     for (int c = 0; c < 3; ++c)
     {

@@ -3,8 +3,8 @@
  * @brief   Samples a volume property's colour and opacity functions into an RGBA table.
  *
  * The table is what the layer passes classify with: entry e holds the colour and the
- * opacity of the scalar value lo + (e + 0.5) (hi - lo) / N, where [lo, hi] is the table
- * range. When a sample distance d and a unit distance u are given, opacities get VTK's
+ * opacity of the scalar value lo + e (hi - lo) / (N - 1), where [lo, hi] is the table range
+ * (the same layout as VTK's own volume tables, so that images match theirs). When a sample distance d and a unit distance u are given, opacities get VTK's
  * opacity correction for composite blending, alpha' = 1 - (1 - alpha)^(d / u), so that an
  * image does not depend on the sample distance.
  *
@@ -47,12 +47,18 @@ public:
 
   /**
    * Samples the functions into the table. `color` may be null (white); `opacity` may be
-   * null (opaque). When `sampleDistance` and `unitDistance` are both positive, opacity
-   * correction is applied; otherwise the raw opacity is stored. Returns false (and reports
-   * an error) when the range is empty or not finite.
+   * null (opaque). When `sampleDistance` and `unitDistance` are both positive, opacity is
+   * corrected as `correction` says (Exponential by default); otherwise the raw opacity is
+   * stored. Returns false (and reports an error) when the range is not finite and ordered.
    */
+  enum Correction
+  {
+    None = 0,
+    Exponential = 1,
+    Linear = 2
+  };
   bool Build(vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity,
-    double sampleDistance = 0.0, double unitDistance = 0.0);
+    double sampleDistance = 0.0, double unitDistance = 0.0, int correction = Exponential);
 
   /**
    * The table: NumberOfEntries RGBA quadruples, each component in [0, 1].
@@ -65,7 +71,7 @@ public:
   static double CorrectOpacity(double alpha, double sampleDistance, double unitDistance);
 
   /**
-   * The scalar value at the centre of entry e.
+   * The scalar value of entry e.
    */
   double GetEntryValue(int e) const;
 

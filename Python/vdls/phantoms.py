@@ -17,7 +17,10 @@ def to_image(array, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), extent_star
     image.SetExtent(i0, i0 + nx - 1, j0, j0 + ny - 1, k0, k0 + nz - 1)
     image.SetSpacing(*spacing)
     image.SetOrigin(*origin)
-    vtk_array = numpy_support.numpy_to_vtk(array.ravel(), deep=True)
+    # int8 is VTK_SIGNED_CHAR (plain VTK_CHAR is platform dependent and VTK's GPU mapper
+    # refuses it).
+    vtk_type = 15 if array.dtype == np.int8 else None  # VTK_SIGNED_CHAR
+    vtk_array = numpy_support.numpy_to_vtk(array.ravel(), deep=True, array_type=vtk_type)
     vtk_array.SetName("scalars")
     image.GetPointData().SetScalars(vtk_array)
     return image

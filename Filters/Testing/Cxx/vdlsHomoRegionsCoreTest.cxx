@@ -142,10 +142,7 @@ struct Volume
 {
   int Dims[3];
   int Origin[3];
-  std::size_t Size() const
-  {
-    return static_cast<std::size_t>(Dims[0]) * Dims[1] * Dims[2];
-  }
+  std::size_t Size() const { return static_cast<std::size_t>(Dims[0]) * Dims[1] * Dims[2]; }
 };
 
 //------------------------------------------------------------------------------
@@ -295,7 +292,8 @@ RefResult Reference(const std::vector<T>& v, const Volume& vol, const HomoRegion
           continue;
         }
         const std::size_t q = static_cast<std::size_t>(a) +
-          static_cast<std::size_t>(nx) * (static_cast<std::size_t>(c) + static_cast<std::size_t>(ny) * e);
+          static_cast<std::size_t>(nx) *
+            (static_cast<std::size_t>(c) + static_cast<std::size_t>(ny) * e);
         if (ref.Labels[q] < 0 && ref.Buckets[q] == b)
         {
           ref.Labels[q] = id;
@@ -356,8 +354,8 @@ void CheckBoxes(const std::string& ctx, const Volume& vol, const vdls::VisibleBo
     EXPECT(ctx, b[0] >= vol.Origin[0] && b[1] < vol.Origin[0] + vol.Dims[0]);
     EXPECT(ctx, b[2] >= vol.Origin[1] && b[3] < vol.Origin[1] + vol.Dims[1]);
     EXPECT(ctx, b[4] >= vol.Origin[2] && b[5] < vol.Origin[2] + vol.Dims[2]);
-    for (int k = std::max(b[4], vol.Origin[2]); k <= std::min(b[5], vol.Origin[2] + vol.Dims[2] - 1);
-         ++k)
+    for (int k = std::max(b[4], vol.Origin[2]);
+         k <= std::min(b[5], vol.Origin[2] + vol.Dims[2] - 1); ++k)
     {
       for (int j = std::max(b[2], vol.Origin[1]);
            j <= std::min(b[3], vol.Origin[1] + vol.Dims[1] - 1); ++j)
@@ -555,8 +553,8 @@ void RunCase(const std::string& name, const std::vector<T>& v, const Volume& vol
   std::vector<double> progress;
   opt.Progress = [&](double f) { progress.push_back(f); };
 
-  const HomoRegionSet set = vdls::ComputeHomoRegions(Traits<T>::Kind, v.data(), vol.Dims,
-    vol.Origin, opt);
+  const HomoRegionSet set =
+    vdls::ComputeHomoRegions(Traits<T>::Kind, v.data(), vol.Dims, vol.Origin, opt);
   const RefResult ref = Reference(v, vol, options);
 
   EXPECT(ctx, set.Status == HomoRegionStatus::Success);
@@ -602,14 +600,16 @@ void RunCase(const std::string& name, const std::vector<T>& v, const Volume& vol
     {
       if (!(got[r] == ref.Regions[r]))
       {
-        Fail(ctx, "region " + std::to_string(r) + ": got " + Describe(got[r]) + " expected " +
+        Fail(ctx,
+          "region " + std::to_string(r) + ": got " + Describe(got[r]) + " expected " +
             Describe(ref.Regions[r]));
         break;
       }
     }
     if (got.size() != ref.Regions.size())
     {
-      Fail(ctx, "region count " + std::to_string(got.size()) + " expected " +
+      Fail(ctx,
+        "region count " + std::to_string(got.size()) + " expected " +
           std::to_string(ref.Regions.size()));
     }
   }
@@ -761,8 +761,8 @@ std::vector<T> Generate(const Volume& vol, Pattern p)
             break;
           case Pattern::Blobby:
           {
-            const double f = 0.5 + 0.25 * std::sin(fx * i + 0.3 * j) + 0.2 * std::cos(fy * j - fz * k) +
-              0.04 * (static_cast<double>(Rng() % 1000) / 1000.0);
+            const double f = 0.5 + 0.25 * std::sin(fx * i + 0.3 * j) +
+              0.2 * std::cos(fy * j - fz * k) + 0.04 * (static_cast<double>(Rng() % 1000) / 1000.0);
             const int q = std::max(0, std::min(levels - 1, static_cast<int>(f * levels)));
             v[idx] = palette[q];
             break;
@@ -788,9 +788,9 @@ void InjectNonFinite(std::vector<T>& v, double fraction, bool withInf)
       if (u < fraction)
       {
         const int which = withInf ? static_cast<int>(Rng() % 3) : 0;
-        x = which == 0 ? std::numeric_limits<T>::quiet_NaN()
-                       : (which == 1 ? std::numeric_limits<T>::infinity()
-                                     : -std::numeric_limits<T>::infinity());
+        x = which == 0
+          ? std::numeric_limits<T>::quiet_NaN()
+          : (which == 1 ? std::numeric_limits<T>::infinity() : -std::numeric_limits<T>::infinity());
       }
     }
   }
@@ -901,27 +901,34 @@ void TestApiEdges()
   // Invalid arguments.
   {
     int bad[3] = { 5, -1, 3 };
-    EXPECT(ctx, vdls::ComputeHomoRegions(ScalarKind::UInt8, v.data(), bad, origin).Status ==
+    EXPECT(ctx,
+      vdls::ComputeHomoRegions(ScalarKind::UInt8, v.data(), bad, origin).Status ==
         HomoRegionStatus::InvalidInput);
-    EXPECT(ctx, vdls::ComputeHomoRegions(ScalarKind::UInt8, nullptr, dims, origin).Status ==
+    EXPECT(ctx,
+      vdls::ComputeHomoRegions(ScalarKind::UInt8, nullptr, dims, origin).Status ==
         HomoRegionStatus::InvalidInput);
     HomoRegionOptions o;
     o.NumberOfBuckets = 0;
     std::vector<float> f(60, 1.0f);
-    const HomoRegionSet s = vdls::ComputeHomoRegions(ScalarKind::Float32, f.data(), dims, origin, o);
+    const HomoRegionSet s =
+      vdls::ComputeHomoRegions(ScalarKind::Float32, f.data(), dims, origin, o);
     EXPECT(ctx, s.Status == HomoRegionStatus::InvalidInput && !s.ErrorMessage.empty());
     o.NumberOfBuckets = 65536;
-    EXPECT(ctx, vdls::ComputeHomoRegions(ScalarKind::Float32, f.data(), dims, origin, o).Status ==
+    EXPECT(ctx,
+      vdls::ComputeHomoRegions(ScalarKind::Float32, f.data(), dims, origin, o).Status ==
         HomoRegionStatus::InvalidInput);
     o.NumberOfBuckets = 65535;
-    EXPECT(ctx, vdls::ComputeHomoRegions(ScalarKind::Float32, f.data(), dims, origin, o).Status ==
+    EXPECT(ctx,
+      vdls::ComputeHomoRegions(ScalarKind::Float32, f.data(), dims, origin, o).Status ==
         HomoRegionStatus::Success);
     o.UseBucketRange = true;
     o.BucketRange = { { 2.0, 1.0 } };
-    EXPECT(ctx, vdls::ComputeHomoRegions(ScalarKind::Float32, f.data(), dims, origin, o).Status ==
+    EXPECT(ctx,
+      vdls::ComputeHomoRegions(ScalarKind::Float32, f.data(), dims, origin, o).Status ==
         HomoRegionStatus::InvalidInput);
     int farOrigin[3] = { 0, std::numeric_limits<int>::max() - 2, 0 };
-    EXPECT(ctx, vdls::ComputeHomoRegions(ScalarKind::UInt8, v.data(), dims, farOrigin).Status ==
+    EXPECT(ctx,
+      vdls::ComputeHomoRegions(ScalarKind::UInt8, v.data(), dims, farOrigin).Status ==
         HomoRegionStatus::InvalidInput);
   }
   // Empty volume.
@@ -956,7 +963,8 @@ void TestApiEdges()
     }
     HomoRegionOptions o;
     o.NumberOfBuckets = 4;
-    const HomoRegionSet s = vdls::ComputeHomoRegions(ScalarKind::Float64, d.data(), dims, origin, o);
+    const HomoRegionSet s =
+      vdls::ComputeHomoRegions(ScalarKind::Float64, d.data(), dims, origin, o);
     EXPECT(ctx, s.BucketLo == 0.0 && s.BucketHi == 59.0);
     const std::array<double, 2> b1 = s.GetBucketInterval(1);
     EXPECT(ctx, b1[0] == 14.75 && b1[1] == 29.5);
@@ -972,7 +980,8 @@ void TestApiEdges()
     EXPECT(ctx, u8.ValueBuckets && u8.ComputeBucket(3.0) == 3 && u8.ComputeBucket(3.5) == -1);
     EXPECT(ctx, u8.GetNumberOfRegions() == 1 && u8.VoxelCount[0] == 60);
   }
-  EXPECT(ctx, vdls::ScalarKindSize(ScalarKind::UInt16) == 2 &&
+  EXPECT(ctx,
+    vdls::ScalarKindSize(ScalarKind::UInt16) == 2 &&
       vdls::ScalarKindSize(ScalarKind::Float64) == 8);
 }
 
@@ -1021,7 +1030,7 @@ HomoRegionSet TimeOne(const char* name, const std::vector<T>& v, const int dims[
 void Timing()
 {
 #ifdef __OPTIMIZE__
-  const int repeats = 3;
+  const int repeats = 2;
 #else
   const int repeats = 1;
 #endif
@@ -1055,33 +1064,33 @@ void Timing()
       }
     }
   }
-  const HomoRegionSet set = TimeOne("uint8 smooth+noise", smooth, dims, repeats);
+  const HomoRegionSet set = TimeOne("uint8 MNI-like", smooth, dims, repeats);
 
   std::vector<std::uint8_t> noise(n);
   for (auto& x : noise)
   {
     x = static_cast<std::uint8_t>(Rng() >> 7);
   }
-  TimeOne("uint8 pure noise (worst)", noise, dims, repeats);
+  TimeOne("uint8 pure noise (worst)", noise, dims, 1);
 
   std::vector<std::int16_t> ct(n);
   for (std::size_t i = 0; i < n; ++i)
   {
-    ct[i] = static_cast<std::int16_t>(static_cast<int>(smooth[i]) * 12 - 1000 +
-      static_cast<int>(Rng() % 16));
+    ct[i] = static_cast<std::int16_t>(
+      static_cast<int>(smooth[i]) * 12 - 1000 + static_cast<int>(Rng() % 16));
   }
-  TimeOne("int16 (range buckets, LUT)", ct, dims, repeats);
+  TimeOne("int16 (range buckets, LUT)", ct, dims, 1);
 
   std::vector<float> fl(n);
   for (std::size_t i = 0; i < n; ++i)
   {
     fl[i] = static_cast<float>(smooth[i]) * 0.01f + static_cast<float>(Rng() % 100) * 1e-5f;
   }
-  const HomoRegionSet fset = TimeOne("float32 (range buckets)", fl, dims, repeats);
+  const HomoRegionSet fset = TimeOne("float32 (range buckets)", fl, dims, 1);
   std::vector<float>().swap(fl);
 
   // Query timing on the smooth+noise set.
-  const vdls::OpacityFunction tf = [](double x) { return x >= 150.0 ? 0.4 : 0.0; };
+  const vdls::OpacityFunction tf = [](double x) { return x >= 128.0 ? 0.4 : 0.0; };
   auto t0 = std::chrono::steady_clock::now();
   const std::vector<std::uint8_t> vis = vdls::ComputeVisibleRegions(set, tf);
   const double tVis = Seconds(t0);
@@ -1093,8 +1102,8 @@ void Timing()
   const double tBuckets = Seconds(t0);
   std::printf("  query: visibility %.2f ms, boxes %.2f ms (%zu boxes, %lld of %zu regions "
               "visible), bucket boxes %.2f ms\n",
-    1e3 * tVis, 1e3 * tBoxes, boxes.Boxes.size(), static_cast<long long>(boxes.NumberOfVisibleRegions),
-    set.GetNumberOfRegions(), 1e3 * tBuckets);
+    1e3 * tVis, 1e3 * tBoxes, boxes.Boxes.size(),
+    static_cast<long long>(boxes.NumberOfVisibleRegions), set.GetNumberOfRegions(), 1e3 * tBuckets);
   std::printf("  query: covered %lld voxels for %lld visible (%.1f%% of the box volume is "
               "visible data, boxes cover %.1f%% of the volume)\n",
     static_cast<long long>(boxes.CoveredVoxels), static_cast<long long>(boxes.VisibleVoxels),
@@ -1114,11 +1123,12 @@ void Timing()
   std::vector<std::int32_t> labels(n);
   o.LabelOutput = labels.data();
   const int origin[3] = { 0, 0, 0 };
-  const HomoRegionSet again = vdls::ComputeHomoRegions(ScalarKind::UInt8, smooth.data(), dims, origin, o);
+  const HomoRegionSet again =
+    vdls::ComputeHomoRegions(ScalarKind::UInt8, smooth.data(), dims, origin, o);
   EXPECT("timing", again.GetNumberOfRegions() == set.GetNumberOfRegions());
   const Volume vol{ { dims[0], dims[1], dims[2] }, { 0, 0, 0 } };
-  CheckBoxes("timing boxes", vol, boxes, 512,
-    [&](std::size_t idx) { return vis[labels[idx]] != 0; });
+  CheckBoxes(
+    "timing boxes", vol, boxes, 512, [&](std::size_t idx) { return vis[labels[idx]] != 0; });
 }
 
 } // namespace

@@ -29,7 +29,7 @@ int TestVDLSTransferFunctionTable(int, char*[])
 
   vtkNew<vtkVDLSTransferFunctionTable> table;
   table->SetNumberOfEntries(101);
-  table->SetRange(-0.5, 100.5); // entry centres at the integers 0..100
+  table->SetRange(0.0, 100.0); // entries at the integers 0..100
   if (!table->Build(color, opacity))
   {
     return Fail("Build without correction");
@@ -63,6 +63,12 @@ int TestVDLSTransferFunctionTable(int, char*[])
     vtkVDLSTransferFunctionTable::CorrectOpacity(0.0, 3.0, 1.0) != 0.0)
   {
     return Fail("correction side effects");
+  }
+  // Linear correction (additive blending): alpha d / u.
+  table->Build(color, opacity, 0.5, 2.0, vtkVDLSTransferFunctionTable::Linear);
+  if (std::abs(table->GetTable()[203] - 0.1) > 1e-6)
+  {
+    return Fail("linear correction");
   }
   // Two half steps compose to one full step.
   const double a = 0.3;

@@ -1,1 +1,8 @@
-# Python tests of the rendering module are added here as the mapper lands.
+vdls_add_python_test(VDLSRendering.TestVDLSScenes
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSScenes.py" TIMEOUT 600)
+vdls_add_python_test(VDLSRendering.TestVDLSDropIn
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSDropIn.py")
+vdls_add_python_test(VDLSRendering.TestVDLSBadInput
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSBadInput.py")
+vdls_add_python_test(VDLSRendering.TestVDLSState
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSState.py")

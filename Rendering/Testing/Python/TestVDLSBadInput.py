@@ -1,0 +1,63 @@
+"""Bad input gives a clear VTK error and draws nothing: no crash, no garbage."""
+
+import numpy as np
+import vtk
+
+import vdls
+import vdls_testing as t
+from vdls import phantoms, scenes
+
+background = np.array([0.1, 0.1, 0.15]) * 255
+
+
+def check(image, expected):
+    mapper = vdls.vtkVDLSVolumeMapper()
+    errors = []
+
+    @vtk.calldata_type(vtk.VTK_STRING)
+    def on_error(obj, event, message):
+        errors.append(message)
+
+    mapper.AddObserver("ErrorEvent", on_error)
+    good = phantoms.to_image(phantoms.ct_head_array((16, 16, 16)))
+    win, ren, vol = scenes.make_scene(mapper, good, size=64)
+    mapper.SetInputData(image)
+    pixels = t.to_numpy(t.capture(win))
+    text = " ".join(errors)
+    drew = np.abs(pixels - background).max() > 2
+    print("%-24s error=%s drew=%s" % (expected, bool(errors), drew))
+    if not errors or expected not in text:
+        t.fail("no error saying '%s' (got: %s)" % (expected, text.strip()))
+    if drew or mapper.GetNumberOfSamplesLastRender() != 0:
+        t.fail("something was drawn for bad input '%s'" % expected)
+
+
+three = vtk.vtkImageData()
+three.SetDimensions(8, 8, 8)
+three.AllocateScalars(vtk.VTK_FLOAT, 3)
+check(three, "components")
+
+cells = vtk.vtkImageData()
+cells.SetDimensions(8, 8, 8)
+arr = vtk.vtkFloatArray()
+arr.SetNumberOfTuples(7 * 7 * 7)
+arr.Fill(1.0)
+cells.GetCellData().SetScalars(arr)
+check(cells, "Cell scalars")
+
+check(vtk.vtkImageData(), "empty")
+
+one = vtk.vtkImageData()
+one.SetDimensions(1, 1, 1)
+one.AllocateScalars(vtk.VTK_UNSIGNED_CHAR, 1)
+check(one, "single voxel")
+
+bits = vtk.vtkImageData()
+bits.SetDimensions(8, 8, 8)
+b = vtk.vtkBitArray()
+b.SetNumberOfTuples(512)
+bits.GetPointData().SetScalars(b)
+check(bits, "Unsupported scalar type")
+
+check(phantoms.to_image(phantoms.ct_head_array((8, 8, 8)), spacing=(1.0, 0.0, 1.0)), "singular")
+print("TestVDLSBadInput passed")

@@ -1,0 +1,249 @@
+//VTK::System::Dec
+//VDLS::Defines
+//VTK::Output::Dec
+// VDLS layer pass: each fragment is one ray; it evaluates the layers
+// [u_firstLayer, u_firstLayer + u_layerCount) of its ray (segmented ray traversal) and
+// writes the segment's contribution, which fixed-function blending folds into the image.
+//
+// VDLS_BLEND: 0 composite, 1 maximum, 2 minimum, 3 average, 4 additive, 5 iso-surface.
+// VDLS_BACK_TO_FRONT: composite the segment back to front (blended "over").
+// VDLS_SHADE, VDLS_GRADIENT_OPACITY: gradients by central differences on the fly.
+
+in vec2 texCoord;
+uniform sampler2D u_entry;
+uniform sampler2D u_delta;
+uniform sampler3D u_volume;
+uniform sampler2D u_colorTable;
+uniform sampler2D u_gradientOpacityTable;
+uniform int u_firstLayer;
+uniform int u_layerCount;
+uniform vec3 u_invDims;
+uniform vec2 u_valueToTable;   // table coordinate = value * x + y
+uniform vec2 u_valueToData;    // data value = value * x + y
+uniform vec2 u_gradientRange;  // gradient opacity table: |g| -> (|g| - y) * x
+uniform mat3 u_gradientToView;
+uniform mat3 u_indexToView;
+uniform vec3 u_ambient;        // per-light sums are done on the CPU where possible
+uniform float u_ka;
+uniform float u_kd;
+uniform float u_ks;
+uniform float u_specularPower;
+uniform int u_numberOfLights;
+uniform vec3 u_lightDirection[6]; // view space, pointing from the surface to the light
+uniform vec3 u_lightDiffuse[6];
+uniform vec3 u_lightSpecular[6];
+uniform int u_twoSided;
+uniform float u_isoValues[8];
+uniform int u_numberOfIsoValues;
+uniform float u_averageRange[2];
+
+float sampleValue(vec3 p)
+{
+  return texture(u_volume, (p + 0.5) * u_invDims).r;
+}
+
+vec4 classify(float v)
+{
+  return texture(u_colorTable, vec2(v * u_valueToTable.x + u_valueToTable.y, 0.5));
+}
+
+#if VDLS_SHADE || VDLS_GRADIENT_OPACITY
+// Gradient in data units per index step, by central differences.
+vec3 gradientIndex(vec3 p)
+{
+  vec3 g;
+  g.x = sampleValue(p + vec3(1.0, 0.0, 0.0)) - sampleValue(p - vec3(1.0, 0.0, 0.0));
+  g.y = sampleValue(p + vec3(0.0, 1.0, 0.0)) - sampleValue(p - vec3(0.0, 1.0, 0.0));
+  g.z = sampleValue(p + vec3(0.0, 0.0, 1.0)) - sampleValue(p - vec3(0.0, 0.0, 1.0));
+  return 0.5 * u_valueToData.x * g;
+}
+#endif
+
+#if VDLS_SHADE
+vec3 shade(vec3 color, vec3 gView, vec3 viewDir)
+{
+  float len = length(gView);
+  vec3 result = u_ka * u_ambient * color;
+  if (len <= 0.0)
+  {
+    return clamp(result, 0.0, 1.0);
+  }
+  // The surface normal points against the gradient (from dense to empty).
+  vec3 normal = -gView / len;
+  for (int l = 0; l < u_numberOfLights; ++l)
+  {
+    // A zero direction marks a headlight: it shines along the ray.
+    vec3 ldir = u_lightDirection[l];
+    if (dot(ldir, ldir) == 0.0)
+    {
+      ldir = viewDir;
+    }
+    float nDotL = dot(normal, ldir);
+    if (nDotL < 0.0 && u_twoSided != 0)
+    {
+      nDotL = -nDotL;
+    }
+    if (nDotL > 0.0)
+    {
+      result += u_kd * nDotL * u_lightDiffuse[l] * color;
+      // Phong: the reflected light direction against the direction to the eye.
+      vec3 r = 2.0 * dot(normal, ldir) * normal - ldir;
+      float rDotV = dot(r, viewDir);
+      if (rDotV > 0.0)
+      {
+        result += u_ks * pow(rDotV, u_specularPower) * u_lightSpecular[l];
+      }
+    }
+  }
+  return clamp(result, 0.0, 1.0);
+}
+#endif
+
+void main()
+{
+  if (texCoord.x < -1.0)
+  {
+    discard; // never: keeps the quad's texture coordinate attribute alive
+  }
+  ivec2 px = ivec2(gl_FragCoord.xy);
+  vec4 dv = texelFetch(u_delta, px, 0);
+  int n = int(dv.w);
+  // Early outside-volume test: this ray has no sample on these layers.
+  if (u_firstLayer >= n)
+  {
+    discard;
+  }
+  vec3 entry = texelFetch(u_entry, px, 0).xyz;
+  int end = min(n, u_firstLayer + u_layerCount);
+#if VDLS_SHADE
+  vec3 viewDir = -normalize(u_indexToView * dv.xyz);
+#endif
+
+#if VDLS_BLEND == 0 || VDLS_BLEND == 5
+  vec4 acc = vec4(0.0);
+#if VDLS_BLEND == 5
+  float previous = sampleValue(entry + float(u_firstLayer - 1) * dv.xyz);
+  bool havePrevious = u_firstLayer > 0 && !isnan(previous);
+#endif
+#if VDLS_BACK_TO_FRONT && VDLS_BLEND == 0
+  for (int k = end - 1; k >= u_firstLayer; --k)
+#else
+  for (int k = u_firstLayer; k < end; ++k)
+#endif
+  {
+    vec3 p = entry + float(k) * dv.xyz; // direct positions: no drift over layers
+    float v = sampleValue(p);
+    if (isnan(v))
+    {
+#if VDLS_BLEND == 5
+      havePrevious = false;
+#endif
+      continue;
+    }
+#if VDLS_BLEND == 5
+    // Iso-surface: a hit where the segment between two samples crosses an iso value.
+    bool hit = false;
+    float hitValue = v;
+    if (havePrevious)
+    {
+      float data0 = previous * u_valueToData.x + u_valueToData.y;
+      float data1 = v * u_valueToData.x + u_valueToData.y;
+      for (int s = 0; s < u_numberOfIsoValues; ++s)
+      {
+        float iso = u_isoValues[s];
+        if ((data0 - iso) * (data1 - iso) <= 0.0 && data0 != data1)
+        {
+          hit = true;
+          hitValue = (iso - u_valueToData.y) / u_valueToData.x;
+          break;
+        }
+      }
+    }
+    previous = v;
+    havePrevious = true;
+    if (!hit)
+    {
+      continue;
+    }
+    vec4 c = classify(hitValue);
+#else
+    vec4 c = classify(v);
+#endif
+#if VDLS_GRADIENT_OPACITY || VDLS_SHADE
+    vec3 gIndex = gradientIndex(p);
+#endif
+#if VDLS_GRADIENT_OPACITY
+    vec3 gWorld = u_gradientToView * gIndex;
+    c.a *= texture(u_gradientOpacityTable,
+      vec2((length(gWorld) - u_gradientRange.y) * u_gradientRange.x, 0.5)).r;
+#endif
+    if (c.a <= 0.0)
+    {
+      continue;
+    }
+#if VDLS_SHADE
+    c.rgb = shade(c.rgb, u_gradientToView * gIndex, viewDir);
+#endif
+#if VDLS_BACK_TO_FRONT && VDLS_BLEND == 0
+    acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
+#else
+    acc += (1.0 - acc.a) * vec4(c.rgb * c.a, c.a);
+    if (acc.a >= 0.999)
+    {
+      break;
+    }
+#endif
+  }
+  gl_FragData[0] = acc;
+
+#elif VDLS_BLEND == 1 || VDLS_BLEND == 2
+  // Maximum / minimum intensity: the extreme value; the resolve pass classifies it.
+#if VDLS_BLEND == 1
+  float extreme = -1e30;
+#else
+  float extreme = 1e30;
+#endif
+  for (int k = u_firstLayer; k < end; ++k)
+  {
+    float v = sampleValue(entry + float(k) * dv.xyz);
+    if (!isnan(v))
+    {
+#if VDLS_BLEND == 1
+      extreme = max(extreme, v);
+#else
+      extreme = min(extreme, v);
+#endif
+    }
+  }
+  gl_FragData[0] = vec4(extreme);
+
+#elif VDLS_BLEND == 3 || VDLS_BLEND == 4
+  // Sums over the normalised value s (VTK's convention), blended additively across passes.
+  // Average: (sum of opacity x s, number of samples in the range), or with the paper's
+  // plain mean (sum of s, number of samples). Additive: sum of opacity x s.
+  vec4 sum = vec4(0.0);
+  for (int k = u_firstLayer; k < end; ++k)
+  {
+    float v = sampleValue(entry + float(k) * dv.xyz);
+    if (isnan(v))
+    {
+      continue;
+    }
+    float sn = v * u_valueToTable.x + u_valueToTable.y;
+#if VDLS_BLEND == 3
+    float data = v * u_valueToData.x + u_valueToData.y;
+    if (data >= u_averageRange[0] && data <= u_averageRange[1])
+    {
+#if VDLS_PLAIN_MEAN
+      sum += vec4(sn, 1.0, 0.0, 0.0);
+#else
+      sum += vec4(classify(v).a * sn, 1.0, 0.0, 0.0);
+#endif
+    }
+#else
+    sum += vec4(classify(v).a * sn, 1.0, 0.0, 0.0);
+#endif
+  }
+  gl_FragData[0] = sum;
+#endif
+}

@@ -1,0 +1,71 @@
+//VTK::System::Dec
+//VTK::Output::Dec
+// VDLS ray set-up, fragment stage: one fragment per ray, drawn for the back faces of the
+// proxy box. Writes the two view-dependent buffers of the paper:
+//   layer sample texture L  = (entry point in index space, 1)
+//   delta vector texture dv = (step between two samples in index space, sample count n)
+// The ray runs from the near plane through the back-face fragment; it is clipped to the box
+// analytically (slab test), to the near plane (camera inside) and to the depth of opaque
+// geometry. Samples are a world distance u_sampleDistance apart; as in VTK's ray caster the
+// first lies one step past the entry, and a ray that enters the box has at least one.
+
+uniform mat4 u_clipToIndex;
+uniform mat3 u_indexToWorld;
+uniform vec3 u_boxLo;
+uniform vec3 u_boxHi;
+uniform float u_sampleDistance;
+uniform vec2 u_targetSize;
+uniform sampler2D u_depth;
+uniform int u_useDepth;
+uniform int u_maxSamples;
+
+vec3 unproject(vec2 ndc, float z)
+{
+  vec4 p = u_clipToIndex * vec4(ndc, z, 1.0);
+  return p.xyz / p.w;
+}
+
+void main()
+{
+  vec2 uv = gl_FragCoord.xy / u_targetSize;
+  vec2 ndc = uv * 2.0 - 1.0;
+  vec3 a = unproject(ndc, -1.0);
+  vec3 b = unproject(ndc, gl_FragCoord.z * 2.0 - 1.0);
+  vec3 dir = b - a;
+
+  // Slab test with a safe reciprocal: rays parallel to a face get +-1e30.
+  vec3 s = sign(dir) + vec3(equal(dir, vec3(0.0)));
+  vec3 inv = s / max(abs(dir), vec3(1e-30));
+  vec3 t0 = (u_boxLo - a) * inv;
+  vec3 t1 = (u_boxHi - a) * inv;
+  vec3 tn = min(t0, t1);
+  vec3 tf = max(t0, t1);
+  float tEntry = max(max(tn.x, tn.y), max(tn.z, 0.0));
+  float tExit = min(min(tf.x, tf.y), tf.z);
+
+  // Rasterized means the ray meets the box: a grazing ray that the slab test misses by
+  // rounding still gets its one sample (as VTK's does).
+  tExit = max(tExit, tEntry);
+  float tOpaque = 1e30;
+  if (u_useDepth != 0)
+  {
+    float d = texture(u_depth, uv).r;
+    if (d < 1.0)
+    {
+      vec3 o = unproject(ndc, d * 2.0 - 1.0);
+      tOpaque = dot(o - a, dir) / dot(dir, dir);
+    }
+  }
+
+  float worldLength = length(u_indexToWorld * dir);
+  float n = 0.0;
+  if (tOpaque > tEntry && worldLength > 0.0)
+  {
+    float len = (min(tExit, tOpaque) - tEntry) * worldLength;
+    n = max(floor(len / u_sampleDistance), 1.0);
+    n = min(n, float(u_maxSamples));
+  }
+  vec3 step = dir * (u_sampleDistance / max(worldLength, 1e-30));
+  gl_FragData[0] = vec4(a + tEntry * dir + step, 1.0);
+  gl_FragData[1] = vec4(step, n);
+}

@@ -1,0 +1,294 @@
+#include "vtkVDLSLayerPass.h"
+
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLFramebufferObject.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLState.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureObject.h"
+#include "vtk_glew.h"
+
+#include "vdlsLayerPassFS.h"
+#include "vdlsProxyVS.h"
+#include "vdlsResolveFS.h"
+#include "vtkVDLSRaySetupPass.h"
+
+#include <sstream>
+
+vtkStandardNewMacro(vtkVDLSLayerPass);
+
+vtkVDLSLayerPass::vtkVDLSLayerPass() = default;
+
+vtkVDLSLayerPass::~vtkVDLSLayerPass()
+{
+  delete this->LayerQuad;
+}
+
+namespace
+{
+std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
+{
+  std::ostringstream d;
+  d << "#define VDLS_BLEND " << s.BlendMode << "\n"
+    << "#define VDLS_BACK_TO_FRONT " << (s.BackToFront ? 1 : 0) << "\n"
+    << "#define VDLS_SHADE " << (s.Shade ? 1 : 0) << "\n"
+    << "#define VDLS_GRADIENT_OPACITY " << (s.GradientOpacity ? 1 : 0) << "\n"
+    << "#define VDLS_PLAIN_MEAN " << (s.PlainMean ? 1 : 0) << "\n";
+  return d.str();
+}
+
+std::string WithDefines(const char* source, const std::string& defines)
+{
+  std::string s = source;
+  vtkShaderProgram::Substitute(s, "//VDLS::Defines", defines);
+  return s;
+}
+}
+
+bool vtkVDLSLayerPass::Prepare(
+  vtkOpenGLRenderWindow* context, int width, int height, const Settings& settings)
+{
+  if (context != this->Context)
+  {
+    this->ReleaseGraphicsResources(this->Context);
+    this->Context = context;
+  }
+  this->Current = settings;
+  const std::string defines = MakeDefines(settings);
+  if (defines != this->Defines || !this->LayerQuad)
+  {
+    delete this->LayerQuad;
+    const std::string layerFS = WithDefines(vdlsLayerPassFS, defines);
+    this->LayerQuad = new vtkOpenGLQuadHelper(context, nullptr, layerFS.c_str(), "");
+    this->ResolveSource = WithDefines(vdlsResolveFS, defines);
+    this->Defines = defines;
+  }
+  this->ResolveProgram =
+    context->GetShaderCache()->ReadyShaderProgram(vdlsProxyVS, this->ResolveSource.c_str(), "");
+  if (!this->LayerQuad->Program || !this->ResolveProgram)
+  {
+    return false;
+  }
+  const bool half = settings.HalfFloat;
+  if (!this->Framebuffer || width != this->Width || height != this->Height ||
+    half != this->TargetHalf)
+  {
+    if (this->Accumulation)
+    {
+      this->Accumulation->ReleaseGraphicsResources(context);
+    }
+    this->Accumulation = vtkSmartPointer<vtkTextureObject>::New();
+    this->Accumulation->SetContext(context);
+    this->Accumulation->SetInternalFormat(half ? GL_RGBA16F : GL_RGBA32F);
+    this->Accumulation->SetFormat(GL_RGBA);
+    this->Accumulation->SetDataType(GL_FLOAT);
+    this->Accumulation->SetMinificationFilter(vtkTextureObject::Linear);
+    this->Accumulation->SetMagnificationFilter(vtkTextureObject::Linear);
+    this->Accumulation->SetWrapS(vtkTextureObject::ClampToEdge);
+    this->Accumulation->SetWrapT(vtkTextureObject::ClampToEdge);
+    if (!this->Accumulation->Allocate2D(width, height, 4, VTK_FLOAT))
+    {
+      return false;
+    }
+    this->Framebuffer = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
+    this->Framebuffer->SetContext(context);
+    context->GetState()->PushFramebufferBindings();
+    this->Framebuffer->Bind();
+    this->Framebuffer->AddColorAttachment(0, this->Accumulation);
+    context->GetState()->PopFramebufferBindings();
+    this->Width = width;
+    this->Height = height;
+    this->TargetHalf = half;
+  }
+  return true;
+}
+
+void vtkVDLSLayerPass::Clear()
+{
+  vtkOpenGLState* state = this->Context->GetState();
+  state->PushFramebufferBindings();
+  this->Framebuffer->Bind();
+  this->Framebuffer->ActivateDrawBuffers(1);
+  vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
+  state->vtkglDisable(GL_SCISSOR_TEST);
+  const float big = this->Current.HalfFloat ? 6.0e4f : 1e30f;
+  const int mode = this->Current.BlendMode;
+  const float v = mode == MAXIMUM ? -big : (mode == MINIMUM ? big : 0.0f);
+  state->vtkglClearColor(v, v, v, v);
+  state->vtkglClear(GL_COLOR_BUFFER_BIT);
+  state->PopFramebufferBindings();
+}
+
+void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
+{
+  const Settings& s = this->Current;
+  s.Volume->Activate();
+  p->SetUniformi("u_volume", s.Volume->GetTextureUnit());
+  s.ColorTable->Activate();
+  p->SetUniformi("u_colorTable", s.ColorTable->GetTextureUnit());
+  if (s.GradientOpacity && s.GradientOpacityTable)
+  {
+    s.GradientOpacityTable->Activate();
+    p->SetUniformi("u_gradientOpacityTable", s.GradientOpacityTable->GetTextureUnit());
+  }
+  p->SetUniform3f("u_invDims", s.InvDims);
+  p->SetUniform2f("u_valueToTable", s.ValueToTable);
+  p->SetUniform2f("u_valueToData", s.ValueToData);
+  p->SetUniform2f("u_gradientRange", s.GradientRange);
+  p->SetUniformMatrix3x3("u_gradientToView", const_cast<float*>(s.GradientToView));
+  p->SetUniformMatrix3x3("u_indexToView", const_cast<float*>(s.IndexToView));
+  p->SetUniform3f("u_ambient", s.Ambient);
+  p->SetUniformf("u_ka", s.Ka);
+  p->SetUniformf("u_kd", s.Kd);
+  p->SetUniformf("u_ks", s.Ks);
+  p->SetUniformf("u_specularPower", s.SpecularPower);
+  p->SetUniformi("u_numberOfLights", s.NumberOfLights);
+  if (s.NumberOfLights > 0)
+  {
+    p->SetUniform3fv("u_lightDirection", s.NumberOfLights, s.LightDirection);
+    p->SetUniform3fv("u_lightDiffuse", s.NumberOfLights, s.LightDiffuse);
+    p->SetUniform3fv("u_lightSpecular", s.NumberOfLights, s.LightSpecular);
+  }
+  p->SetUniformi("u_twoSided", s.TwoSided);
+  p->SetUniformi("u_numberOfIsoValues", s.NumberOfIsoValues);
+  if (s.NumberOfIsoValues > 0)
+  {
+    p->SetUniform1fv("u_isoValues", s.NumberOfIsoValues, s.IsoValues);
+  }
+  p->SetUniform1fv("u_averageRange", 2, s.AverageRange);
+}
+
+void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int numberOfRects,
+  vtkTextureObject* entry, vtkTextureObject* delta)
+{
+  vtkOpenGLState* state = this->Context->GetState();
+  this->Context->GetShaderCache()->ReadyShaderProgram(this->LayerQuad->Program);
+  vtkShaderProgram* p = this->LayerQuad->Program;
+  this->SetLayerUniforms(p);
+  entry->Activate();
+  delta->Activate();
+  p->SetUniformi("u_entry", entry->GetTextureUnit());
+  p->SetUniformi("u_delta", delta->GetTextureUnit());
+  p->SetUniformi("u_firstLayer", first);
+  p->SetUniformi("u_layerCount", count);
+
+  state->PushFramebufferBindings();
+  this->Framebuffer->Bind();
+  this->Framebuffer->ActivateDrawBuffers(1);
+  vtkOpenGLState::ScopedglViewport viewport(state);
+  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
+  state->vtkglViewport(0, 0, this->Width, this->Height);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglEnable(GL_BLEND);
+  state->vtkglEnable(GL_SCISSOR_TEST);
+  switch (this->Current.BlendMode)
+  {
+    case MAXIMUM:
+      state->vtkglBlendEquation(GL_MAX);
+      state->vtkglBlendFunc(GL_ONE, GL_ONE);
+      break;
+    case MINIMUM:
+      state->vtkglBlendEquation(GL_MIN);
+      state->vtkglBlendFunc(GL_ONE, GL_ONE);
+      break;
+    case AVERAGE:
+    case ADDITIVE:
+      state->vtkglBlendEquation(GL_FUNC_ADD);
+      state->vtkglBlendFunc(GL_ONE, GL_ONE);
+      break;
+    default:
+      state->vtkglBlendEquation(GL_FUNC_ADD);
+      if (this->Current.BackToFront && this->Current.BlendMode == COMPOSITE)
+      {
+        state->vtkglBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA); // over
+      }
+      else
+      {
+        state->vtkglBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ONE); // under
+      }
+      break;
+  }
+  for (int r = 0; r < numberOfRects; ++r)
+  {
+    const int* rect = rects + 4 * r;
+    state->vtkglScissor(rect[0], rect[1], rect[2] - rect[0], rect[3] - rect[1]);
+    this->LayerQuad->Render();
+  }
+  state->vtkglBlendEquation(GL_FUNC_ADD);
+  state->PopFramebufferBindings();
+  entry->Deactivate();
+  delta->Deactivate();
+  this->Current.Volume->Deactivate();
+  this->Current.ColorTable->Deactivate();
+  if (this->Current.GradientOpacity && this->Current.GradientOpacityTable)
+  {
+    this->Current.GradientOpacityTable->Deactivate();
+  }
+}
+
+void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy)
+{
+  vtkOpenGLState* state = this->Context->GetState();
+  this->Context->GetShaderCache()->ReadyShaderProgram(this->ResolveProgram);
+  vtkShaderProgram* p = this->ResolveProgram;
+  const float vp[4] = { float(viewport[0]), float(viewport[1]), float(viewport[2]),
+    float(viewport[3]) };
+  p->SetUniform4f("u_viewport", vp);
+  this->Accumulation->Activate();
+  p->SetUniformi("u_accumulation", this->Accumulation->GetTextureUnit());
+  this->Current.ColorTable->Activate();
+  p->SetUniformi("u_colorTable", this->Current.ColorTable->GetTextureUnit());
+  p->SetUniform2f("u_valueToTable", this->Current.ValueToTable);
+
+  vtkOpenGLState::ScopedglViewport savedViewport(state);
+  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
+  vtkOpenGLState::ScopedglDepthMask depthMask(state);
+  state->vtkglViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  state->vtkglScissor(viewport[0], viewport[1], viewport[2], viewport[3]);
+  state->vtkglEnable(GL_SCISSOR_TEST);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglDepthMask(GL_FALSE);
+  state->vtkglEnable(GL_BLEND);
+  state->vtkglBlendEquation(GL_FUNC_ADD);
+  // Premultiplied colour over the image; the window's alpha accumulates coverage.
+  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  proxy->DrawProxy(p);
+  this->Accumulation->Deactivate();
+  this->Current.ColorTable->Deactivate();
+}
+
+size_t vtkVDLSLayerPass::GetTargetBytes() const
+{
+  return static_cast<size_t>(this->Width) * this->Height * (this->TargetHalf ? 8 : 16);
+}
+
+void vtkVDLSLayerPass::ReleaseGraphicsResources(vtkWindow* window)
+{
+  if (this->LayerQuad && window)
+  {
+    this->LayerQuad->ReleaseGraphicsResources(window);
+  }
+  delete this->LayerQuad;
+  this->LayerQuad = nullptr;
+  this->ResolveProgram = nullptr;
+  this->Defines.clear();
+  if (this->Accumulation && window)
+  {
+    this->Accumulation->ReleaseGraphicsResources(window);
+  }
+  if (this->Framebuffer && window)
+  {
+    this->Framebuffer->ReleaseGraphicsResources(window);
+  }
+  this->Accumulation = nullptr;
+  this->Framebuffer = nullptr;
+  this->Width = this->Height = 0;
+}

@@ -1,0 +1,127 @@
+/**
+ * @class   vtkVDLSLayerPass
+ * @brief   VDLS layer passes and the resolve into the render window.
+ *
+ * Owns the accumulation target and the two programs of a blend mode: the layer pass (each
+ * fragment one ray, LayersPerPass layers per draw, early outside-volume test against the
+ * ray's sample count, blended into the accumulation target: "under" for front-to-back
+ * composite, "over" for back-to-front, max / min / add for the other modes) and the resolve
+ * pass that classifies where needed and blends the result over the window's image.
+ *
+ * It does not decide what to draw: the mapper gives it the layers, the rectangle and the
+ * uniforms (Settings).
+ */
+#ifndef vtkVDLSLayerPass_h
+#define vtkVDLSLayerPass_h
+
+#include "vtkObject.h"
+#include "vtkSmartPointer.h" // For members
+
+#include <array>  // For settings
+#include <string> // For defines
+
+class vtkOpenGLFramebufferObject;
+class vtkOpenGLQuadHelper;
+class vtkOpenGLRenderWindow;
+class vtkShaderProgram;
+class vtkTextureObject;
+class vtkVDLSRaySetupPass;
+class vtkWindow;
+
+class vtkVDLSLayerPass : public vtkObject
+{
+public:
+  static vtkVDLSLayerPass* New();
+  vtkTypeMacro(vtkVDLSLayerPass, vtkObject);
+
+  enum Blend
+  {
+    COMPOSITE = 0,
+    MAXIMUM = 1,
+    MINIMUM = 2,
+    AVERAGE = 3,
+    ADDITIVE = 4,
+    ISOSURFACE = 5
+  };
+
+  /** Everything the layer shader needs besides the two ray buffers. */
+  struct Settings
+  {
+    int BlendMode = COMPOSITE;
+    bool BackToFront = false;
+    bool Shade = false;
+    bool GradientOpacity = false;
+    bool PlainMean = false;
+    bool HalfFloat = false;
+    vtkTextureObject* Volume = nullptr;
+    vtkTextureObject* ColorTable = nullptr;
+    vtkTextureObject* GradientOpacityTable = nullptr;
+    float InvDims[3] = { 1, 1, 1 };
+    float ValueToTable[2] = { 1, 0 };
+    float ValueToData[2] = { 1, 0 };
+    float GradientRange[2] = { 1, 0 };
+    float GradientToView[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    float IndexToView[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    float Ambient[3] = { 1, 1, 1 };
+    float Ka = 0, Kd = 1, Ks = 0, SpecularPower = 1;
+    int NumberOfLights = 0;
+    float LightDirection[18] = {};
+    float LightDiffuse[18] = {};
+    float LightSpecular[18] = {};
+    int TwoSided = 1;
+    int NumberOfIsoValues = 0;
+    float IsoValues[8] = {};
+    float AverageRange[2] = { -1e30f, 1e30f };
+  };
+
+  /**
+   * Allocates the accumulation target and readies the programs for `settings`. Returns false
+   * when a program does not compile or a target cannot be made.
+   */
+  bool Prepare(vtkOpenGLRenderWindow* context, int width, int height, const Settings& settings);
+
+  /** Clears the accumulation target to the blend mode's neutral value. */
+  void Clear();
+
+  /**
+   * Draws layers [first, first + count) for the rays of `rects` (pixel rectangles of the
+   * target, {x0, y0, x1, y1} each), reading the ray buffers `entry` and `delta`.
+   */
+  void DrawLayers(int first, int count, const int* rects, int numberOfRects,
+    vtkTextureObject* entry, vtkTextureObject* delta);
+
+  /**
+   * Blends the result over the currently bound framebuffer, into the viewport {x, y, w, h},
+   * drawing the proxy box of `proxy`.
+   */
+  void Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy);
+
+  vtkTextureObject* GetAccumulation() const { return this->Accumulation; }
+  size_t GetTargetBytes() const;
+
+  void ReleaseGraphicsResources(vtkWindow* window);
+
+protected:
+  vtkVDLSLayerPass();
+  ~vtkVDLSLayerPass() override;
+
+private:
+  vtkVDLSLayerPass(const vtkVDLSLayerPass&) = delete;
+  void operator=(const vtkVDLSLayerPass&) = delete;
+
+  void SetLayerUniforms(vtkShaderProgram* program);
+
+  vtkOpenGLRenderWindow* Context = nullptr;
+  vtkSmartPointer<vtkOpenGLFramebufferObject> Framebuffer;
+  vtkSmartPointer<vtkTextureObject> Accumulation;
+  vtkOpenGLQuadHelper* LayerQuad = nullptr;
+  vtkShaderProgram* ResolveProgram = nullptr;
+  std::string ResolveSource;
+  std::string Defines;
+  Settings Current;
+  int Width = 0;
+  int Height = 0;
+  bool TargetHalf = false;
+};
+
+#endif

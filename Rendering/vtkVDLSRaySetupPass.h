@@ -1,0 +1,81 @@
+/**
+ * @class   vtkVDLSRaySetupPass
+ * @brief   VDLS ray set-up: rasterizes the proxy box into the two view-dependent buffers.
+ *
+ * Draws the back faces of the proxy box (given in index space) into two RGBA32F targets:
+ * the layer sample texture (entry point) and the delta vector texture (step vector and the
+ * ray's number of samples). Redone only when the view, the proxy, the sample distance or the
+ * opaque depth changes; the layer passes read the two textures.
+ *
+ * It holds GL resources only; the geometry comes from vdls::RayFrame.
+ */
+#ifndef vtkVDLSRaySetupPass_h
+#define vtkVDLSRaySetupPass_h
+
+#include "vdlsRayFrame.h" // For the frame
+#include "vtkObject.h"
+#include "vtkSmartPointer.h" // For members
+
+#include <vector> // For the readback
+
+class vtkOpenGLFramebufferObject;
+class vtkOpenGLRenderWindow;
+class vtkOpenGLVertexArrayObject;
+class vtkOpenGLBufferObject;
+class vtkShaderProgram;
+class vtkTextureObject;
+class vtkWindow;
+
+class vtkVDLSRaySetupPass : public vtkObject
+{
+public:
+  static vtkVDLSRaySetupPass* New();
+  vtkTypeMacro(vtkVDLSRaySetupPass, vtkObject);
+
+  /**
+   * Fills the two buffers for a target of `width` x `height` rays. `depth` is the opaque
+   * geometry's depth (window depth in [0, 1]) or null. Returns false on a GL failure.
+   */
+  bool Render(vtkOpenGLRenderWindow* context, const vdls::RayFrame& frame, int width, int height,
+    double sampleDistance, int maxSamples, vtkTextureObject* depth);
+
+  /**
+   * Draws the proxy box of the last Render() (back faces) with `program`, which must take
+   * `vertexMC` and `u_indexToClip` as vdlsProxyVS.glsl does.
+   */
+  void DrawProxy(vtkShaderProgram* program);
+
+  vtkTextureObject* GetEntryTexture() const { return this->Entry; }
+  vtkTextureObject* GetDeltaTexture() const { return this->Delta; }
+
+  /**
+   * Reads back the sample count of every ray in `rect` {x0, y0, x1, y1} and returns their sum
+   * (the samples a full traversal evaluates); `perRay` receives the counts row by row.
+   */
+  double CountSamples(const int rect[4], std::vector<float>* perRay = nullptr);
+
+  /** Bytes of the two float targets. */
+  size_t GetTargetBytes() const;
+
+  void ReleaseGraphicsResources(vtkWindow* window);
+
+protected:
+  vtkVDLSRaySetupPass();
+  ~vtkVDLSRaySetupPass() override;
+
+private:
+  vtkVDLSRaySetupPass(const vtkVDLSRaySetupPass&) = delete;
+  void operator=(const vtkVDLSRaySetupPass&) = delete;
+
+  vtkSmartPointer<vtkOpenGLFramebufferObject> Framebuffer;
+  vtkSmartPointer<vtkTextureObject> Entry;
+  vtkSmartPointer<vtkTextureObject> Delta;
+  vtkSmartPointer<vtkOpenGLVertexArrayObject> VAO;
+  vtkSmartPointer<vtkOpenGLBufferObject> Vertices;
+  vtkSmartPointer<vtkOpenGLBufferObject> Indices;
+  glm::dmat4 IndexToClip{ 1.0 };
+  int Width = 0;
+  int Height = 0;
+};
+
+#endif

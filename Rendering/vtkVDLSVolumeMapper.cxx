@@ -1,0 +1,623 @@
+#include "vtkVDLSVolumeMapper.h"
+
+#include "vdlsRayFrame.h"
+#include "vtkVDLSLayerPass.h"
+#include "vtkVDLSRaySetupPass.h"
+#include "vtkVDLSTransferFunctionTable.h"
+#include "vtkVDLSVolumeTexture.h"
+
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkContourValues.h"
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLState.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkPropCollection.h"
+#include "vtkRenderer.h"
+#include "vtkTextureObject.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtk_glew.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkVDLSVolumeMapper);
+
+namespace
+{
+int ToLayerBlend(int vtkBlend)
+{
+  switch (vtkBlend)
+  {
+    case vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND:
+      return vtkVDLSLayerPass::MAXIMUM;
+    case vtkVolumeMapper::MINIMUM_INTENSITY_BLEND:
+      return vtkVDLSLayerPass::MINIMUM;
+    case vtkVolumeMapper::AVERAGE_INTENSITY_BLEND:
+      return vtkVDLSLayerPass::AVERAGE;
+    case vtkVolumeMapper::ADDITIVE_BLEND:
+      return vtkVDLSLayerPass::ADDITIVE;
+    case vtkVolumeMapper::ISOSURFACE_BLEND:
+      return vtkVDLSLayerPass::ISOSURFACE;
+    case vtkVolumeMapper::COMPOSITE_BLEND:
+      return vtkVDLSLayerPass::COMPOSITE;
+    default:
+      return -1;
+  }
+}
+
+void ToFloat3x3(const glm::dmat3& m, float out[9])
+{
+  const double* p = glm::value_ptr(m);
+  for (int i = 0; i < 9; ++i)
+  {
+    out[i] = static_cast<float>(p[i]);
+  }
+}
+
+// Smallest distance between two nodes of a transfer function, or +inf.
+double SmallestNodeSpacing(vtkPiecewiseFunction* f, vtkColorTransferFunction* c)
+{
+  std::vector<double> xs;
+  double node[6];
+  for (int i = 0; f && i < f->GetSize(); ++i)
+  {
+    f->GetNodeValue(i, node);
+    xs.push_back(node[0]);
+  }
+  for (int i = 0; c && i < c->GetSize(); ++i)
+  {
+    c->GetNodeValue(i, node);
+    xs.push_back(node[0]);
+  }
+  std::sort(xs.begin(), xs.end());
+  double best = VTK_DOUBLE_MAX;
+  for (size_t i = 1; i < xs.size(); ++i)
+  {
+    if (xs[i] > xs[i - 1])
+    {
+      best = std::min(best, xs[i] - xs[i - 1]);
+    }
+  }
+  return best;
+}
+
+void UploadTable(vtkSmartPointer<vtkTextureObject>& tex, vtkOpenGLRenderWindow* context,
+  const std::vector<float>& rgba, bool linear)
+{
+  if (!tex)
+  {
+    tex = vtkSmartPointer<vtkTextureObject>::New();
+  }
+  tex->SetContext(context);
+  tex->ReleaseGraphicsResources(context);
+  tex->SetInternalFormat(GL_RGBA32F);
+  tex->SetFormat(GL_RGBA);
+  tex->SetDataType(GL_FLOAT);
+  tex->SetWrapS(vtkTextureObject::ClampToEdge);
+  tex->SetWrapT(vtkTextureObject::ClampToEdge);
+  const int filter = linear ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
+  tex->SetMinificationFilter(filter);
+  tex->SetMagnificationFilter(filter);
+  tex->Create2DFromRaw(
+    static_cast<unsigned int>(rgba.size() / 4), 1, 4, VTK_FLOAT, const_cast<float*>(rgba.data()));
+}
+}
+
+vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
+  : Volume(vtkSmartPointer<vtkVDLSVolumeTexture>::New())
+  , RaySetup(vtkSmartPointer<vtkVDLSRaySetupPass>::New())
+  , Layers(vtkSmartPointer<vtkVDLSLayerPass>::New())
+  , Table(vtkSmartPointer<vtkVDLSTransferFunctionTable>::New())
+{
+}
+
+vtkVDLSVolumeMapper::~vtkVDLSVolumeMapper() = default;
+
+int vtkVDLSVolumeMapper::GetNumberOfVolumeUploads() const
+{
+  return this->Volume->GetNumberOfUploads();
+}
+
+double vtkVDLSVolumeMapper::GetTextureBytes() const
+{
+  double tables = 0;
+  if (this->ColorTable)
+  {
+    tables += 16.0 * this->ColorTable->GetWidth();
+  }
+  if (this->GradientOpacityTable)
+  {
+    tables += 16.0 * this->GradientOpacityTable->GetWidth();
+  }
+  return static_cast<double>(this->Volume->GetTextureBytes()) + tables +
+    static_cast<double>(this->RaySetup->GetTargetBytes() + this->Layers->GetTargetBytes());
+}
+
+vtkDataArray* vtkVDLSVolumeMapper::ValidateInput(vtkImageData* input)
+{
+  if (!input)
+  {
+    vtkErrorMacro("No input, or the input is not vtkImageData.");
+    return nullptr;
+  }
+  int dims[3];
+  input->GetDimensions(dims);
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || input->GetNumberOfPoints() < 1)
+  {
+    vtkErrorMacro("The input image is empty.");
+    return nullptr;
+  }
+  if (input->GetNumberOfPoints() < 2)
+  {
+    vtkErrorMacro("The input image has a single voxel: there is no volume to render.");
+    return nullptr;
+  }
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (!scalars)
+  {
+    vtkErrorMacro("The input has no point scalars to render.");
+    return nullptr;
+  }
+  if (cellFlag)
+  {
+    vtkErrorMacro("Cell scalars are not supported; convert them to point data first.");
+    return nullptr;
+  }
+  if (scalars->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro("Scalars with " << scalars->GetNumberOfComponents()
+                                  << " components are not supported; exactly one is required.");
+    return nullptr;
+  }
+  switch (scalars->GetDataType())
+  {
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+    case VTK_UNSIGNED_CHAR:
+    case VTK_SHORT:
+    case VTK_UNSIGNED_SHORT:
+    case VTK_INT:
+    case VTK_UNSIGNED_INT:
+    case VTK_LONG:
+    case VTK_UNSIGNED_LONG:
+    case VTK_LONG_LONG:
+    case VTK_UNSIGNED_LONG_LONG:
+    case VTK_ID_TYPE:
+    case VTK_FLOAT:
+    case VTK_DOUBLE:
+      break;
+    default:
+      vtkErrorMacro("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
+      return nullptr;
+  }
+  if (scalars->GetNumberOfTuples() != input->GetNumberOfPoints() ||
+    !scalars->HasStandardMemoryLayout())
+  {
+    vtkErrorMacro("The scalars do not match the image's points.");
+    return nullptr;
+  }
+  return scalars;
+}
+
+bool vtkVDLSVolumeMapper::UpdateTables(
+  vtkOpenGLRenderWindow* context, vtkVolume* vol, double sampleDistance)
+{
+  vtkVolumeProperty* prop = vol->GetProperty();
+  vtkColorTransferFunction* color = prop->GetRGBTransferFunction(0);
+  vtkPiecewiseFunction* opacity = prop->GetScalarOpacity(0);
+  const bool gradientOpacity = prop->HasGradientOpacity(0);
+  vtkPiecewiseFunction* gradient = gradientOpacity ? prop->GetGradientOpacity(0) : nullptr;
+  const double* range = this->Volume->GetDataRange();
+  double lo = range[0], hi = range[1];
+  if (!(hi > lo))
+  {
+    hi = lo + 1e-6;
+  }
+  vtkMTimeType mtime = prop->GetMTime();
+  mtime = std::max(mtime, color ? color->GetMTime() : 0);
+  mtime = std::max(mtime, opacity ? opacity->GetMTime() : 0);
+  mtime = std::max(mtime, gradient ? gradient->GetMTime() : 0);
+  const double key[6] = { sampleDistance, double(this->BlendMode), lo, hi,
+    double(prop->GetInterpolationType()), double(gradientOpacity) };
+  if (this->ColorTable && this->ColorTable->GetContext() == context &&
+    mtime <= this->TableBuildTime && std::equal(key, key + 6, this->TableKey))
+  {
+    return true;
+  }
+  int entries = 1024;
+  const double spacing = SmallestNodeSpacing(opacity, color);
+  if (spacing < VTK_DOUBLE_MAX)
+  {
+    const double needed = std::ceil((hi - lo) / spacing);
+    while (entries < needed && entries < 16384)
+    {
+      entries *= 2;
+    }
+  }
+  this->Table->SetNumberOfEntries(entries);
+  this->Table->SetRange(lo, hi);
+  int correction = vtkVDLSTransferFunctionTable::None;
+  if (this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    correction = vtkVDLSTransferFunctionTable::Exponential;
+  }
+  else if (this->BlendMode == vtkVolumeMapper::ADDITIVE_BLEND)
+  {
+    correction = vtkVDLSTransferFunctionTable::Linear;
+  }
+  if (!this->Table->Build(
+        color, opacity, sampleDistance, prop->GetScalarOpacityUnitDistance(0), correction))
+  {
+    return false;
+  }
+  const bool linear = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION;
+  UploadTable(this->ColorTable, context, this->Table->GetTable(), linear);
+  if (gradient)
+  {
+    // VTK's gradient opacity table spans [0, a quarter of the scalar range].
+    this->GradientTableRange = 0.25 * (hi - lo);
+    std::vector<float> go(4 * 1024, 1.0f);
+    for (int e = 0; e < 1024; ++e)
+    {
+      go[4 * e] = static_cast<float>(gradient->GetValue(this->GradientTableRange * e / 1023.0));
+    }
+    UploadTable(this->GradientOpacityTable, context, go, linear);
+  }
+  else if (this->GradientOpacityTable)
+  {
+    this->GradientOpacityTable->ReleaseGraphicsResources(context);
+    this->GradientOpacityTable = nullptr;
+  }
+  this->TableBuildTime = mtime;
+  std::copy(key, key + 6, this->TableKey);
+  ++this->NumberOfTableBuilds;
+  return true;
+}
+
+vtkTextureObject* vtkVDLSVolumeMapper::CaptureDepth(
+  vtkRenderer* ren, vtkOpenGLRenderWindow* context, const int viewport[4])
+{
+  bool opaque = false;
+  vtkPropCollection* props = ren->GetViewProps();
+  vtkCollectionSimpleIterator it;
+  props->InitTraversal(it);
+  while (vtkProp* p = props->GetNextProp(it))
+  {
+    if (p->GetVisibility() && !vtkVolume::SafeDownCast(p) && p->HasOpaqueGeometry())
+    {
+      opaque = true;
+      break;
+    }
+  }
+  if (!opaque)
+  {
+    return nullptr;
+  }
+  if (context->GetMultiSamples() > 1)
+  {
+    // glCopyTexSubImage cannot read a multisampled framebuffer, and resolving its depth by a
+    // blit gave wrong depth on Mesa: rather than a wrong picture, leave the rays unclipped.
+    if (!this->WarnedMultisampledDepth)
+    {
+      vtkWarningMacro("Multisampled window (MultiSamples = "
+        << context->GetMultiSamples()
+        << "): opaque geometry does not stop the rays; set MultiSamples to 0 for exact "
+           "occlusion.");
+      this->WarnedMultisampledDepth = true;
+    }
+    return nullptr;
+  }
+  if (!this->Depth || this->Depth->GetContext() != context ||
+    static_cast<int>(this->Depth->GetWidth()) != viewport[2] ||
+    static_cast<int>(this->Depth->GetHeight()) != viewport[3])
+  {
+    this->Depth = vtkSmartPointer<vtkTextureObject>::New();
+    this->Depth->SetContext(context);
+    this->Depth->SetMinificationFilter(vtkTextureObject::Nearest);
+    this->Depth->SetMagnificationFilter(vtkTextureObject::Nearest);
+    this->Depth->SetWrapS(vtkTextureObject::ClampToEdge);
+    this->Depth->SetWrapT(vtkTextureObject::ClampToEdge);
+    this->Depth->AllocateDepth(viewport[2], viewport[3], vtkTextureObject::Float32);
+  }
+  this->Depth->CopyFromFrameBuffer(viewport[0], viewport[1], 0, 0, viewport[2], viewport[3]);
+  return this->Depth;
+}
+
+void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  const auto start = std::chrono::steady_clock::now();
+  this->NumberOfSamplesLastRender = 0;
+  this->NumberOfPassesLastRender = 0;
+  this->NumberOfLayersLastRender = 0;
+  this->TimeToDraw = 0;
+
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  vtkDataArray* scalars = this->ValidateInput(input);
+  if (!scalars)
+  {
+    return;
+  }
+  const int blend = ToLayerBlend(this->BlendMode);
+  if (blend < 0)
+  {
+    vtkErrorMacro("Blend mode " << this->BlendMode << " is not supported.");
+    return;
+  }
+  auto* context = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+  if (!context || !vol->GetProperty())
+  {
+    vtkErrorMacro("vtkVDLSVolumeMapper needs an OpenGL render window and a volume property.");
+    return;
+  }
+  int viewport[4];
+  ren->GetTiledSizeAndOrigin(&viewport[2], &viewport[3], &viewport[0], &viewport[1]);
+  if (viewport[2] < 1 || viewport[3] < 1)
+  {
+    return;
+  }
+  std::string error;
+  if (!this->Volume->Update(context, input, scalars, error))
+  {
+    vtkErrorMacro("Cannot render: " << error << ".");
+    return;
+  }
+
+  // Geometry, in double: index space (voxel (0,0,0) of the extent at 0) -> world -> clip.
+  int extent[6];
+  input->GetExtent(extent);
+  const int zeroExtent[6] = { 0, extent[1] - extent[0], 0, extent[3] - extent[2], 0,
+    extent[5] - extent[4] };
+  const glm::dmat4 volumeMatrix = vdls::FromRowMajor(&vol->GetMatrix()->Element[0][0]);
+  const glm::dmat4 indexToPhysical =
+    vdls::FromRowMajor(&input->GetIndexToPhysicalMatrix()->Element[0][0]);
+  const glm::dmat4 indexToWorld = volumeMatrix * indexToPhysical *
+    glm::translate(glm::dmat4(1.0), glm::dvec3(extent[0], extent[2], extent[4]));
+  vtkCamera* camera = ren->GetActiveCamera();
+  const double aspect = ren->GetTiledAspectRatio();
+  const glm::dmat4 worldToView =
+    vdls::FromRowMajor(&camera->GetModelViewTransformMatrix()->Element[0][0]);
+  const glm::dmat4 viewToClip =
+    vdls::FromRowMajor(&camera->GetProjectionTransformMatrix(aspect, -1, 1)->Element[0][0]);
+  const vdls::Box box = vdls::PaddedIndexBox(zeroExtent);
+  vdls::RayFrame frame;
+  if (!frame.Set(indexToWorld, worldToView, viewToClip, box))
+  {
+    vtkErrorMacro("The volume's index-to-world matrix is singular (zero spacing?).");
+    return;
+  }
+
+  double d = this->SampleDistance;
+  if (this->AutoAdjustSampleDistances)
+  {
+    // As VTK: the smallest world spacing of the volume.
+    const double* spacing = input->GetSpacing();
+    d = VTK_DOUBLE_MAX;
+    for (int a = 0; a < 3; ++a)
+    {
+      const glm::dvec3 column(volumeMatrix[a]);
+      d = std::min(d, std::abs(spacing[a]) * glm::length(column));
+    }
+  }
+  if (!(d > 0.0) || !std::isfinite(d))
+  {
+    vtkErrorMacro("The sample distance " << d << " is not positive and finite.");
+    return;
+  }
+  this->SampleDistanceLastRender = d;
+  if (!this->UpdateTables(context, vol, d))
+  {
+    return;
+  }
+
+  const int width = std::max(1, static_cast<int>(viewport[2] / this->ImageSampleDistance + 0.5));
+  const int height = std::max(1, static_cast<int>(viewport[3] / this->ImageSampleDistance + 0.5));
+  const std::array<int, 4> rect = frame.ProjectBox(box, width, height);
+  if (rect[2] <= rect[0] || rect[3] <= rect[1])
+  {
+    return; // off screen
+  }
+  const int maxSamples = frame.MaximumSamples(box, d, 1 << 22);
+  vtkTextureObject* depth = this->CaptureDepth(ren, context, viewport);
+  if (!this->RaySetup->Render(context, frame, width, height, d, maxSamples, depth))
+  {
+    vtkErrorMacro("The ray set-up pass failed: this context lacks float render targets or "
+                  "could not compile the VDLS shaders.");
+    return;
+  }
+  std::vector<float> counts;
+  this->NumberOfSamplesLastRender = this->RaySetup->CountSamples(rect.data(), &counts);
+  float layers = 0;
+  for (float c : counts)
+  {
+    layers = std::max(layers, c);
+  }
+  this->NumberOfLayersLastRender = static_cast<int>(layers);
+  if (layers <= 0)
+  {
+    return;
+  }
+
+  vtkVolumeProperty* prop = vol->GetProperty();
+  vtkVDLSLayerPass::Settings s;
+  s.BlendMode = blend;
+  s.BackToFront = this->TraversalOrder == BACK_TO_FRONT;
+  s.Shade = prop->GetShade(0) &&
+    (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE);
+  s.GradientOpacity = this->GradientOpacityTable != nullptr &&
+    (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE);
+  s.PlainMean = this->PlainMean;
+  s.HalfFloat = this->HalfFloatAccumulation;
+  s.Volume = this->Volume->GetTexture();
+  s.ColorTable = this->ColorTable;
+  s.GradientOpacityTable = this->GradientOpacityTable;
+  const int filter = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION
+    ? vtkTextureObject::Linear
+    : vtkTextureObject::Nearest;
+  s.Volume->SetMinificationFilter(filter);
+  s.Volume->SetMagnificationFilter(filter);
+  int dims[3];
+  input->GetDimensions(dims);
+  for (int a = 0; a < 3; ++a)
+  {
+    s.InvDims[a] = static_cast<float>(1.0 / dims[a]);
+  }
+  // Texture value -> data value -> table coordinate (the normalised value, as VTK).
+  const double* vd = this->Volume->GetValueToData();
+  double v0 = vd[0], v1 = vd[1];
+  const int type = scalars->GetDataType();
+  if (this->VTKCompatibleIntegerScaling)
+  {
+    if (type == VTK_UNSIGNED_CHAR || (type == VTK_CHAR && !VTK_TYPE_CHAR_IS_SIGNED))
+    {
+      v0 = 256.0;
+    }
+    else if (type == VTK_SIGNED_CHAR || type == VTK_CHAR)
+    {
+      v0 *= 128.0 / 127.0;
+      v1 *= 128.0 / 127.0;
+    }
+    else if (type == VTK_UNSIGNED_SHORT)
+    {
+      v0 = 65536.0;
+    }
+    else if (type == VTK_SHORT)
+    {
+      v0 *= 32768.0 / 32767.0;
+      v1 *= 32768.0 / 32767.0;
+    }
+  }
+  const double lo = this->Table->GetRange()[0], hi = this->Table->GetRange()[1];
+  s.ValueToData[0] = static_cast<float>(v0);
+  s.ValueToData[1] = static_cast<float>(v1);
+  s.ValueToTable[0] = static_cast<float>(v0 / (hi - lo));
+  s.ValueToTable[1] = static_cast<float>((v1 - lo) / (hi - lo));
+  const double* spacing = input->GetSpacing();
+  const double meanSpacing = (spacing[0] + spacing[1] + spacing[2]) / 3.0;
+  s.GradientRange[0] = static_cast<float>(std::abs(meanSpacing) / this->GradientTableRange);
+  s.GradientRange[1] = 0.0f;
+  ToFloat3x3(frame.GradientIndexToView, s.GradientToView);
+  ToFloat3x3(frame.IndexToViewLinear, s.IndexToView);
+  s.Ka = static_cast<float>(prop->GetAmbient(0));
+  s.Kd = static_cast<float>(prop->GetDiffuse(0));
+  s.Ks = static_cast<float>(prop->GetSpecular(0));
+  s.SpecularPower = static_cast<float>(prop->GetSpecularPower(0));
+  s.TwoSided = ren->GetTwoSidedLighting() ? 1 : 0;
+
+  // Lights: headlights shine along each ray (their direction is the ray's, set per ray in
+  // the shader, marked by a zero vector); other lights are directional, in view space.
+  vtkCollectionSimpleIterator lit;
+  ren->GetLights()->InitTraversal(lit);
+  while (vtkLight* light = ren->GetLights()->GetNextLight(lit))
+  {
+    if (!light->GetSwitch() || s.NumberOfLights >= 6)
+    {
+      continue;
+    }
+    const int l = s.NumberOfLights++;
+    glm::dvec3 dir(0.0);
+    if (!light->LightTypeIsHeadlight())
+    {
+      double p[3], f[3];
+      light->GetTransformedPosition(p);
+      light->GetTransformedFocalPoint(f);
+      dir = glm::dmat3(worldToView) * glm::dvec3(p[0] - f[0], p[1] - f[1], p[2] - f[2]);
+      dir = glm::length(dir) > 0 ? glm::normalize(dir) : glm::dvec3(0, 0, 1);
+    }
+    const double intensity = light->GetIntensity();
+    const double* dc = light->GetDiffuseColor();
+    const double* sc = light->GetSpecularColor();
+    for (int c = 0; c < 3; ++c)
+    {
+      s.LightDirection[3 * l + c] = static_cast<float>(dir[c]);
+      s.LightDiffuse[3 * l + c] = static_cast<float>(dc[c] * intensity);
+      s.LightSpecular[3 * l + c] = static_cast<float>(sc[c] * intensity);
+    }
+  }
+  if (blend == vtkVDLSLayerPass::ISOSURFACE)
+  {
+    vtkContourValues* iso = prop->GetIsoSurfaceValues();
+    s.NumberOfIsoValues = std::min(8, iso->GetNumberOfContours());
+    for (int i = 0; i < s.NumberOfIsoValues; ++i)
+    {
+      s.IsoValues[i] = static_cast<float>(iso->GetValue(i));
+    }
+  }
+  if (blend == vtkVDLSLayerPass::AVERAGE)
+  {
+    s.AverageRange[0] = static_cast<float>(std::max(-1e30, this->AverageIPScalarRange[0]));
+    s.AverageRange[1] = static_cast<float>(std::min(1e30, this->AverageIPScalarRange[1]));
+  }
+  if (!this->Layers->Prepare(context, width, height, s))
+  {
+    vtkErrorMacro("Cannot prepare the layer passes (shader compilation or float targets).");
+    return;
+  }
+  this->Layers->Clear();
+  const int lpp = this->LayersPerPass;
+  const int total = static_cast<int>(layers);
+  const int passes = (total + lpp - 1) / lpp;
+  for (int p = 0; p < passes; ++p)
+  {
+    const int pass = s.BackToFront && blend == vtkVDLSLayerPass::COMPOSITE ? passes - 1 - p : p;
+    this->Layers->DrawLayers(pass * lpp, lpp, rect.data(), 1, this->RaySetup->GetEntryTexture(),
+      this->RaySetup->GetDeltaTexture());
+  }
+  this->NumberOfPassesLastRender = passes;
+  this->Layers->Resolve(viewport, this->RaySetup);
+  glFinish();
+  this->TimeToDraw =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void vtkVDLSVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
+{
+  this->Volume->ReleaseGraphicsResources(window);
+  this->RaySetup->ReleaseGraphicsResources(window);
+  this->Layers->ReleaseGraphicsResources(window);
+  for (auto* t : { &this->ColorTable, &this->GradientOpacityTable, &this->Depth })
+  {
+    if (*t)
+    {
+      (*t)->ReleaseGraphicsResources(window);
+    }
+    *t = nullptr;
+  }
+  this->TableBuildTime = 0;
+  this->Superclass::ReleaseGraphicsResources(window);
+}
+
+void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "SampleDistance: " << this->SampleDistance << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "LayersPerPass: " << this->LayersPerPass << "\n";
+  os << indent << "TraversalOrder: "
+     << (this->TraversalOrder == BACK_TO_FRONT ? "BackToFront" : "FrontToBack") << "\n";
+  os << indent << "PlainMean: " << this->PlainMean << "\n";
+  os << indent << "HalfFloatAccumulation: " << this->HalfFloatAccumulation << "\n";
+  os << indent << "VTKCompatibleIntegerScaling: " << this->VTKCompatibleIntegerScaling << "\n";
+  os << indent << "NumberOfSamplesLastRender: " << this->NumberOfSamplesLastRender << "\n";
+  os << indent << "NumberOfPassesLastRender: " << this->NumberOfPassesLastRender << "\n";
+  os << indent << "NumberOfLayersLastRender: " << this->NumberOfLayersLastRender << "\n";
+  os << indent << "TimeToDraw: " << this->TimeToDraw << "\n";
+}

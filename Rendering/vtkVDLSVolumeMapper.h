@@ -1,0 +1,201 @@
+/**
+ * @class   vtkVDLSVolumeMapper
+ * @brief   Volume ray casting by View Dependent Layer Sampling (Chen, Peng, Bao 2006).
+ *
+ * A drop-in for vtkGPUVolumeRayCastMapper on vtkImageData point scalars (one component:
+ * 8-, 16-, 32-bit integers, float, double). Every ray's samples are organised in layers:
+ * a ray set-up pass rasterizes the proxy box into two float buffers, the layer sample
+ * texture (entry point) and the delta vector texture (step and sample count); layer passes
+ * then evaluate LayersPerPass layers of every ray per draw (segmented ray traversal), with
+ * an early outside-volume test against each ray's sample count, and blending folds the
+ * segments into the image (front-to-back by default).
+ *
+ * Blend modes: composite (the paper's arbitrary filter), maximum, minimum, average (VTK's
+ * opacity-weighted mean, or the paper's plain mean with PlainMean on), additive and
+ * iso-surface. Classification, opacity correction, shading (ambient, diffuse, specular with
+ * the renderer's lights), gradient opacity, interpolation type and sample placement follow
+ * vtkGPUVolumeRayCastMapper so that swapping the class keeps the picture.
+ *
+ * What it models is only what a scene needs: the volume is uploaded once per change, a
+ * transfer-function edit rebuilds only the tables, a camera move redoes only the ray set-up,
+ * and no gradient volume is stored (gradients are computed on the fly, and only when shading
+ * or gradient opacity needs them).
+ *
+ * Not supported (an error, nothing drawn): cell scalars, multi-component scalars, non-image
+ * input. Cropping and clipping planes are ignored. In multisampled windows opaque geometry
+ * does not stop the rays (a warning says so).
+ */
+#ifndef vtkVDLSVolumeMapper_h
+#define vtkVDLSVolumeMapper_h
+
+#include "VDLSRenderingModule.h" // For export macro
+#include "vtkSmartPointer.h"     // For members
+#include "vtkVolumeMapper.h"
+
+class vtkImageData;
+class vtkOpenGLRenderWindow;
+class vtkTextureObject;
+class vtkVDLSLayerPass;
+class vtkVDLSRaySetupPass;
+class vtkVDLSTransferFunctionTable;
+class vtkVDLSVolumeTexture;
+
+class VDLSRENDERING_EXPORT vtkVDLSVolumeMapper : public vtkVolumeMapper
+{
+public:
+  static vtkVDLSVolumeMapper* New();
+  vtkTypeMacro(vtkVDLSVolumeMapper, vtkVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Distance between two samples of a ray, in world units (default 1). Used as given when
+   * AutoAdjustSampleDistances is off; with it on (the default, as in VTK) the distance is the
+   * smallest world spacing of the volume.
+   */
+  vtkSetClampMacro(SampleDistance, double, 1e-300, VTK_DOUBLE_MAX);
+  vtkGetMacro(SampleDistance, double);
+  vtkSetClampMacro(AutoAdjustSampleDistances, vtkTypeBool, 0, 1);
+  vtkGetMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Pixels per ray along each axis of the image (default 1: one ray per pixel; 2: a quarter
+   * of the rays, upsampled bilinearly).
+   */
+  vtkSetClampMacro(ImageSampleDistance, double, 0.25, 16.0);
+  vtkGetMacro(ImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Layers evaluated per layer pass (segmented ray traversal; default 16).
+   */
+  vtkSetClampMacro(LayersPerPass, int, 1, 4096);
+  vtkGetMacro(LayersPerPass, int);
+  ///@}
+
+  enum TraversalOrders
+  {
+    FRONT_TO_BACK = 0,
+    BACK_TO_FRONT = 1
+  };
+
+  ///@{
+  /**
+   * Order in which composite passes fold into the image: front to back ("under", default)
+   * or back to front ("over"). The image is the same up to rounding.
+   */
+  vtkSetClampMacro(TraversalOrder, int, FRONT_TO_BACK, BACK_TO_FRONT);
+  vtkGetMacro(TraversalOrder, int);
+  void SetTraversalOrderToFrontToBack() { this->SetTraversalOrder(FRONT_TO_BACK); }
+  void SetTraversalOrderToBackToFront() { this->SetTraversalOrder(BACK_TO_FRONT); }
+  ///@}
+
+  ///@{
+  /**
+   * Average blend: off (default) gives VTK's meaning, the mean of opacity x normalised value
+   * over the samples inside AverageIPScalarRange; on gives the paper's plain mean of the
+   * normalised values, sum(D) / N.
+   */
+  vtkSetMacro(PlainMean, bool);
+  vtkGetMacro(PlainMean, bool);
+  vtkBooleanMacro(PlainMean, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Precision of the accumulation target: 32-bit float (default) or 16-bit float. The ray
+   * buffers stay 32-bit: positions need it.
+   */
+  vtkSetMacro(HalfFloatAccumulation, bool);
+  vtkGetMacro(HalfFloatAccumulation, bool);
+  vtkBooleanMacro(HalfFloatAccumulation, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Classify 8- and 16-bit integer data the way vtkGPUVolumeRayCastMapper does (default on):
+   * VTK reads an 8-bit texel as v/256 where GL gives v/255, which scales values by 256/255.
+   * Off classifies the exact values.
+   */
+  vtkSetMacro(VTKCompatibleIntegerScaling, bool);
+  vtkGetMacro(VTKCompatibleIntegerScaling, bool);
+  vtkBooleanMacro(VTKCompatibleIntegerScaling, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Statistics of the last render: samples evaluated, layer passes drawn, layers (the
+   * largest sample count of any ray), seconds spent, and bytes of GPU memory held by the
+   * volume texture, the tables and the render targets.
+   */
+  vtkGetMacro(NumberOfSamplesLastRender, double);
+  vtkGetMacro(NumberOfPassesLastRender, int);
+  vtkGetMacro(NumberOfLayersLastRender, int);
+  vtkGetMacro(TimeToDraw, double);
+  vtkGetMacro(SampleDistanceLastRender, double);
+  double GetTextureBytes() const;
+  ///@}
+
+  /**
+   * Number of times the volume was uploaded, and the tables rebuilt (for tests of what is
+   * redone when).
+   */
+  int GetNumberOfVolumeUploads() const;
+  vtkGetMacro(NumberOfTableBuilds, int);
+
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+  void ReleaseGraphicsResources(vtkWindow* window) override;
+
+protected:
+  vtkVDLSVolumeMapper();
+  ~vtkVDLSVolumeMapper() override;
+
+  /** Checks the input; returns the scalars to render, or null after an error. */
+  vtkDataArray* ValidateInput(vtkImageData* input);
+
+  /** Rebuilds the classification tables when the property or the sample distance changed. */
+  bool UpdateTables(vtkOpenGLRenderWindow* context, vtkVolume* vol, double sampleDistance);
+
+  /** Copies the opaque geometry's depth of the renderer's viewport, when there is any. */
+  vtkTextureObject* CaptureDepth(
+    vtkRenderer* ren, vtkOpenGLRenderWindow* context, const int viewport[4]);
+
+  double SampleDistance = 1.0;
+  vtkTypeBool AutoAdjustSampleDistances = 1;
+  double ImageSampleDistance = 1.0;
+  int LayersPerPass = 16;
+  int TraversalOrder = FRONT_TO_BACK;
+  bool PlainMean = false;
+  bool HalfFloatAccumulation = false;
+  bool VTKCompatibleIntegerScaling = true;
+
+  double NumberOfSamplesLastRender = 0;
+  int NumberOfPassesLastRender = 0;
+  int NumberOfLayersLastRender = 0;
+  double TimeToDraw = 0;
+  double SampleDistanceLastRender = 0;
+  int NumberOfTableBuilds = 0;
+
+private:
+  vtkVDLSVolumeMapper(const vtkVDLSVolumeMapper&) = delete;
+  void operator=(const vtkVDLSVolumeMapper&) = delete;
+
+  vtkSmartPointer<vtkVDLSVolumeTexture> Volume;
+  vtkSmartPointer<vtkVDLSRaySetupPass> RaySetup;
+  vtkSmartPointer<vtkVDLSLayerPass> Layers;
+  vtkSmartPointer<vtkVDLSTransferFunctionTable> Table;
+  vtkSmartPointer<vtkTextureObject> ColorTable;
+  vtkSmartPointer<vtkTextureObject> GradientOpacityTable;
+  vtkSmartPointer<vtkTextureObject> Depth;
+  bool WarnedMultisampledDepth = false;
+  vtkMTimeType TableBuildTime = 0;
+  double TableKey[6] = { 0, 0, 0, 0, 0, 0 };
+  double ValueToTable[2] = { 1, 0 };
+  double GradientTableRange = 1;
+};
+
+#endif

@@ -1,0 +1,76 @@
+/**
+ * @class   vtkVDLSVolumeTexture
+ * @brief   The scalar volume as a 3D texture, uploaded once per change of the data.
+ *
+ * 8-bit data goes up as R8, 16-bit as R16 (signed types shifted to unsigned), everything
+ * else as R32F normalised to the finite scalar range with NaN and infinities stored as NaN
+ * (the layer pass skips them). GetValueToData() maps a texture value back to data units.
+ * No gradient volume is kept: gradients are computed on the fly only when shading or
+ * gradient opacity asks for them.
+ *
+ * It does not resample: a volume beyond the context's 3D texture size is an error.
+ */
+#ifndef vtkVDLSVolumeTexture_h
+#define vtkVDLSVolumeTexture_h
+
+#include "vtkObject.h"
+#include "vtkSmartPointer.h" // For the texture
+#include "vtkTimeStamp.h"    // For upload time
+
+#include <string> // For the error text
+
+class vtkDataArray;
+class vtkImageData;
+class vtkOpenGLRenderWindow;
+class vtkTextureObject;
+class vtkWindow;
+
+class vtkVDLSVolumeTexture : public vtkObject
+{
+public:
+  static vtkVDLSVolumeTexture* New();
+  vtkTypeMacro(vtkVDLSVolumeTexture, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /**
+   * Uploads `scalars` (one component, point data of `image`) unless the same array, unmodified,
+   * is already resident in this context. On failure returns false and sets `error`.
+   */
+  bool Update(
+    vtkOpenGLRenderWindow* context, vtkImageData* image, vtkDataArray* scalars, std::string& error);
+
+  vtkTextureObject* GetTexture() const { return this->Texture; }
+
+  /** data value = texture value * [0] + [1]. */
+  const double* GetValueToData() const { return this->ValueToData; }
+
+  /** Finite scalar range of the data. */
+  const double* GetDataRange() const { return this->DataRange; }
+
+  /** Bytes of texture memory held. */
+  size_t GetTextureBytes() const { return this->TextureBytes; }
+
+  /** Number of uploads so far (tests check that an unchanged volume is not re-uploaded). */
+  int GetNumberOfUploads() const { return this->NumberOfUploads; }
+
+  void ReleaseGraphicsResources(vtkWindow* window);
+
+protected:
+  vtkVDLSVolumeTexture();
+  ~vtkVDLSVolumeTexture() override;
+
+private:
+  vtkVDLSVolumeTexture(const vtkVDLSVolumeTexture&) = delete;
+  void operator=(const vtkVDLSVolumeTexture&) = delete;
+
+  vtkSmartPointer<vtkTextureObject> Texture;
+  vtkDataArray* UploadedArray = nullptr;
+  vtkMTimeType UploadedArrayMTime = 0;
+  vtkOpenGLRenderWindow* UploadedContext = nullptr;
+  double ValueToData[2] = { 1.0, 0.0 };
+  double DataRange[2] = { 0.0, 1.0 };
+  size_t TextureBytes = 0;
+  int NumberOfUploads = 0;
+};
+
+#endif
