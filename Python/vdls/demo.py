@@ -1,5 +1,5 @@
-"""The main job: render a generated CT-like head with space-leaping boxes from the
-homo-region filter, and print what it found.
+"""The main job: render a generated CT-like head with the VDLS mapper, side by side with
+vtkGPUVolumeRayCastMapper, and print speed, samples/s and PSNR.
 
     /usr/bin/python3 -m vdls.demo --output vdls-demo.png [--size 512] [--shape 128]
 """
@@ -9,21 +9,15 @@ import sys
 import time
 
 import vtk
+from vtkmodules.util import numpy_support
 
 import vdls
-from vdls import phantoms
+from vdls import phantoms, scenes
 
 
 def head_transfer_functions():
-    color = vtk.vtkColorTransferFunction()
-    for v, r, g, b in ((0, 0, 0, 0), (55, 0.55, 0.25, 0.15), (95, 0.9, 0.55, 0.45),
-                       (165, 1.0, 0.85, 0.3), (210, 1.0, 1.0, 0.95)):
-        color.AddRGBPoint(v, r, g, b)
-    opacity = vtk.vtkPiecewiseFunction()
-    for v, a in ((0, 0.0), (40, 0.0), (55, 0.05), (90, 0.0), (150, 0.0), (165, 0.5),
-                 (200, 0.15), (210, 0.3), (255, 0.3)):
-        opacity.AddPoint(v, a)
-    return color, opacity
+    """Colour and opacity of the demo head (also used by the examples)."""
+    return scenes.ct_transfer_functions(0.0, 255.0)
 
 
 def progress_printer(label):
@@ -33,15 +27,42 @@ def progress_printer(label):
     return report
 
 
+def timed_frames(window, renderer, frames):
+    """Renders `frames` frames rotating 360/frames degrees each; returns seconds per frame."""
+    window.Render()  # warm-up: uploads, shader compilation
+    t0 = time.perf_counter()
+    for _ in range(frames):
+        renderer.GetActiveCamera().Azimuth(360.0 / frames)
+        window.Render()
+    return (time.perf_counter() - t0) / frames
+
+
+def grab(window):
+    g = vtk.vtkWindowToImageFilter()
+    g.SetInput(window)
+    g.SetInputBufferTypeToRGB()
+    g.ReadFrontBufferOff()
+    g.Update()
+    return g.GetOutput()
+
+
+def psnr(a, b):
+    x = numpy_support.vtk_to_numpy(a.GetPointData().GetScalars()).astype(float)
+    y = numpy_support.vtk_to_numpy(b.GetPointData().GetScalars()).astype(float)
+    mse = ((x - y) ** 2).mean()
+    return float("inf") if mse == 0 else 10 * __import__("math").log10(255.0 ** 2 / mse)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--output", default="vdls-demo.png")
     parser.add_argument("--size", type=int, default=512, help="image size in pixels")
     parser.add_argument("--shape", type=int, default=128, help="phantom size in voxels")
+    parser.add_argument("--frames", type=int, default=4, help="timed frames per mapper")
     args = parser.parse_args(argv)
 
     image = phantoms.ct_head((args.shape,) * 3)
-    color, opacity = head_transfer_functions()
+    n = image.GetNumberOfPoints()
 
     regions = vdls.vtkHomoRegionFilter()
     regions.SetInputData(image)
@@ -51,61 +72,31 @@ def main(argv=None):
     regions.Update()
     t_regions = time.perf_counter() - t0
     print()
+    _, opacity = head_transfer_functions()
     boxes = vtk.vtkIntArray()
     nboxes = regions.ComputeVisibleBoxes(opacity, 64, boxes)
-    n = image.GetNumberOfPoints()
-    print("homo-regions: %d regions in %.3f s (%.1f M voxels/s)"
-          % (regions.GetNumberOfRegions(), t_regions, n / t_regions / 1e6))
-    print("space leaping: %d boxes cover %.1f%% of the volume"
-          % (nboxes, 100.0 * regions.GetLastCoveredVoxels() / n))
+    print("homo-regions: %d regions in %.3f s; %d space-leaping boxes cover %.1f%% of the volume"
+          % (regions.GetNumberOfRegions(), t_regions, nboxes,
+             100.0 * regions.GetLastCoveredVoxels() / n))
 
-    mapper = vtk.vtkGPUVolumeRayCastMapper()
-    mapper.SetInputData(image)
-    prop = vtk.vtkVolumeProperty()
-    prop.SetColor(color)
-    prop.SetScalarOpacity(opacity)
-    prop.SetInterpolationTypeToLinear()
-    prop.ShadeOn()
-    volume = vtk.vtkVolume()
-    volume.SetMapper(mapper)
-    volume.SetProperty(prop)
+    results = {}
+    for name, cls in (("VDLS", vdls.vtkVDLSVolumeMapper), ("VTK GPU", vtk.vtkGPUVolumeRayCastMapper)):
+        mapper = cls()
+        window, renderer, _ = scenes.make_scene(mapper, image, size=args.size)
+        spf = timed_frames(window, renderer, args.frames)
+        samples = mapper.GetNumberOfSamplesLastRender() if name == "VDLS" else None
+        results[name] = (spf, samples, grab(window), window)
+        print("%-8s %6.2f fps%s" % (name, 1.0 / spf, "" if samples is None else
+              "  %.1f M samples/s (%d passes of %d layers)" % (
+                  samples / spf / 1e6, mapper.GetNumberOfPassesLastRender(),
+                  mapper.GetLayersPerPass())))
+    p = psnr(results["VDLS"][2], results["VTK GPU"][2])
+    print("VDLS / VTK GPU speed: %.2fx; PSNR of VDLS against VTK GPU: %.2f dB"
+          % (results["VTK GPU"][0] / results["VDLS"][0], p))
 
-    outlines = vtk.vtkAppendPolyData()
-    for b in range(nboxes):
-        e = [boxes.GetComponent(b, c) for c in range(6)]
-        cube = vtk.vtkOutlineSource()
-        cube.SetBounds(e[0], e[1], e[2], e[3], e[4], e[5])
-        outlines.AddInputConnection(cube.GetOutputPort())
-    outline_mapper = vtk.vtkPolyDataMapper()
-    outline_mapper.SetInputConnection(outlines.GetOutputPort())
-    outline_actor = vtk.vtkActor()
-    outline_actor.SetMapper(outline_mapper)
-    outline_actor.GetProperty().SetColor(0.2, 0.8, 1.0)
-
-    renderer = vtk.vtkRenderer()
-    renderer.AddVolume(volume)
-    if nboxes:
-        renderer.AddActor(outline_actor)
-    renderer.SetBackground(0.08, 0.08, 0.12)
-    window = vtk.vtkRenderWindow()
-    window.SetOffScreenRendering(1)
-    window.SetSize(args.size, args.size)
-    window.AddRenderer(renderer)
-    renderer.ResetCamera()
-    renderer.GetActiveCamera().Azimuth(35)
-    renderer.GetActiveCamera().Elevation(25)
-    renderer.ResetCameraClippingRange()
-    t0 = time.perf_counter()
-    window.Render()
-    t_render = time.perf_counter() - t0
-    print("rendered %dx%d with vtkGPUVolumeRayCastMapper in %.2f s" % (args.size, args.size, t_render))
-
-    grab = vtk.vtkWindowToImageFilter()
-    grab.SetInput(window)
-    grab.ReadFrontBufferOff()
     writer = vtk.vtkPNGWriter()
     writer.SetFileName(args.output)
-    writer.SetInputConnection(grab.GetOutputPort())
+    writer.SetInputData(results["VDLS"][2])
     writer.Write()
     print("wrote", args.output)
     return 0

@@ -10,7 +10,7 @@ from vdls import demo
 out = os.path.join(t.OUTPUT_DIR, "TestDemo-output.png")
 if os.path.exists(out):
     os.remove(out)
-rc = demo.main(["--output", out, "--size", "160", "--shape", "48"])
+rc = demo.main(["--output", out, "--size", "160", "--shape", "48", "--frames", "1"])
 if rc != 0 or not os.path.exists(out):
     t.fail("demo did not write %s" % out)
 arr = t.to_numpy(t.read_png(out))
