@@ -6,7 +6,11 @@ set -euo pipefail
 vdls_packages=(
   cmake ninja-build g++ git
   paraview-dev python3-paraview libopenmpi-dev
-  libglm-dev
+  libglm-dev libeigen3-dev
+  # What ParaView's CMake package looks for but paraview-dev does not pull in:
+  libdouble-conversion-dev liblz4-dev liblzma-dev libexpat1-dev libpng-dev libjpeg-dev
+  libtiff-dev libfreetype-dev libglew-dev libgl2ps-dev libxml2-dev zlib1g-dev libutfcpp-dev
+  libx11-dev libxt-dev libgl-dev
   xvfb xauth x11-utils libgl1-mesa-dri libosmesa6-dev
   clang-format
   python3-numpy python3-scipy python3-matplotlib
@@ -32,4 +36,4 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
+apt-get install -y -qq "${missing[@]}"
