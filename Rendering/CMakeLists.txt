@@ -10,7 +10,8 @@ set(private_classes
 
 # Pure geometry (GLM, no GL), unit-tested on its own.
 set(nowrap_classes
-  vdlsRayFrame)
+  vdlsRayFrame
+  vdlsScreenQuadtree)
 
 set(shader_files
   shaders/vdlsLayerPassFS.glsl

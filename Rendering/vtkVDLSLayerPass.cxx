@@ -35,7 +35,8 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_BACK_TO_FRONT " << (s.BackToFront ? 1 : 0) << "\n"
     << "#define VDLS_SHADE " << (s.Shade ? 1 : 0) << "\n"
     << "#define VDLS_GRADIENT_OPACITY " << (s.GradientOpacity ? 1 : 0) << "\n"
-    << "#define VDLS_PLAIN_MEAN " << (s.PlainMean ? 1 : 0) << "\n";
+    << "#define VDLS_PLAIN_MEAN " << (s.PlainMean ? 1 : 0) << "\n"
+    << "#define VDLS_TERMINATION " << (s.EarlyRayTermination ? 1 : 0) << "\n";
   return d.str();
 }
 
@@ -101,8 +102,60 @@ bool vtkVDLSLayerPass::Prepare(
     this->Width = width;
     this->Height = height;
     this->TargetHalf = half;
+    if (this->Terminated)
+    {
+      this->Terminated->ReleaseGraphicsResources(context);
+      this->Terminated = nullptr;
+    }
+  }
+  if (settings.EarlyRayTermination && !this->Terminated)
+  {
+    this->Terminated = vtkSmartPointer<vtkTextureObject>::New();
+    this->Terminated->SetContext(context);
+    this->Terminated->SetInternalFormat(GL_R8);
+    this->Terminated->SetFormat(GL_RED);
+    this->Terminated->SetDataType(GL_UNSIGNED_BYTE);
+    this->Terminated->SetMinificationFilter(vtkTextureObject::Nearest);
+    this->Terminated->SetMagnificationFilter(vtkTextureObject::Nearest);
+    std::vector<unsigned char> zeros(static_cast<size_t>(width) * height, 0);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    if (!this->Terminated->Create2DFromRaw(width, height, 1, VTK_UNSIGNED_CHAR, zeros.data()))
+    {
+      return false;
+    }
   }
   return true;
+}
+
+void vtkVDLSLayerPass::ReadAlpha(const int rect[4], std::vector<float>& alpha)
+{
+  const int w = rect[2] - rect[0], h = rect[3] - rect[1];
+  std::vector<float> rgba(static_cast<size_t>(w) * h * 4);
+  vtkOpenGLState* state = this->Context->GetState();
+  state->PushReadFramebufferBinding();
+  this->Framebuffer->Bind(GL_READ_FRAMEBUFFER);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(rect[0], rect[1], w, h, GL_RGBA, GL_FLOAT, rgba.data());
+  state->PopReadFramebufferBinding();
+  alpha.resize(static_cast<size_t>(w) * h);
+  for (size_t i = 0; i < alpha.size(); ++i)
+  {
+    alpha[i] = rgba[4 * i + 3];
+  }
+}
+
+void vtkVDLSLayerPass::SetTerminated(const int rect[4], const std::vector<unsigned char>& flags)
+{
+  if (!this->Terminated)
+  {
+    return;
+  }
+  this->Terminated->Bind();
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, rect[0], rect[1], rect[2] - rect[0], rect[3] - rect[1], GL_RED,
+    GL_UNSIGNED_BYTE, flags.data());
+  this->Terminated->Deactivate();
 }
 
 void vtkVDLSLayerPass::Clear()
@@ -119,6 +172,12 @@ void vtkVDLSLayerPass::Clear()
   state->vtkglClearColor(v, v, v, v);
   state->vtkglClear(GL_COLOR_BUFFER_BIT);
   state->PopFramebufferBindings();
+  if (this->Terminated)
+  {
+    const int all[4] = { 0, 0, this->Width, this->Height };
+    this->SetTerminated(
+      all, std::vector<unsigned char>(static_cast<size_t>(this->Width) * this->Height, 0));
+  }
 }
 
 void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
@@ -158,6 +217,11 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     p->SetUniform1fv("u_isoValues", s.NumberOfIsoValues, s.IsoValues);
   }
   p->SetUniform1fv("u_averageRange", 2, s.AverageRange);
+  if (s.EarlyRayTermination && this->Terminated)
+  {
+    this->Terminated->Activate();
+    p->SetUniformi("u_terminated", this->Terminated->GetTextureUnit());
+  }
 }
 
 void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int numberOfRects,
@@ -229,6 +293,10 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
   {
     this->Current.GradientOpacityTable->Deactivate();
   }
+  if (this->Current.EarlyRayTermination && this->Terminated)
+  {
+    this->Terminated->Deactivate();
+  }
 }
 
 void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy)
@@ -267,7 +335,8 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
 
 size_t vtkVDLSLayerPass::GetTargetBytes() const
 {
-  return static_cast<size_t>(this->Width) * this->Height * (this->TargetHalf ? 8 : 16);
+  return static_cast<size_t>(this->Width) * this->Height *
+    ((this->TargetHalf ? 8 : 16) + (this->Terminated ? 1 : 0));
 }
 
 void vtkVDLSLayerPass::ReleaseGraphicsResources(vtkWindow* window)
@@ -288,6 +357,11 @@ void vtkVDLSLayerPass::ReleaseGraphicsResources(vtkWindow* window)
   {
     this->Framebuffer->ReleaseGraphicsResources(window);
   }
+  if (this->Terminated && window)
+  {
+    this->Terminated->ReleaseGraphicsResources(window);
+  }
+  this->Terminated = nullptr;
   this->Accumulation = nullptr;
   this->Framebuffer = nullptr;
   this->Width = this->Height = 0;

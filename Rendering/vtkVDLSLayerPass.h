@@ -19,6 +19,7 @@
 
 #include <array>  // For settings
 #include <string> // For defines
+#include <vector> // For read-backs
 
 class vtkOpenGLFramebufferObject;
 class vtkOpenGLQuadHelper;
@@ -53,6 +54,7 @@ public:
     bool GradientOpacity = false;
     bool PlainMean = false;
     bool HalfFloat = false;
+    bool EarlyRayTermination = false;
     vtkTextureObject* Volume = nullptr;
     vtkTextureObject* ColorTable = nullptr;
     vtkTextureObject* GradientOpacityTable = nullptr;
@@ -96,6 +98,18 @@ public:
    */
   void Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy);
 
+  /**
+   * Early ray termination: reads the accumulated opacity of the rays in `rect` (row by row)
+   * into `alpha`.
+   */
+  void ReadAlpha(const int rect[4], std::vector<float>& alpha);
+
+  /**
+   * Early ray termination: marks the rays of `rect` whose `terminated` flag is set (row by
+   * row); later layer passes discard them first thing. Clear() unmarks all.
+   */
+  void SetTerminated(const int rect[4], const std::vector<unsigned char>& terminated);
+
   vtkTextureObject* GetAccumulation() const { return this->Accumulation; }
   size_t GetTargetBytes() const;
 
@@ -114,6 +128,7 @@ private:
   vtkOpenGLRenderWindow* Context = nullptr;
   vtkSmartPointer<vtkOpenGLFramebufferObject> Framebuffer;
   vtkSmartPointer<vtkTextureObject> Accumulation;
+  vtkSmartPointer<vtkTextureObject> Terminated;
   vtkOpenGLQuadHelper* LayerQuad = nullptr;
   vtkShaderProgram* ResolveProgram = nullptr;
   std::string ResolveSource;

@@ -1,6 +1,7 @@
 #include "vtkVDLSVolumeMapper.h"
 
 #include "vdlsRayFrame.h"
+#include "vdlsScreenQuadtree.h"
 #include "vtkVDLSLayerPass.h"
 #include "vtkVDLSRaySetupPass.h"
 #include "vtkVDLSTransferFunctionTable.h"
@@ -347,6 +348,8 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->NumberOfSamplesLastRender = 0;
   this->NumberOfPassesLastRender = 0;
   this->NumberOfLayersLastRender = 0;
+  this->NumberOfRayFragmentsLastRender = 0;
+  this->NumberOfQuadtreeNodesLastRender = 0;
   this->TimeToDraw = 0;
 
   vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
@@ -443,7 +446,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     return;
   }
   std::vector<float> counts;
-  this->NumberOfSamplesLastRender = this->RaySetup->CountSamples(rect.data(), &counts);
+  this->RaySetup->CountSamples(rect.data(), &counts);
   float layers = 0;
   for (float c : counts)
   {
@@ -465,6 +468,8 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE);
   s.PlainMean = this->PlainMean;
   s.HalfFloat = this->HalfFloatAccumulation;
+  s.EarlyRayTermination = this->EarlyRayTermination && !s.BackToFront &&
+    (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE);
   s.Volume = this->Volume->GetTexture();
   s.ColorTable = this->ColorTable;
   s.GradientOpacityTable = this->GradientOpacityTable;
@@ -573,14 +578,75 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->Layers->Clear();
   const int lpp = this->LayersPerPass;
   const int total = static_cast<int>(layers);
+  const int rw = rect[2] - rect[0], rh = rect[3] - rect[1];
+  // Per-ray sample counts still to be evaluated; early ray termination zeroes them.
+  std::vector<float> live = counts;
+  auto buildNodes = [&]()
+  {
+    std::vector<vdls::QuadtreeNode> n;
+    if (this->ScreenQuadtree)
+    {
+      n = vdls::BuildScreenQuadtree(live, rw, rh, { { rect[0], rect[1] } }, this->QuadtreeLeafSize,
+        this->QuadtreeMergeThreshold);
+    }
+    else
+    {
+      const float most = *std::max_element(live.begin(), live.end());
+      if (most > 0)
+      {
+        n.push_back({ rect, static_cast<int>(most) });
+      }
+    }
+    return n;
+  };
+  std::vector<vdls::QuadtreeNode> nodes = buildNodes();
+  this->NumberOfQuadtreeNodesLastRender = static_cast<int>(nodes.size());
+  std::vector<unsigned char> terminated(live.size(), 0);
+  std::vector<float> alpha;
+  double evaluated = 0.0;
   const int passes = (total + lpp - 1) / lpp;
   for (int p = 0; p < passes; ++p)
   {
     const int pass = s.BackToFront && blend == vtkVDLSLayerPass::COMPOSITE ? passes - 1 - p : p;
-    this->Layers->DrawLayers(pass * lpp, lpp, rect.data(), 1, this->RaySetup->GetEntryTexture(),
-      this->RaySetup->GetDeltaTexture());
+    const int first = pass * lpp;
+    if (s.EarlyRayTermination && p > 0 && p % this->TerminationCheckInterval == 0)
+    {
+      this->Layers->ReadAlpha(rect.data(), alpha);
+      bool changed = false;
+      for (size_t i = 0; i < live.size(); ++i)
+      {
+        if (live[i] > first && alpha[i] >= this->EarlyRayTerminationThreshold)
+        {
+          live[i] = 0.0f;
+          terminated[i] = 1;
+          changed = true;
+        }
+      }
+      if (changed)
+      {
+        this->Layers->SetTerminated(rect.data(), terminated);
+        nodes = buildNodes();
+      }
+    }
+    const std::vector<int> rects = vdls::ActiveRects(nodes, first);
+    if (rects.empty())
+    {
+      break;
+    }
+    for (size_t r = 0; r < rects.size(); r += 4)
+    {
+      this->NumberOfRayFragmentsLastRender +=
+        static_cast<double>(rects[r + 2] - rects[r]) * (rects[r + 3] - rects[r + 1]);
+    }
+    for (float c : live)
+    {
+      evaluated += std::min<double>(lpp, std::max<double>(0.0, c - first));
+    }
+    this->Layers->DrawLayers(first, lpp, rects.data(), static_cast<int>(rects.size() / 4),
+      this->RaySetup->GetEntryTexture(), this->RaySetup->GetDeltaTexture());
+    ++this->NumberOfPassesLastRender;
   }
-  this->NumberOfPassesLastRender = passes;
+  this->NumberOfSamplesLastRender = evaluated;
   this->Layers->Resolve(viewport, this->RaySetup);
   glFinish();
   this->TimeToDraw =
@@ -616,6 +682,12 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PlainMean: " << this->PlainMean << "\n";
   os << indent << "HalfFloatAccumulation: " << this->HalfFloatAccumulation << "\n";
   os << indent << "VTKCompatibleIntegerScaling: " << this->VTKCompatibleIntegerScaling << "\n";
+  os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
+  os << indent << "EarlyRayTerminationThreshold: " << this->EarlyRayTerminationThreshold << "\n";
+  os << indent << "TerminationCheckInterval: " << this->TerminationCheckInterval << "\n";
+  os << indent << "ScreenQuadtree: " << this->ScreenQuadtree << "\n";
+  os << indent << "QuadtreeLeafSize: " << this->QuadtreeLeafSize << "\n";
+  os << indent << "QuadtreeMergeThreshold: " << this->QuadtreeMergeThreshold << "\n";
   os << indent << "NumberOfSamplesLastRender: " << this->NumberOfSamplesLastRender << "\n";
   os << indent << "NumberOfPassesLastRender: " << this->NumberOfPassesLastRender << "\n";
   os << indent << "NumberOfLayersLastRender: " << this->NumberOfLayersLastRender << "\n";

@@ -128,6 +128,47 @@ public:
 
   ///@{
   /**
+   * Dynamic screen quadtree (the paper's §4.2; default on): leaf tiles of QuadtreeLeafSize
+   * pixels (default 16) keep their rays' largest sample count (LMSP); siblings whose LMSPs
+   * differ by less than QuadtreeMergeThreshold layers (default 16) merge; each node is drawn
+   * only for its own number of layers. Off: every pass covers the volume's whole projection.
+   */
+  vtkSetMacro(ScreenQuadtree, bool);
+  vtkGetMacro(ScreenQuadtree, bool);
+  vtkBooleanMacro(ScreenQuadtree, bool);
+  vtkSetClampMacro(QuadtreeLeafSize, int, 1, 1024);
+  vtkGetMacro(QuadtreeLeafSize, int);
+  vtkSetClampMacro(QuadtreeMergeThreshold, int, 0, VTK_INT_MAX);
+  vtkGetMacro(QuadtreeMergeThreshold, int);
+  ///@}
+
+  ///@{
+  /**
+   * Early ray termination (the paper's future work; default on, front-to-back composite and
+   * iso-surface only): every TerminationCheckInterval passes (default 2) the accumulated
+   * opacity is read back; rays past EarlyRayTerminationThreshold (default 0.99) are masked
+   * out of later passes and dropped from the quadtree.
+   */
+  vtkSetMacro(EarlyRayTermination, bool);
+  vtkGetMacro(EarlyRayTermination, bool);
+  vtkBooleanMacro(EarlyRayTermination, bool);
+  vtkSetClampMacro(EarlyRayTerminationThreshold, double, 0.0, 1.0);
+  vtkGetMacro(EarlyRayTerminationThreshold, double);
+  vtkSetClampMacro(TerminationCheckInterval, int, 1, 1024);
+  vtkGetMacro(TerminationCheckInterval, int);
+  ///@}
+
+  ///@{
+  /**
+   * Ray fragments of the last render: the fragment invocations of all layer passes (each
+   * costs at least the early outside-volume test), and the number of quadtree nodes drawn.
+   */
+  vtkGetMacro(NumberOfRayFragmentsLastRender, double);
+  vtkGetMacro(NumberOfQuadtreeNodesLastRender, int);
+  ///@}
+
+  ///@{
+  /**
    * Statistics of the last render: samples evaluated, layer passes drawn, layers (the
    * largest sample count of any ray), seconds spent, and bytes of GPU memory held by the
    * volume texture, the tables and the render targets.
@@ -173,6 +214,14 @@ protected:
   bool HalfFloatAccumulation = false;
   bool VTKCompatibleIntegerScaling = true;
 
+  bool EarlyRayTermination = true;
+  double EarlyRayTerminationThreshold = 0.99;
+  int TerminationCheckInterval = 2;
+  bool ScreenQuadtree = true;
+  int QuadtreeLeafSize = 16;
+  int QuadtreeMergeThreshold = 16;
+  double NumberOfRayFragmentsLastRender = 0;
+  int NumberOfQuadtreeNodesLastRender = 0;
   double NumberOfSamplesLastRender = 0;
   int NumberOfPassesLastRender = 0;
   int NumberOfLayersLastRender = 0;

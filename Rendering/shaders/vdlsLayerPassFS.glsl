@@ -8,6 +8,7 @@
 // VDLS_BLEND: 0 composite, 1 maximum, 2 minimum, 3 average, 4 additive, 5 iso-surface.
 // VDLS_BACK_TO_FRONT: composite the segment back to front (blended "over").
 // VDLS_SHADE, VDLS_GRADIENT_OPACITY: gradients by central differences on the fly.
+// VDLS_TERMINATION: early ray termination through a mask refreshed every few passes.
 
 in vec2 texCoord;
 uniform sampler2D u_entry;
@@ -36,6 +37,9 @@ uniform int u_twoSided;
 uniform float u_isoValues[8];
 uniform int u_numberOfIsoValues;
 uniform float u_averageRange[2];
+#if VDLS_TERMINATION
+uniform sampler2D u_terminated; // early ray termination: 1 where the ray is opaque enough
+#endif
 
 float sampleValue(vec3 p)
 {
@@ -106,6 +110,12 @@ void main()
     discard; // never: keeps the quad's texture coordinate attribute alive
   }
   ivec2 px = ivec2(gl_FragCoord.xy);
+#if VDLS_TERMINATION
+  if (texelFetch(u_terminated, px, 0).r > 0.5)
+  {
+    discard;
+  }
+#endif
   vec4 dv = texelFetch(u_delta, px, 0);
   int n = int(dv.w);
   // Early outside-volume test: this ray has no sample on these layers.
