@@ -14,6 +14,7 @@ set(nowrap_classes
   vdlsScreenQuadtree)
 
 set(shader_files
+  shaders/vdlsHullFS.glsl
   shaders/vdlsLayerPassFS.glsl
   shaders/vdlsProxyVS.glsl
   shaders/vdlsRaySetupFS.glsl

@@ -11,6 +11,7 @@
 #include "vtkTextureObject.h"
 #include "vtk_glew.h"
 
+#include "vdlsHullFS.h"
 #include "vdlsProxyVS.h"
 #include "vdlsRaySetupFS.h"
 
@@ -76,27 +77,28 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
   }
 
   const vdls::Box& b = frame.IndexBox;
-  if (!this->VAO)
+  if (!this->Proxy.VAO || b != this->ProxyBox)
   {
-    this->VAO = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
-    this->Vertices = vtkSmartPointer<vtkOpenGLBufferObject>::New();
-    this->Vertices->SetType(vtkOpenGLBufferObject::ArrayBuffer);
-    this->Indices = vtkSmartPointer<vtkOpenGLBufferObject>::New();
-    this->Indices->SetType(vtkOpenGLBufferObject::ElementArrayBuffer);
+    Upload(this->Proxy, { b });
+    this->ProxyBox = b;
   }
-  float corners[24];
-  for (int c = 0; c < 8; ++c)
-  {
-    corners[3 * c + 0] = static_cast<float>(b[c & 1]);
-    corners[3 * c + 1] = static_cast<float>(b[2 + ((c >> 1) & 1)]);
-    corners[3 * c + 2] = static_cast<float>(b[4 + (c >> 2)]);
-  }
-  // Corner c: bit 0 = x hi, bit 1 = y hi, bit 2 = z hi. Twelve triangles, outward facing.
-  static const unsigned int faces[36] = { 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5, 0, 1, 5, 0, 5, 4, 2,
-    6, 7, 2, 7, 3, 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6 };
-  this->Vertices->Upload(corners, 24, vtkOpenGLBufferObject::ArrayBuffer);
-  this->Indices->Upload(faces, 36, vtkOpenGLBufferObject::ElementArrayBuffer);
   this->IndexToClip = frame.IndexToClip;
+  const bool hull = !this->HullBoxes.empty();
+  if (hull && !this->RenderHull(context, width, height))
+  {
+    return false;
+  }
+  // RenderHull used another program: make the set-up program current again.
+  context->GetShaderCache()->ReadyShaderProgram(program);
+  program->SetUniformi("u_useHull", hull ? 1 : 0);
+  program->SetUniformi("u_hullFromNear", this->EyeInside ? 1 : 0);
+  if (hull)
+  {
+    this->HullEntry->Activate();
+    this->HullExit->Activate();
+    program->SetUniformi("u_hullEntry", this->HullEntry->GetTextureUnit());
+    program->SetUniformi("u_hullExit", this->HullExit->GetTextureUnit());
+  }
 
   float m[16];
   ToFloat(frame.ClipToIndex, m);
@@ -142,29 +144,157 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
   {
     depth->Deactivate();
   }
+  if (hull)
+  {
+    this->HullEntry->Deactivate();
+    this->HullExit->Deactivate();
+  }
   return true;
 }
 
-void vtkVDLSRaySetupPass::DrawProxy(vtkShaderProgram* program)
+void vtkVDLSRaySetupPass::SetHullBoxes(const std::vector<vdls::Box>& boxes, bool eyeInside)
+{
+  if (boxes != this->HullBoxes)
+  {
+    this->HullBoxes = boxes;
+    this->HullChanged = true;
+  }
+  this->EyeInside = eyeInside;
+}
+
+void vtkVDLSRaySetupPass::Upload(Geometry& g, const std::vector<vdls::Box>& boxes)
+{
+  if (!g.VAO)
+  {
+    g.VAO = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
+    g.Vertices = vtkSmartPointer<vtkOpenGLBufferObject>::New();
+    g.Vertices->SetType(vtkOpenGLBufferObject::ArrayBuffer);
+    g.Indices = vtkSmartPointer<vtkOpenGLBufferObject>::New();
+    g.Indices->SetType(vtkOpenGLBufferObject::ElementArrayBuffer);
+  }
+  // Corner c: bit 0 = x hi, bit 1 = y hi, bit 2 = z hi. Twelve triangles, outward facing.
+  static const unsigned int faces[36] = { 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5, 0, 1, 5, 0, 5, 4, 2,
+    6, 7, 2, 7, 3, 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6 };
+  std::vector<float> corners;
+  std::vector<unsigned int> indices;
+  corners.reserve(24 * boxes.size());
+  indices.reserve(36 * boxes.size());
+  for (size_t i = 0; i < boxes.size(); ++i)
+  {
+    const vdls::Box& b = boxes[i];
+    for (int c = 0; c < 8; ++c)
+    {
+      corners.push_back(static_cast<float>(b[c & 1]));
+      corners.push_back(static_cast<float>(b[2 + ((c >> 1) & 1)]));
+      corners.push_back(static_cast<float>(b[4 + (c >> 2)]));
+    }
+    for (unsigned int f : faces)
+    {
+      indices.push_back(static_cast<unsigned int>(8 * i) + f);
+    }
+  }
+  g.Vertices->Upload(corners, vtkOpenGLBufferObject::ArrayBuffer);
+  g.Indices->Upload(indices, vtkOpenGLBufferObject::ElementArrayBuffer);
+  g.NumberOfIndices = static_cast<int>(indices.size());
+}
+
+void vtkVDLSRaySetupPass::Draw(Geometry& g, vtkShaderProgram* program, bool backFaces)
 {
   vtkOpenGLState* state =
     static_cast<vtkOpenGLRenderWindow*>(this->Entry->GetContext())->GetState();
   float m[16];
   ToFloat(this->IndexToClip, m);
   program->SetUniformMatrix4x4("u_indexToClip", m);
-  // The set-up and resolve programs share this VAO: rebind its attributes per program.
-  this->VAO->ShaderProgramChanged();
-  this->VAO->Bind();
-  this->VAO->AddAttributeArray(
-    program, this->Vertices, "vertexMC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
-  this->Indices->Bind();
-  // Back faces: every ray through the box has exactly one, even with the eye inside.
+  // Programs share the VAOs: rebind the attributes for this one.
+  g.VAO->ShaderProgramChanged();
+  g.VAO->Bind();
+  g.VAO->AddAttributeArray(
+    program, g.Vertices, "vertexMC", 0, 3 * sizeof(float), VTK_FLOAT, 3, false);
+  g.Indices->Bind();
   vtkOpenGLState::ScopedglEnableDisable cull(state, GL_CULL_FACE);
   state->vtkglEnable(GL_CULL_FACE);
-  state->vtkglCullFace(GL_FRONT);
-  glDrawElements(GL_TRIANGLES, 36, GL_UNSIGNED_INT, nullptr);
+  state->vtkglCullFace(backFaces ? GL_FRONT : GL_BACK);
+  glDrawElements(GL_TRIANGLES, g.NumberOfIndices, GL_UNSIGNED_INT, nullptr);
   state->vtkglCullFace(GL_BACK);
-  this->VAO->Release();
+  g.VAO->Release();
+}
+
+bool vtkVDLSRaySetupPass::RenderHull(vtkOpenGLRenderWindow* context, int width, int height)
+{
+  vtkOpenGLState* state = context->GetState();
+  if (!this->HullFramebuffer || static_cast<int>(this->HullExit->GetWidth()) != width ||
+    static_cast<int>(this->HullExit->GetHeight()) != height ||
+    this->HullExit->GetContext() != context)
+  {
+    auto make = [&]()
+    {
+      auto t = vtkSmartPointer<vtkTextureObject>::New();
+      t->SetContext(context);
+      t->SetInternalFormat(GL_R32F);
+      t->SetFormat(GL_RED);
+      t->SetDataType(GL_FLOAT);
+      t->SetMinificationFilter(vtkTextureObject::Nearest);
+      t->SetMagnificationFilter(vtkTextureObject::Nearest);
+      t->SetWrapS(vtkTextureObject::ClampToEdge);
+      t->SetWrapT(vtkTextureObject::ClampToEdge);
+      t->Allocate2D(width, height, 1, VTK_FLOAT);
+      return t;
+    };
+    this->HullEntry = make();
+    this->HullExit = make();
+    this->HullFramebuffer = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
+    this->HullFramebuffer->SetContext(context);
+    state->PushFramebufferBindings();
+    this->HullFramebuffer->Bind();
+    this->HullFramebuffer->AddColorAttachment(0, this->HullEntry);
+    this->HullFramebuffer->AddColorAttachment(1, this->HullExit);
+    state->PopFramebufferBindings();
+  }
+  if (this->HullChanged || !this->Hull.VAO)
+  {
+    Upload(this->Hull, this->HullBoxes);
+    this->HullChanged = false;
+  }
+  vtkShaderProgram* program =
+    context->GetShaderCache()->ReadyShaderProgram(vdlsProxyVS, vdlsHullFS, "");
+  if (!program)
+  {
+    return false;
+  }
+  state->PushFramebufferBindings();
+  this->HullFramebuffer->Bind();
+  vtkOpenGLState::ScopedglViewport viewport(state);
+  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
+  state->vtkglViewport(0, 0, width, height);
+  state->vtkglDisable(GL_DEPTH_TEST);
+  state->vtkglDisable(GL_SCISSOR_TEST);
+  state->vtkglEnable(GL_BLEND);
+  state->vtkglBlendFunc(GL_ONE, GL_ONE);
+  const float one[4] = { 1, 1, 1, 1 }, zero[4] = { 0, 0, 0, 0 };
+  this->HullFramebuffer->ActivateDrawBuffers(2);
+  glClearBufferfv(GL_COLOR, 0, one);
+  glClearBufferfv(GL_COLOR, 1, zero);
+  if (!this->EyeInside)
+  {
+    this->HullFramebuffer->ActivateDrawBuffer(0);
+    state->vtkglBlendEquation(GL_MIN);
+    this->Draw(this->Hull, program, false); // front faces: nearest entry
+  }
+  this->HullFramebuffer->ActivateDrawBuffer(1);
+  state->vtkglBlendEquation(GL_MAX);
+  this->Draw(this->Hull, program, true); // back faces: farthest exit
+  state->vtkglBlendEquation(GL_FUNC_ADD);
+  state->PopFramebufferBindings();
+  return true;
+}
+
+void vtkVDLSRaySetupPass::DrawProxy(vtkShaderProgram* program)
+{
+  // Back faces: every ray through the box has exactly one, even with the eye inside.
+  this->Draw(this->Proxy, program, true);
 }
 
 double vtkVDLSRaySetupPass::CountSamples(const int rect[4], std::vector<float>* perRay)
@@ -201,7 +331,8 @@ double vtkVDLSRaySetupPass::CountSamples(const int rect[4], std::vector<float>* 
 
 size_t vtkVDLSRaySetupPass::GetTargetBytes() const
 {
-  return static_cast<size_t>(this->Width) * this->Height * 16 * 2;
+  return static_cast<size_t>(this->Width) * this->Height *
+    (16 * 2 + (this->HullFramebuffer ? 8 : 0));
 }
 
 void vtkVDLSRaySetupPass::ReleaseGraphicsResources(vtkWindow* window)
@@ -215,15 +346,31 @@ void vtkVDLSRaySetupPass::ReleaseGraphicsResources(vtkWindow* window)
   {
     this->Framebuffer->ReleaseGraphicsResources(window);
   }
-  if (this->VAO)
+  this->ReleaseGeometry(this->Proxy);
+  this->ReleaseGeometry(this->Hull);
+  if (this->HullFramebuffer)
   {
-    this->VAO->ReleaseGraphicsResources();
-    this->Vertices->ReleaseGraphicsResources();
-    this->Indices->ReleaseGraphicsResources();
+    this->HullFramebuffer->ReleaseGraphicsResources(window);
+    this->HullEntry->ReleaseGraphicsResources(window);
+    this->HullExit->ReleaseGraphicsResources(window);
   }
+  this->HullFramebuffer = nullptr;
+  this->HullEntry = nullptr;
+  this->HullExit = nullptr;
+  this->HullChanged = true;
   this->Framebuffer = nullptr;
   this->Entry = nullptr;
   this->Delta = nullptr;
-  this->VAO = nullptr;
   this->Width = this->Height = 0;
+}
+
+void vtkVDLSRaySetupPass::ReleaseGeometry(Geometry& g)
+{
+  if (g.VAO)
+  {
+    g.VAO->ReleaseGraphicsResources();
+    g.Vertices->ReleaseGraphicsResources();
+    g.Indices->ReleaseGraphicsResources();
+  }
+  g = Geometry();
 }

@@ -45,6 +45,13 @@ public:
    */
   void DrawProxy(vtkShaderProgram* program);
 
+  /**
+   * Space leaping: the visible homo-region boxes (index space) whose hull clips the rays in
+   * the next Render(); empty turns space leaping off. `eyeInside` says the eye (near plane)
+   * is inside a box: rays then start at the near plane.
+   */
+  void SetHullBoxes(const std::vector<vdls::Box>& boxes, bool eyeInside);
+
   vtkTextureObject* GetEntryTexture() const { return this->Entry; }
   vtkTextureObject* GetDeltaTexture() const { return this->Delta; }
 
@@ -70,9 +77,30 @@ private:
   vtkSmartPointer<vtkOpenGLFramebufferObject> Framebuffer;
   vtkSmartPointer<vtkTextureObject> Entry;
   vtkSmartPointer<vtkTextureObject> Delta;
+  vdls::Box ProxyBox{ { 0, 0, 0, 0, 0, 0 } };
   vtkSmartPointer<vtkOpenGLVertexArrayObject> VAO;
   vtkSmartPointer<vtkOpenGLBufferObject> Vertices;
   vtkSmartPointer<vtkOpenGLBufferObject> Indices;
+  struct Geometry
+  {
+    vtkSmartPointer<vtkOpenGLVertexArrayObject> VAO;
+    vtkSmartPointer<vtkOpenGLBufferObject> Vertices;
+    vtkSmartPointer<vtkOpenGLBufferObject> Indices;
+    int NumberOfIndices = 0;
+  };
+  static void Upload(Geometry& g, const std::vector<vdls::Box>& boxes);
+  void Draw(Geometry& g, vtkShaderProgram* program, bool backFaces);
+  void ReleaseGeometry(Geometry& g);
+  bool RenderHull(vtkOpenGLRenderWindow* context, int width, int height);
+
+  Geometry Proxy;
+  Geometry Hull;
+  std::vector<vdls::Box> HullBoxes;
+  bool HullChanged = false;
+  bool EyeInside = false;
+  vtkSmartPointer<vtkOpenGLFramebufferObject> HullFramebuffer;
+  vtkSmartPointer<vtkTextureObject> HullEntry;
+  vtkSmartPointer<vtkTextureObject> HullExit;
   glm::dmat4 IndexToClip{ 1.0 };
   int Width = 0;
   int Height = 0;

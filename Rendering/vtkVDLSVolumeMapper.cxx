@@ -1,5 +1,6 @@
 #include "vtkVDLSVolumeMapper.h"
 
+#include "vdlsHomoRegions.h"
 #include "vdlsRayFrame.h"
 #include "vdlsScreenQuadtree.h"
 #include "vtkVDLSLayerPass.h"
@@ -11,6 +12,7 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
+#include "vtkHomoRegionFilter.h"
 #include "vtkImageData.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
@@ -21,6 +23,7 @@
 #include "vtkOpenGLState.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkPolyData.h"
 #include "vtkPropCollection.h"
 #include "vtkRenderer.h"
 #include "vtkTextureObject.h"
@@ -293,6 +296,60 @@ bool vtkVDLSVolumeMapper::UpdateTables(
   return true;
 }
 
+bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
+  vtkImageData* input, vtkVolume* vol, const double valueScale[2])
+{
+  if (!this->Regions)
+  {
+    this->Regions = vtkSmartPointer<vtkHomoRegionFilter>::New();
+    this->Regions->GenerateGeometryOff();
+  }
+  this->Regions->SetInputData(input);
+  const vtkMTimeType before = this->Regions->GetOutput()->GetMTime();
+  this->Regions->Update();
+  const vdls::HomoRegionSet* regions = this->Regions->GetRegionSet();
+  if (!regions)
+  {
+    vtkErrorMacro("Space leaping: the homo-region pass failed.");
+    return false;
+  }
+  if (this->Regions->GetOutput()->GetMTime() != before)
+  {
+    ++this->NumberOfRegionScans;
+  }
+  vtkPiecewiseFunction* opacity = vol->GetProperty()->GetScalarOpacity(0);
+  const vtkMTimeType mtime =
+    std::max(this->Regions->GetOutput()->GetMTime(), opacity ? opacity->GetMTime() : 0);
+  const double key[3] = { double(this->SpaceLeapingBoxBudget), valueScale[0], valueScale[1] };
+  if (mtime <= this->BoxesTime && std::equal(key, key + 3, this->BoxesKey))
+  {
+    return true;
+  }
+  // Visibility as the shader classifies: the data value through the same scaling.
+  const std::vector<std::uint8_t> visible = vdls::ComputeVisibleRegions(*regions,
+    [&](double v) { return opacity ? opacity->GetValue(v * valueScale[0] + valueScale[1]) : 1.0; });
+  const vdls::VisibleBoxSet boxes =
+    vdls::ComputeVisibleBoxes(*regions, visible, this->SpaceLeapingBoxBudget);
+  const int* e = regions->VolumeExtent.data();
+  this->VisibleBoxes.clear();
+  for (const auto& b : boxes.Boxes)
+  {
+    // One voxel of padding: trilinear samples near a region's border read its voxels.
+    std::array<double, 6> box;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double lo = std::max(b[2 * a] - 1, e[2 * a]) - e[2 * a];
+      const double hi = std::min(b[2 * a + 1] + 1, e[2 * a + 1]) - e[2 * a];
+      box[2 * a] = hi > lo ? lo : lo - 0.5;
+      box[2 * a + 1] = hi > lo ? hi : lo + 0.5;
+    }
+    this->VisibleBoxes.push_back(box);
+  }
+  this->BoxesTime = mtime;
+  std::copy(key, key + 3, this->BoxesKey);
+  return true;
+}
+
 vtkTextureObject* vtkVDLSVolumeMapper::CaptureDepth(
   vtkRenderer* ren, vtkOpenGLRenderWindow* context, const int viewport[4])
 {
@@ -348,6 +405,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->NumberOfSamplesLastRender = 0;
   this->NumberOfPassesLastRender = 0;
   this->NumberOfLayersLastRender = 0;
+  this->NumberOfProxyBoxesLastRender = 0;
   this->NumberOfRayFragmentsLastRender = 0;
   this->NumberOfQuadtreeNodesLastRender = 0;
   this->TimeToDraw = 0;
@@ -438,6 +496,71 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     return; // off screen
   }
   const int maxSamples = frame.MaximumSamples(box, d, 1 << 22);
+
+  // Value scaling of the classification (VTK's integer normalisation when asked).
+  const int type = scalars->GetDataType();
+  double valueScale[2] = { 1.0, 0.0 };
+  if (this->VTKCompatibleIntegerScaling)
+  {
+    if (type == VTK_UNSIGNED_CHAR || (type == VTK_CHAR && !VTK_TYPE_CHAR_IS_SIGNED))
+    {
+      valueScale[0] = 256.0 / 255.0;
+    }
+    else if (type == VTK_SIGNED_CHAR || type == VTK_CHAR)
+    {
+      valueScale[0] = 128.0 / 127.0;
+    }
+    else if (type == VTK_UNSIGNED_SHORT)
+    {
+      valueScale[0] = 65536.0 / 65535.0;
+    }
+    else if (type == VTK_SHORT)
+    {
+      valueScale[0] = 32768.0 / 32767.0;
+    }
+  }
+  std::vector<vdls::Box> hull;
+  bool eyeInside = false;
+  // (The regions are of the image's active point scalars: another rendered array skips
+  // space leaping.)
+  // Composite only: in the other modes every ray through the volume shows, even an empty
+  // one (additive and average paint it opaque black; maximum classifies its largest value).
+  if (this->SpaceLeaping && scalars == input->GetPointData()->GetScalars() &&
+    blend == vtkVDLSLayerPass::COMPOSITE)
+  {
+    if (!this->UpdateVisibleBoxes(input, vol, valueScale))
+    {
+      return;
+    }
+    if (this->VisibleBoxes.empty())
+    {
+      return; // the transfer function leaves nothing visible
+    }
+    hull.assign(this->VisibleBoxes.begin(), this->VisibleBoxes.end());
+    // The near plane's corners, in index space: inside a box means rays start there.
+    double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+    double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+    for (int c = 0; c < 4; ++c)
+    {
+      glm::dvec4 p = frame.ClipToIndex * glm::dvec4(c & 1 ? 1 : -1, c & 2 ? 1 : -1, -1, 1);
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], p[a] / p.w);
+        hi[a] = std::max(hi[a], p[a] / p.w);
+      }
+    }
+    for (const auto& b : hull)
+    {
+      if (lo[0] <= b[1] + 1 && hi[0] >= b[0] - 1 && lo[1] <= b[3] + 1 && hi[1] >= b[2] - 1 &&
+        lo[2] <= b[5] + 1 && hi[2] >= b[4] - 1)
+      {
+        eyeInside = true;
+        break;
+      }
+    }
+  }
+  this->RaySetup->SetHullBoxes(hull, eyeInside);
+  this->NumberOfProxyBoxesLastRender = static_cast<int>(hull.size());
   vtkTextureObject* depth = this->CaptureDepth(ren, context, viewport);
   if (!this->RaySetup->Render(context, frame, width, height, d, maxSamples, depth))
   {
@@ -486,29 +609,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   // Texture value -> data value -> table coordinate (the normalised value, as VTK).
   const double* vd = this->Volume->GetValueToData();
-  double v0 = vd[0], v1 = vd[1];
-  const int type = scalars->GetDataType();
-  if (this->VTKCompatibleIntegerScaling)
-  {
-    if (type == VTK_UNSIGNED_CHAR || (type == VTK_CHAR && !VTK_TYPE_CHAR_IS_SIGNED))
-    {
-      v0 = 256.0;
-    }
-    else if (type == VTK_SIGNED_CHAR || type == VTK_CHAR)
-    {
-      v0 *= 128.0 / 127.0;
-      v1 *= 128.0 / 127.0;
-    }
-    else if (type == VTK_UNSIGNED_SHORT)
-    {
-      v0 = 65536.0;
-    }
-    else if (type == VTK_SHORT)
-    {
-      v0 *= 32768.0 / 32767.0;
-      v1 *= 32768.0 / 32767.0;
-    }
-  }
+  const double v0 = vd[0] * valueScale[0], v1 = vd[1] * valueScale[0] + valueScale[1];
   const double lo = this->Table->GetRange()[0], hi = this->Table->GetRange()[1];
   s.ValueToData[0] = static_cast<float>(v0);
   s.ValueToData[1] = static_cast<float>(v1);
@@ -682,6 +783,8 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PlainMean: " << this->PlainMean << "\n";
   os << indent << "HalfFloatAccumulation: " << this->HalfFloatAccumulation << "\n";
   os << indent << "VTKCompatibleIntegerScaling: " << this->VTKCompatibleIntegerScaling << "\n";
+  os << indent << "SpaceLeaping: " << this->SpaceLeaping << "\n";
+  os << indent << "SpaceLeapingBoxBudget: " << this->SpaceLeapingBoxBudget << "\n";
   os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
   os << indent << "EarlyRayTerminationThreshold: " << this->EarlyRayTerminationThreshold << "\n";
   os << indent << "TerminationCheckInterval: " << this->TerminationCheckInterval << "\n";

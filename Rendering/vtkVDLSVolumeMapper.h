@@ -32,6 +32,10 @@
 #include "vtkSmartPointer.h"     // For members
 #include "vtkVolumeMapper.h"
 
+#include <array>  // For boxes
+#include <vector> // For boxes
+
+class vtkHomoRegionFilter;
 class vtkImageData;
 class vtkOpenGLRenderWindow;
 class vtkTextureObject;
@@ -128,6 +132,26 @@ public:
 
   ///@{
   /**
+   * Homo-region space leaping (the paper's §4.1; default on, composite blending only):
+   * the volume's homo-regions are found once per change of the data; the transfer function
+   * decides which are visible, their boxes (padded by one voxel for interpolation) are merged
+   * into at most SpaceLeapingBoxBudget boxes (default 64), and rays are clipped to the hull
+   * of those boxes, on the same sample lattice. A transfer-function edit re-queries the
+   * regions; it does not rescan the voxels.
+   */
+  vtkSetMacro(SpaceLeaping, bool);
+  vtkGetMacro(SpaceLeaping, bool);
+  vtkBooleanMacro(SpaceLeaping, bool);
+  vtkSetClampMacro(SpaceLeapingBoxBudget, int, 1, 65536);
+  vtkGetMacro(SpaceLeapingBoxBudget, int);
+  /** Boxes of the last render's proxy (0 without space leaping). */
+  vtkGetMacro(NumberOfProxyBoxesLastRender, int);
+  /** Number of homo-region passes over the voxels so far. */
+  vtkGetMacro(NumberOfRegionScans, int);
+  ///@}
+
+  ///@{
+  /**
    * Dynamic screen quadtree (the paper's §4.2; default on): leaf tiles of QuadtreeLeafSize
    * pixels (default 16) keep their rays' largest sample count (LMSP); siblings whose LMSPs
    * differ by less than QuadtreeMergeThreshold layers (default 16) merge; each node is drawn
@@ -201,6 +225,12 @@ protected:
   /** Rebuilds the classification tables when the property or the sample distance changed. */
   bool UpdateTables(vtkOpenGLRenderWindow* context, vtkVolume* vol, double sampleDistance);
 
+  /**
+   * Space leaping: the visible homo-region boxes for the current data and opacity, in index
+   * space (voxel (0,0,0) of the extent at 0). Returns false after an error.
+   */
+  bool UpdateVisibleBoxes(vtkImageData* input, vtkVolume* vol, const double valueScale[2]);
+
   /** Copies the opaque geometry's depth of the renderer's viewport, when there is any. */
   vtkTextureObject* CaptureDepth(
     vtkRenderer* ren, vtkOpenGLRenderWindow* context, const int viewport[4]);
@@ -214,6 +244,10 @@ protected:
   bool HalfFloatAccumulation = false;
   bool VTKCompatibleIntegerScaling = true;
 
+  bool SpaceLeaping = true;
+  int SpaceLeapingBoxBudget = 64;
+  int NumberOfProxyBoxesLastRender = 0;
+  int NumberOfRegionScans = 0;
   bool EarlyRayTermination = true;
   double EarlyRayTerminationThreshold = 0.99;
   int TerminationCheckInterval = 2;
@@ -241,6 +275,11 @@ private:
   vtkSmartPointer<vtkTextureObject> GradientOpacityTable;
   vtkSmartPointer<vtkTextureObject> Depth;
   bool WarnedMultisampledDepth = false;
+  vtkSmartPointer<vtkHomoRegionFilter> Regions;
+  vtkMTimeType RegionsTime = 0;
+  vtkMTimeType BoxesTime = 0;
+  double BoxesKey[3] = { 0, 0, 0 };
+  std::vector<std::array<double, 6>> VisibleBoxes;
   vtkMTimeType TableBuildTime = 0;
   double TableKey[6] = { 0, 0, 0, 0, 0, 0 };
   double ValueToTable[2] = { 1, 0 };

@@ -18,6 +18,14 @@ uniform vec2 u_targetSize;
 uniform sampler2D u_depth;
 uniform int u_useDepth;
 uniform int u_maxSamples;
+// Space leaping: window depths of the nearest entry into and the farthest exit from the
+// visible homo-region boxes (u_useHull), or the near plane for the entry (u_hullFromNear,
+// when the eye is inside a box). The sample lattice stays anchored at the volume's entry,
+// so skipping empty space moves no sample.
+uniform int u_useHull;
+uniform int u_hullFromNear;
+uniform sampler2D u_hullEntry;
+uniform sampler2D u_hullExit;
 
 vec3 unproject(vec2 ndc, float z)
 {
@@ -58,14 +66,38 @@ void main()
   }
 
   float worldLength = length(u_indexToWorld * dir);
-  float n = 0.0;
+  vec3 step = dir * (u_sampleDistance / max(worldLength, 1e-30));
+  float kFirst = 1.0;
+  float kLast = 0.0;
   if (tOpaque > tEntry && worldLength > 0.0)
   {
     float len = (min(tExit, tOpaque) - tEntry) * worldLength;
-    n = max(floor(len / u_sampleDistance), 1.0);
-    n = min(n, float(u_maxSamples));
+    kLast = max(floor(len / u_sampleDistance), 1.0);
   }
-  vec3 step = dir * (u_sampleDistance / max(worldLength, 1e-30));
-  gl_FragData[0] = vec4(a + tEntry * dir + step, 1.0);
+  if (u_useHull != 0 && kLast >= kFirst)
+  {
+    float zx = texture(u_hullExit, uv).r;
+    if (zx <= 0.0)
+    {
+      kLast = 0.0; // no visible box on this ray
+    }
+    else
+    {
+      float stepT = u_sampleDistance / worldLength;
+      vec3 pExit = unproject(ndc, zx * 2.0 - 1.0);
+      float tB = dot(pExit - a, dir) / dot(dir, dir);
+      float tA = 0.0;
+      if (u_hullFromNear == 0)
+      {
+        vec3 pEntry = unproject(ndc, texture(u_hullEntry, uv).r * 2.0 - 1.0);
+        tA = dot(pEntry - a, dir) / dot(dir, dir);
+      }
+      // One step of margin each way absorbs depth-buffer rounding.
+      kFirst = max(kFirst, ceil((tA - tEntry) / stepT) - 1.0);
+      kLast = min(kLast, floor((tB - tEntry) / stepT) + 1.0);
+    }
+  }
+  float n = kLast >= kFirst ? min(kLast - kFirst + 1.0, float(u_maxSamples)) : 0.0;
+  gl_FragData[0] = vec4(a + tEntry * dir + kFirst * step, 1.0);
   gl_FragData[1] = vec4(step, n);
 }

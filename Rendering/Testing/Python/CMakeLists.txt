@@ -6,3 +6,5 @@ vdls_add_python_test(VDLSRendering.TestVDLSBadInput
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSBadInput.py")
 vdls_add_python_test(VDLSRendering.TestVDLSState
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSState.py")
+vdls_add_python_test(VDLSRendering.TestVDLSAccelerations
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSAccelerations.py")

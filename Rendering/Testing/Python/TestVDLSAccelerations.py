@@ -1,0 +1,68 @@
+"""Each acceleration (homo-region space leaping, screen quadtree, early ray termination)
+saves work, as the statistics show, and turning it off changes the image by less than the
+quality tolerance. A transfer-function edit re-queries the regions without rescanning."""
+
+import vtk
+
+import vdls
+import vdls_testing as t
+from vdls import phantoms, scenes
+
+TOLERANCE_DB = 50.0  # on/off must agree this well (the images differ by rounding only)
+image = phantoms.ct_head((64, 64, 64))
+
+
+def render(**settings):
+    mapper = vdls.vtkVDLSVolumeMapper()
+    for key, value in settings.items():
+        getattr(mapper, "Set" + key)(value)
+    win, ren, vol = scenes.make_scene(mapper, image, size=160)
+    return t.capture(win), mapper, win, vol
+
+
+full, fm, _, _ = render()
+basic, bm, _, _ = render(SpaceLeaping=False, ScreenQuadtree=False, EarlyRayTermination=False)
+p = t.psnr(full, basic)
+print("all on vs all off: %.1f dB; samples %d vs %d; fragments %d vs %d" % (
+    p, fm.GetNumberOfSamplesLastRender(), bm.GetNumberOfSamplesLastRender(),
+    fm.GetNumberOfRayFragmentsLastRender(), bm.GetNumberOfRayFragmentsLastRender()))
+if p < TOLERANCE_DB:
+    t.fail("accelerations change the image: %.1f dB" % p)
+
+checks = (("SpaceLeaping", "GetNumberOfSamplesLastRender"),
+          ("EarlyRayTermination", "GetNumberOfSamplesLastRender"),
+          ("ScreenQuadtree", "GetNumberOfRayFragmentsLastRender"))
+for name, stat in checks:
+    off, om, _, _ = render(**{name: False})
+    q = t.psnr(full, off)
+    saved = getattr(om, stat)() - getattr(fm, stat)()
+    print("%-20s off: %.1f dB from on; %s saves %d" % (name, q, stat[3:], saved))
+    if q < TOLERANCE_DB:
+        t.fail("%s changes the image: %.1f dB" % (name, q))
+    if saved <= 0:
+        t.fail("%s saves nothing" % name)
+
+# A transfer-function edit: new boxes, same region scan.
+img, mapper, win, vol = render()
+boxes_before = mapper.GetNumberOfProxyBoxesLastRender()
+samples_before = mapper.GetNumberOfSamplesLastRender()
+opacity = vol.GetProperty().GetScalarOpacity()
+opacity.RemoveAllPoints()
+opacity.AddPoint(0, 0)
+opacity.AddPoint(200, 0)
+opacity.AddPoint(215, 0.6)   # bone only
+opacity.AddPoint(255, 0.6)
+t.capture(win)
+print("after TF edit: scans %d, boxes %d -> %d, samples %d -> %d" % (
+    mapper.GetNumberOfRegionScans(), boxes_before, mapper.GetNumberOfProxyBoxesLastRender(),
+    samples_before, mapper.GetNumberOfSamplesLastRender()))
+if mapper.GetNumberOfRegionScans() != 1:
+    t.fail("a transfer-function edit rescanned the voxels")
+# Everything transparent: nothing drawn, no samples.
+opacity.RemoveAllPoints()
+opacity.AddPoint(0, 0)
+opacity.AddPoint(255, 0)
+blank = t.to_numpy(t.capture(win))
+if mapper.GetNumberOfSamplesLastRender() != 0 or abs(blank - blank[0, 0]).max() > 0:
+    t.fail("an all-transparent transfer function drew something")
+print("TestVDLSAccelerations passed")
