@@ -9,6 +9,7 @@
 #include "vtkOpenGLVertexArrayObject.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
+#include "vtkTextureUnitManager.h"
 #include "vtk_glew.h"
 
 #include "vdlsHullFS.h"
@@ -16,6 +17,9 @@
 #include "vdlsRaySetupFS.h"
 
 #include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <string>
 
 vtkStandardNewMacro(vtkVDLSRaySetupPass);
 
@@ -69,8 +73,11 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
     state->PopFramebufferBindings();
   }
 
+  std::string fs = vdlsRaySetupFS;
+  vtkShaderProgram::Substitute(fs, "//VDLS::Defines",
+    this->MultisampleDepth ? "#define VDLS_DEPTH_MS 1" : "#define VDLS_DEPTH_MS 0");
   vtkShaderProgram* program =
-    context->GetShaderCache()->ReadyShaderProgram(vdlsProxyVS, vdlsRaySetupFS, "");
+    context->GetShaderCache()->ReadyShaderProgram(vdlsProxyVS, fs.c_str(), "");
   if (!program)
   {
     return false;
@@ -118,11 +125,22 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
   const float size[2] = { float(width), float(height) };
   program->SetUniform2f("u_targetSize", size);
   program->SetUniformi("u_maxSamples", maxSamples);
-  program->SetUniformi("u_useDepth", depth ? 1 : 0);
+  program->SetUniformi("u_useDepth", depth || this->MultisampleDepth ? 1 : 0);
   if (depth)
   {
     depth->Activate();
     program->SetUniformi("u_depth", depth->GetTextureUnit());
+  }
+  int msUnit = -1;
+  if (this->MultisampleDepth)
+  {
+    msUnit = context->GetTextureUnitManager()->Allocate();
+    state->vtkglActiveTexture(GL_TEXTURE0 + msUnit);
+    glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, this->MultisampleDepth);
+    program->SetUniformi("u_depthMS", msUnit);
+    const float dv[4] = { float(this->DepthViewport[0]), float(this->DepthViewport[1]),
+      float(this->DepthViewport[2]), float(this->DepthViewport[3]) };
+    program->SetUniform4f("u_depthViewport", dv);
   }
 
   state->PushFramebufferBindings();
@@ -149,7 +167,19 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
     this->HullEntry->Deactivate();
     this->HullExit->Deactivate();
   }
+  if (msUnit >= 0)
+  {
+    state->vtkglActiveTexture(GL_TEXTURE0 + msUnit);
+    glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
+    context->GetTextureUnitManager()->Free(msUnit);
+  }
   return true;
+}
+
+void vtkVDLSRaySetupPass::SetMultisampleDepth(unsigned int texture, const int viewport[4])
+{
+  this->MultisampleDepth = texture;
+  std::copy(viewport, viewport + 4, this->DepthViewport);
 }
 
 void vtkVDLSRaySetupPass::SetHullBoxes(const std::vector<vdls::Box>& boxes, bool eyeInside)

@@ -46,6 +46,13 @@ public:
   void DrawProxy(vtkShaderProgram* program);
 
   /**
+   * Opaque depth from a multisampled window: the GL name of its depth texture (a
+   * GL_TEXTURE_2D_MULTISAMPLE; 0: none) and the renderer's viewport {x, y, w, h} in it. The
+   * next Render() reads sample 0 of each pixel.
+   */
+  void SetMultisampleDepth(unsigned int texture, const int viewport[4]);
+
+  /**
    * Space leaping: the visible homo-region boxes (index space) whose hull clips the rays in
    * the next Render(); empty turns space leaping off. `eyeInside` says the eye (near plane)
    * is inside a box: rays then start at the near plane.
@@ -101,6 +108,8 @@ private:
   vtkSmartPointer<vtkOpenGLFramebufferObject> HullFramebuffer;
   vtkSmartPointer<vtkTextureObject> HullEntry;
   vtkSmartPointer<vtkTextureObject> HullExit;
+  unsigned int MultisampleDepth = 0;
+  int DepthViewport[4] = { 0, 0, 1, 1 };
   glm::dmat4 IndexToClip{ 1.0 };
   int Width = 0;
   int Height = 0;

@@ -369,19 +369,35 @@ vtkTextureObject* vtkVDLSVolumeMapper::CaptureDepth(
   {
     return nullptr;
   }
+  this->RaySetup->SetMultisampleDepth(0, viewport);
   if (context->GetMultiSamples() > 1)
   {
-    // glCopyTexSubImage cannot read a multisampled framebuffer, and resolving its depth by a
-    // blit gave wrong depth on Mesa: rather than a wrong picture, leave the rays unclipped.
-    if (!this->WarnedMultisampledDepth)
+    // A multisampled framebuffer can be neither copied from nor (on Mesa) blit-resolved
+    // reliably: the ray set-up reads its depth texture directly (sample 0 of each pixel).
+    GLint samples = 0, type = GL_NONE, name = 0;
+    glGetIntegerv(GL_SAMPLES, &samples);
+    glGetFramebufferAttachmentParameteriv(
+      GL_READ_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE, &type);
+    if (type == GL_TEXTURE)
     {
-      vtkWarningMacro("Multisampled window (MultiSamples = "
-        << context->GetMultiSamples()
-        << "): opaque geometry does not stop the rays; set MultiSamples to 0 for exact "
-           "occlusion.");
-      this->WarnedMultisampledDepth = true;
+      glGetFramebufferAttachmentParameteriv(
+        GL_READ_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_NAME, &name);
     }
-    return nullptr;
+    if (samples > 0 && type == GL_TEXTURE && name > 0)
+    {
+      this->RaySetup->SetMultisampleDepth(static_cast<unsigned int>(name), viewport);
+      return nullptr;
+    }
+    if (samples > 0)
+    {
+      if (!this->WarnedMultisampledDepth)
+      {
+        vtkWarningMacro("This multisampled window's depth cannot be read: opaque geometry "
+                        "does not stop the rays; set MultiSamples to 0 for exact occlusion.");
+        this->WarnedMultisampledDepth = true;
+      }
+      return nullptr;
+    }
   }
   if (!this->Depth || this->Depth->GetContext() != context ||
     static_cast<int>(this->Depth->GetWidth()) != viewport[2] ||

@@ -22,8 +22,7 @@
  * or gradient opacity needs them).
  *
  * Not supported (an error, nothing drawn): cell scalars, multi-component scalars, non-image
- * input. Cropping and clipping planes are ignored. In multisampled windows opaque geometry
- * does not stop the rays (a warning says so).
+ * input. Cropping and clipping planes are ignored.
  */
 #ifndef vtkVDLSVolumeMapper_h
 #define vtkVDLSVolumeMapper_h

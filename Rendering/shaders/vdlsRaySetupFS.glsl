@@ -1,4 +1,5 @@
 //VTK::System::Dec
+//VDLS::Defines
 //VTK::Output::Dec
 // VDLS ray set-up, fragment stage: one fragment per ray, drawn for the back faces of the
 // proxy box. Writes the two view-dependent buffers of the paper:
@@ -15,7 +16,12 @@ uniform vec3 u_boxLo;
 uniform vec3 u_boxHi;
 uniform float u_sampleDistance;
 uniform vec2 u_targetSize;
+#if VDLS_DEPTH_MS
+uniform sampler2DMS u_depthMS;   // the window's multisampled depth
+uniform vec4 u_depthViewport;    // the renderer's viewport in it
+#else
 uniform sampler2D u_depth;
+#endif
 uniform int u_useDepth;
 uniform int u_maxSamples;
 // Space leaping: window depths of the nearest entry into and the farthest exit from the
@@ -57,7 +63,12 @@ void main()
   float tOpaque = 1e30;
   if (u_useDepth != 0)
   {
+#if VDLS_DEPTH_MS
+    ivec2 dp = ivec2(u_depthViewport.xy + uv * u_depthViewport.zw);
+    float d = texelFetch(u_depthMS, dp, 0).r;
+#else
     float d = texture(u_depth, uv).r;
+#endif
     if (d < 1.0)
     {
       vec3 o = unproject(ndc, d * 2.0 - 1.0);
