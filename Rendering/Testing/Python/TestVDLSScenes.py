@@ -46,6 +46,7 @@ for blend, min_psnr in (("composite", 45), ("maximum", 60), ("minimum", 60), ("a
 run("parallel", image, 32, parallel=True)
 run("inside", image, 22, inside=True)
 run("opaque", image, 42, opaque=True)
+run("opaque_msaa", image, 42, opaque=True, multisamples=8)  # depth read from MSAA samples
 run("nearest", image, 40, interpolation="nearest")
 
 # Every scalar type: the same field, shifted and scaled into the type.
