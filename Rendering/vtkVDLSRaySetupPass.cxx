@@ -54,7 +54,8 @@ void ToFloat(const glm::dmat4& m, float out[16])
 }
 
 bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::RayFrame& frame,
-  int width, int height, double sampleDistance, int maxSamples, vtkTextureObject* depth)
+  int width, int height, double sampleDistance, int maxSamples, vtkTextureObject* depth,
+  double nearNdc)
 {
   vtkOpenGLState* state = context->GetState();
   if (!this->Framebuffer || width != this->Width || height != this->Height ||
@@ -125,6 +126,7 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
   const float size[2] = { float(width), float(height) };
   program->SetUniform2f("u_targetSize", size);
   program->SetUniformi("u_maxSamples", maxSamples);
+  program->SetUniformf("u_nearNdc", static_cast<float>(nearNdc));
   program->SetUniformi("u_useDepth", depth || this->MultisampleDepth ? 1 : 0);
   if (depth)
   {

@@ -37,7 +37,7 @@ public:
    * geometry's depth (window depth in [0, 1]) or null. Returns false on a GL failure.
    */
   bool Render(vtkOpenGLRenderWindow* context, const vdls::RayFrame& frame, int width, int height,
-    double sampleDistance, int maxSamples, vtkTextureObject* depth);
+    double sampleDistance, int maxSamples, vtkTextureObject* depth, double nearNdc = -1.0);
 
   /**
    * Draws the proxy box of the last Render() (back faces) with `program`, which must take

@@ -35,6 +35,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -578,7 +579,14 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->RaySetup->SetHullBoxes(hull, eyeInside);
   this->NumberOfProxyBoxesLastRender = static_cast<int>(hull.size());
   vtkTextureObject* depth = this->CaptureDepth(ren, context, viewport);
-  if (!this->RaySetup->Render(context, frame, width, height, d, maxSamples, depth))
+  // Rays of an eye inside the volume start where VTK's start: on the near plane pushed
+  // inward by a thousandth of the clipping range.
+  double range[2];
+  camera->GetClippingRange(range);
+  const double inward = std::max(0.001 * (range[1] - range[0]), 1000.0 * FLT_EPSILON);
+  const glm::dvec4 nearPoint = viewToClip * glm::dvec4(0.0, 0.0, -(range[0] + inward), 1.0);
+  const double nearNdc = std::min(1.0, std::max(-1.0, nearPoint.z / nearPoint.w));
+  if (!this->RaySetup->Render(context, frame, width, height, d, maxSamples, depth, nearNdc))
   {
     vtkErrorMacro("The ray set-up pass failed: this context lacks float render targets or "
                   "could not compile the VDLS shaders.");
@@ -637,6 +645,11 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   s.GradientRange[1] = 0.0f;
   ToFloat3x3(frame.GradientIndexToView, s.GradientToView);
   ToFloat3x3(frame.IndexToViewLinear, s.IndexToView);
+  const glm::dvec4 origin = frame.WorldToView * frame.IndexToWorld * glm::dvec4(0, 0, 0, 1);
+  for (int c = 0; c < 3; ++c)
+  {
+    s.IndexToViewOrigin[c] = static_cast<float>(origin[c]);
+  }
   s.Ka = static_cast<float>(prop->GetAmbient(0));
   s.Kd = static_cast<float>(prop->GetDiffuse(0));
   s.Ks = static_cast<float>(prop->GetSpecular(0));

@@ -24,6 +24,7 @@ uniform vec2 u_valueToData;    // data value = value * x + y
 uniform vec2 u_gradientRange;  // gradient opacity table: |g| -> (|g| - y) * x
 uniform mat3 u_gradientToView;
 uniform mat3 u_indexToView;
+uniform vec3 u_indexToViewOrigin; // view-space position of index (0, 0, 0)
 uniform vec3 u_ambient;        // per-light sums are done on the CPU where possible
 uniform float u_ka;
 uniform float u_kd;
@@ -126,7 +127,10 @@ void main()
   vec3 entry = texelFetch(u_entry, px, 0).xyz;
   int end = min(n, u_firstLayer + u_layerCount);
 #if VDLS_SHADE
-  vec3 viewDir = -normalize(u_indexToView * dv.xyz);
+  // The direction to the eye from the ray's entry, as VTK's ray caster takes it (also for
+  // parallel projection); headlights shine along it.
+  vec3 entryView = u_indexToView * entry + u_indexToViewOrigin;
+  vec3 viewDir = length(entryView) > 0.0 ? -normalize(entryView) : -normalize(u_indexToView * dv.xyz);
 #endif
 
 #if VDLS_BLEND == 0 || VDLS_BLEND == 5

@@ -24,6 +24,7 @@ uniform sampler2D u_depth;
 #endif
 uniform int u_useDepth;
 uniform int u_maxSamples;
+uniform float u_nearNdc; // where rays start at the latest: VTK's near plane, pushed inward
 // Space leaping: window depths of the nearest entry into and the farthest exit from the
 // visible homo-region boxes (u_useHull), or the near plane for the entry (u_hullFromNear,
 // when the eye is inside a box). The sample lattice stays anchored at the volume's entry,
@@ -43,7 +44,7 @@ void main()
 {
   vec2 uv = gl_FragCoord.xy / u_targetSize;
   vec2 ndc = uv * 2.0 - 1.0;
-  vec3 a = unproject(ndc, -1.0);
+  vec3 a = unproject(ndc, u_nearNdc);
   vec3 b = unproject(ndc, gl_FragCoord.z * 2.0 - 1.0);
   vec3 dir = b - a;
 

@@ -43,8 +43,8 @@ image = phantoms.to_image(head)
 for blend, min_psnr in (("composite", 45), ("maximum", 60), ("minimum", 60), ("average", 45),
                         ("additive", 45), ("isosurface", 55)):
     run(blend, image, min_psnr, blend=blend)
-run("parallel", image, 32, parallel=True)
-run("inside", image, 22, inside=True)
+run("parallel", image, 47, parallel=True)
+run("inside", image, 38, inside=True)
 run("opaque", image, 42, opaque=True)
 run("opaque_msaa", image, 42, opaque=True, multisamples=8)  # depth read from MSAA samples
 run("nearest", image, 40, interpolation="nearest")
