@@ -313,6 +313,7 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
   this->Current.ColorTable->Activate();
   p->SetUniformi("u_colorTable", this->Current.ColorTable->GetTextureUnit());
   p->SetUniform2f("u_valueToTable", this->Current.ValueToTable);
+  p->SetUniform2f("u_finalColor", this->Current.FinalColor);
 
   vtkOpenGLState::ScopedglViewport savedViewport(state);
   vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);

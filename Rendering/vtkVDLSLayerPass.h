@@ -75,6 +75,7 @@ public:
     int NumberOfIsoValues = 0;
     float IsoValues[8] = {};
     float AverageRange[2] = { -1e30f, 1e30f };
+    float FinalColor[2] = { 1.0f, 0.5f }; // window, level
   };
 
   /**

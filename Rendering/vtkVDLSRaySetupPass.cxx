@@ -127,6 +127,7 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
   program->SetUniform2f("u_targetSize", size);
   program->SetUniformi("u_maxSamples", maxSamples);
   program->SetUniformf("u_nearNdc", static_cast<float>(nearNdc));
+  program->SetUniformi("u_jitter", this->Jittering ? 1 : 0);
   program->SetUniformi("u_useDepth", depth || this->MultisampleDepth ? 1 : 0);
   if (depth)
   {

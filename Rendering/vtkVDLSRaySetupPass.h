@@ -45,6 +45,9 @@ public:
    */
   void DrawProxy(vtkShaderProgram* program);
 
+  /** Jittered first samples (VTK's UseJittering). */
+  void SetJittering(bool on) { this->Jittering = on; }
+
   /**
    * Opaque depth from a multisampled window: the GL name of its depth texture (a
    * GL_TEXTURE_2D_MULTISAMPLE; 0: none) and the renderer's viewport {x, y, w, h} in it. The
@@ -109,6 +112,7 @@ private:
   vtkSmartPointer<vtkTextureObject> HullEntry;
   vtkSmartPointer<vtkTextureObject> HullExit;
   unsigned int MultisampleDepth = 0;
+  bool Jittering = false;
   int DepthViewport[4] = { 0, 0, 1, 1 };
   glm::dmat4 IndexToClip{ 1.0 };
   int Width = 0;

@@ -483,7 +483,13 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
 
   double d = this->SampleDistance;
-  if (this->AutoAdjustSampleDistances)
+  if (!this->AutoAdjustSampleDistances && this->LockSampleDistanceToInputSpacing)
+  {
+    double spacing[3];
+    input->GetSpacing(spacing);
+    d = this->SpacingAdjustedSampleDistance(spacing, extent);
+  }
+  else if (this->AutoAdjustSampleDistances)
   {
     // As VTK: the smallest world spacing of the volume.
     const double* spacing = input->GetSpacing();
@@ -586,6 +592,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const double inward = std::max(0.001 * (range[1] - range[0]), 1000.0 * FLT_EPSILON);
   const glm::dvec4 nearPoint = viewToClip * glm::dvec4(0.0, 0.0, -(range[0] + inward), 1.0);
   const double nearNdc = std::min(1.0, std::max(-1.0, nearPoint.z / nearPoint.w));
+  this->RaySetup->SetJittering(this->UseJittering != 0);
   if (!this->RaySetup->Render(context, frame, width, height, d, maxSamples, depth, nearNdc))
   {
     vtkErrorMacro("The ray set-up pass failed: this context lacks float render targets or "
@@ -650,6 +657,8 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     s.IndexToViewOrigin[c] = static_cast<float>(origin[c]);
   }
+  s.FinalColor[0] = this->FinalColorWindow != 0.0f ? this->FinalColorWindow : 1.0f;
+  s.FinalColor[1] = this->FinalColorLevel;
   s.Ka = static_cast<float>(prop->GetAmbient(0));
   s.Kd = static_cast<float>(prop->GetDiffuse(0));
   s.Ks = static_cast<float>(prop->GetSpecular(0));
@@ -805,6 +814,11 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
+  os << indent << "LockSampleDistanceToInputSpacing: " << this->LockSampleDistanceToInputSpacing
+     << "\n";
+  os << indent << "UseJittering: " << this->UseJittering << "\n";
+  os << indent << "FinalColorWindow: " << this->FinalColorWindow << "\n";
+  os << indent << "FinalColorLevel: " << this->FinalColorLevel << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "LayersPerPass: " << this->LayersPerPass << "\n";
   os << indent << "TraversalOrder: "

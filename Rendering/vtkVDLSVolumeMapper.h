@@ -65,6 +65,39 @@ public:
 
   ///@{
   /**
+   * As vtkGPUVolumeRayCastMapper: with AutoAdjustSampleDistances off, lock the sample
+   * distance to the input spacing (vtkVolumeMapper::SpacingAdjustedSampleDistance); off by
+   * default.
+   */
+  vtkSetClampMacro(LockSampleDistanceToInputSpacing, vtkTypeBool, 0, 1);
+  vtkGetMacro(LockSampleDistanceToInputSpacing, vtkTypeBool);
+  vtkBooleanMacro(LockSampleDistanceToInputSpacing, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * As vtkGPUVolumeRayCastMapper: offset each ray's first sample by a per-pixel
+   * pseudo-random fraction of a step (trades wood-grain artefacts for noise; off by
+   * default).
+   */
+  vtkSetClampMacro(UseJittering, vtkTypeBool, 0, 1);
+  vtkGetMacro(UseJittering, vtkTypeBool);
+  vtkBooleanMacro(UseJittering, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * As vtkGPUVolumeRayCastMapper: the final colour is scaled by window and level,
+   * rgb' = rgb / window + (0.5 - level / window) alpha (defaults 1 and 0.5: unchanged).
+   */
+  vtkSetMacro(FinalColorWindow, float);
+  vtkGetMacro(FinalColorWindow, float);
+  vtkSetMacro(FinalColorLevel, float);
+  vtkGetMacro(FinalColorLevel, float);
+  ///@}
+
+  ///@{
+  /**
    * Pixels per ray along each axis of the image (default 1: one ray per pixel; 2: a quarter
    * of the rays, upsampled bilinearly).
    */
@@ -235,6 +268,10 @@ protected:
     vtkRenderer* ren, vtkOpenGLRenderWindow* context, const int viewport[4]);
 
   double SampleDistance = 1.0;
+  vtkTypeBool LockSampleDistanceToInputSpacing = 0;
+  vtkTypeBool UseJittering = 0;
+  float FinalColorWindow = 1.0f;
+  float FinalColorLevel = 0.5f;
   vtkTypeBool AutoAdjustSampleDistances = 1;
   double ImageSampleDistance = 1.0;
   int LayersPerPass = 16;

@@ -24,6 +24,7 @@ uniform sampler2D u_depth;
 #endif
 uniform int u_useDepth;
 uniform int u_maxSamples;
+uniform int u_jitter;    // VTK's UseJittering: first sample at a random fraction of a step
 uniform float u_nearNdc; // where rays start at the latest: VTK's near plane, pushed inward
 // Space leaping: window depths of the nearest entry into and the farthest exit from the
 // visible homo-region boxes (u_useHull), or the near plane for the entry (u_hullFromNear,
@@ -110,6 +111,12 @@ void main()
     }
   }
   float n = kLast >= kFirst ? min(kLast - kFirst + 1.0, float(u_maxSamples)) : 0.0;
-  gl_FragData[0] = vec4(a + tEntry * dir + kFirst * step, 1.0);
+  float offset = kFirst;
+  if (u_jitter != 0)
+  {
+    // A per-pixel hash in [0, 1): the lattice starts that fraction of a step past the entry.
+    offset += fract(sin(dot(gl_FragCoord.xy, vec2(12.9898, 78.233))) * 43758.5453) - 1.0;
+  }
+  gl_FragData[0] = vec4(a + tEntry * dir + offset * step, 1.0);
   gl_FragData[1] = vec4(step, n);
 }

@@ -8,19 +8,25 @@ uniform sampler2D u_accumulation;
 uniform vec4 u_viewport;
 uniform sampler2D u_colorTable;
 uniform vec2 u_valueToTable;
+uniform vec2 u_finalColor; // window, level (VTK's FinalColorWindow / Level)
+
+vec4 finalColor(vec4 c)
+{
+  return vec4(c.rgb / u_finalColor.x + (0.5 - u_finalColor.y / u_finalColor.x) * c.a, c.a);
+}
 
 void main()
 {
   vec4 acc = texture(u_accumulation, (gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw);
 #if VDLS_BLEND == 0 || VDLS_BLEND == 5
-  gl_FragData[0] = acc;
+  gl_FragData[0] = finalColor(acc);
 #elif VDLS_BLEND == 1 || VDLS_BLEND == 2
   if (abs(acc.r) >= 1e29)
   {
     discard;
   }
   vec4 c = texture(u_colorTable, vec2(acc.r * u_valueToTable.x + u_valueToTable.y, 0.5));
-  gl_FragData[0] = vec4(c.rgb * c.a, c.a);
+  gl_FragData[0] = finalColor(vec4(c.rgb * c.a, c.a));
 #elif VDLS_BLEND == 3
   // Mean of the sums: grey, opaque (as VTK).
   if (acc.g <= 0.0)
@@ -28,12 +34,12 @@ void main()
     discard;
   }
   float mean = clamp(acc.r / acc.g, 0.0, 1.0);
-  gl_FragData[0] = vec4(vec3(mean), 1.0);
+  gl_FragData[0] = finalColor(vec4(vec3(mean), 1.0));
 #elif VDLS_BLEND == 4
   if (acc.g <= 0.0)
   {
     discard; // no ray through the volume here
   }
-  gl_FragData[0] = vec4(vec3(clamp(acc.r, 0.0, 1.0)), 1.0);
+  gl_FragData[0] = finalColor(vec4(vec3(clamp(acc.r, 0.0, 1.0)), 1.0));
 #endif
 }
