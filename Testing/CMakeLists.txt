@@ -10,6 +10,13 @@ if (VDLS_WRAP_PYTHON)
     BASELINE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baseline")
   vdls_add_python_test(vdlsPython.TestDemo
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestDemo.py")
+  # The command-line launcher on every volume format, and the Python examples.
+  vdls_add_python_test(vdlsPython.TestVDLSRender
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVDLSRender.py"
+    ARGS "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/vdls-render")
+  vdls_add_python_test(vdlsPython.TestExamples
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestExamples.py"
+    ARGS "${CMAKE_SOURCE_DIR}/Examples")
 endif ()
 
 # Install the build into a scratch prefix, then build and run a downstream project that
