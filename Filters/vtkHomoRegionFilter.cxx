@@ -12,6 +12,7 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
+#include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
@@ -20,6 +21,7 @@
 #include "vtkStreamingDemandDrivenPipeline.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 vtkStandardNewMacro(vtkHomoRegionFilter);
@@ -80,20 +82,20 @@ bool ToScalarKind(int vtkType, vdls::ScalarKind& kind)
 }
 
 // World-space corners of an inclusive index extent, honouring origin, spacing and direction.
-void ExtentBounds(vtkImageData* image, const std::array<int, 6>& e, double bounds[6])
+// World bounds of an inclusive index extent under the affine index-to-physical map `m`
+// (row-major 4x4: origin, spacing and direction): the centre maps to the centre, and the
+// half-size to |linear part| x half-size.
+void ExtentBounds(const double m[16], const std::array<int, 6>& e, double bounds[6])
 {
-  bounds[0] = bounds[2] = bounds[4] = VTK_DOUBLE_MAX;
-  bounds[1] = bounds[3] = bounds[5] = VTK_DOUBLE_MIN;
-  for (int c = 0; c < 8; ++c)
+  const double c[3] = { 0.5 * (e[0] + e[1]), 0.5 * (e[2] + e[3]), 0.5 * (e[4] + e[5]) };
+  const double h[3] = { 0.5 * (e[1] - e[0]), 0.5 * (e[3] - e[2]), 0.5 * (e[5] - e[4]) };
+  for (int a = 0; a < 3; ++a)
   {
-    double ijk[3] = { double(e[c & 1]), double(e[2 + ((c >> 1) & 1)]), double(e[4 + (c >> 2)]) };
-    double xyz[3];
-    image->TransformContinuousIndexToPhysicalPoint(ijk, xyz);
-    for (int a = 0; a < 3; ++a)
-    {
-      bounds[2 * a] = std::min(bounds[2 * a], xyz[a]);
-      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], xyz[a]);
-    }
+    const double* row = m + 4 * a;
+    const double center = row[0] * c[0] + row[1] * c[1] + row[2] * c[2] + row[3];
+    const double half = std::abs(row[0]) * h[0] + std::abs(row[1]) * h[1] + std::abs(row[2]) * h[2];
+    bounds[2 * a] = center - half;
+    bounds[2 * a + 1] = center + half;
   }
 }
 
@@ -163,6 +165,72 @@ int vtkHomoRegionFilter::RequestUpdateExtent(
   return 1;
 }
 
+bool vtkHomoRegionFilter::CheckRegionInput(
+  vtkImageData* input, vtkDataArray*& scalars, vdls::ScalarKind& kind)
+{
+  scalars = nullptr;
+  int dims[3];
+  input->GetDimensions(dims);
+  if (input->GetNumberOfPoints() <= 0 || dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0)
+  {
+    vtkErrorMacro("Input image is empty.");
+    return false;
+  }
+  vtkDataArray* array = input->GetPointData()->GetScalars();
+  if (!array)
+  {
+    vtkErrorMacro("Input has no point scalars (cell scalars are not supported).");
+    return false;
+  }
+  if (array->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro("Input scalars have " << array->GetNumberOfComponents()
+                                        << " components; exactly one is required.");
+    return false;
+  }
+  if (array->GetNumberOfTuples() != input->GetNumberOfPoints())
+  {
+    vtkErrorMacro("Input scalars have " << array->GetNumberOfTuples() << " tuples for "
+                                        << input->GetNumberOfPoints() << " points.");
+    return false;
+  }
+  if (!ToScalarKind(array->GetDataType(), kind) || !array->HasStandardMemoryLayout())
+  {
+    vtkErrorMacro("Unsupported scalar type " << array->GetDataTypeAsString() << ".");
+    return false;
+  }
+  scalars = array;
+  return true;
+}
+
+vdls::HomoRegionOptions vtkHomoRegionFilter::GetRegionOptions()
+{
+  vdls::HomoRegionOptions options;
+  options.NumberOfBuckets = this->NumberOfBuckets;
+  options.UseBucketRange = this->UseBucketRange;
+  options.ForceRangeBuckets = this->UseBucketRange;
+  options.BucketRange = { { this->BucketRange[0], this->BucketRange[1] } };
+  options.Progress = [this](double f) { this->UpdateProgress(0.9 * f); };
+  options.Abort = [this]() { return this->GetAbortExecute() != 0; };
+  return options;
+}
+
+std::unique_ptr<vdls::HomoRegionSet> vtkHomoRegionFilter::ComputeRegions(vtkImageData* input)
+{
+  vtkDataArray* scalars = nullptr;
+  vdls::ScalarKind kind;
+  if (!this->CheckRegionInput(input, scalars, kind))
+  {
+    return nullptr;
+  }
+  int dims[3];
+  input->GetDimensions(dims);
+  const int* extent = input->GetExtent();
+  const int origin[3] = { extent[0], extent[2], extent[4] };
+  return std::make_unique<vdls::HomoRegionSet>(vdls::ComputeHomoRegions(
+    kind, scalars->GetVoidPointer(0), dims, origin, this->GetRegionOptions()));
+}
+
 int vtkHomoRegionFilter::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -175,50 +243,11 @@ int vtkHomoRegionFilter::RequestData(
     vtkErrorMacro("Input must be vtkImageData.");
     return 0;
   }
-  int dims[3];
-  input->GetDimensions(dims);
-  if (input->GetNumberOfPoints() <= 0 || dims[0] <= 0 || dims[1] <= 0 || dims[2] <= 0)
+  std::unique_ptr<vdls::HomoRegionSet> regions = this->ComputeRegions(input);
+  if (!regions)
   {
-    vtkErrorMacro("Input image is empty.");
     return 0;
   }
-  vtkDataArray* scalars = input->GetPointData()->GetScalars();
-  if (!scalars)
-  {
-    vtkErrorMacro("Input has no point scalars (cell scalars are not supported).");
-    return 0;
-  }
-  if (scalars->GetNumberOfComponents() != 1)
-  {
-    vtkErrorMacro("Input scalars have " << scalars->GetNumberOfComponents()
-                                        << " components; exactly one is required.");
-    return 0;
-  }
-  if (scalars->GetNumberOfTuples() != input->GetNumberOfPoints())
-  {
-    vtkErrorMacro("Input scalars have " << scalars->GetNumberOfTuples() << " tuples for "
-                                        << input->GetNumberOfPoints() << " points.");
-    return 0;
-  }
-  vdls::ScalarKind kind;
-  if (!ToScalarKind(scalars->GetDataType(), kind) || !scalars->HasStandardMemoryLayout())
-  {
-    vtkErrorMacro("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
-    return 0;
-  }
-
-  vdls::HomoRegionOptions options;
-  options.NumberOfBuckets = this->NumberOfBuckets;
-  options.UseBucketRange = this->UseBucketRange;
-  options.ForceRangeBuckets = this->UseBucketRange;
-  options.BucketRange = { { this->BucketRange[0], this->BucketRange[1] } };
-  options.Progress = [this](double f) { this->UpdateProgress(0.9 * f); };
-  options.Abort = [this]() { return this->GetAbortExecute() != 0; };
-  const int* extent = input->GetExtent();
-  const int origin[3] = { extent[0], extent[2], extent[4] };
-
-  auto regions = std::make_unique<vdls::HomoRegionSet>(
-    vdls::ComputeHomoRegions(kind, scalars->GetVoidPointer(0), dims, origin, options));
   if (regions->Status == vdls::HomoRegionStatus::InvalidInput)
   {
     vtkErrorMacro("Homo-regions: " << regions->ErrorMessage);
@@ -252,19 +281,22 @@ int vtkHomoRegionFilter::RequestData(
   rangeArray->SetName("RegionValueRange");
   rangeArray->SetNumberOfComponents(2);
   rangeArray->SetNumberOfTuples(n);
+  // Millions of regions on noisy data: fill the arrays through their raw pointers.
+  const double* indexToPhysical = &input->GetIndexToPhysicalMatrix()->Element[0][0];
+  int* extentPtr = extentArray->WritePointer(0, 6 * n);
+  double* boundsPtr = boundsArray->WritePointer(0, 6 * n);
+  int* bucketPtr = bucketArray->WritePointer(0, n);
+  vtkIdType* countPtr = countArray->WritePointer(0, n);
+  double* rangePtr = rangeArray->WritePointer(0, 2 * n);
   for (vtkIdType r = 0; r < n; ++r)
   {
     const auto& e = out.Extent[r];
-    for (int c = 0; c < 6; ++c)
-    {
-      extentArray->SetTypedComponent(r, c, e[c]);
-    }
-    double b[6];
-    ExtentBounds(input, e, b);
-    boundsArray->SetTypedTuple(r, b);
-    bucketArray->SetValue(r, out.Bucket[r]);
-    countArray->SetValue(r, static_cast<vtkIdType>(out.VoxelCount[r]));
-    rangeArray->SetTypedTuple(r, out.ValueRange[r].data());
+    std::copy(e.begin(), e.end(), extentPtr + 6 * r);
+    ExtentBounds(indexToPhysical, e, boundsPtr + 6 * r);
+    bucketPtr[r] = out.Bucket[r];
+    countPtr[r] = static_cast<vtkIdType>(out.VoxelCount[r]);
+    rangePtr[2 * r] = out.ValueRange[r][0];
+    rangePtr[2 * r + 1] = out.ValueRange[r][1];
   }
   vtkFieldData* fd = output->GetFieldData();
   fd->AddArray(extentArray);

@@ -40,7 +40,9 @@ class vtkPolyData;
 
 namespace vdls
 {
+struct HomoRegionOptions;
 struct HomoRegionSet;
+enum class ScalarKind;
 }
 
 class VDLSFILTERS_EXPORT vtkHomoRegionFilter : public vtkImageAlgorithm
@@ -161,6 +163,33 @@ protected:
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+#if !defined(__VTK_WRAP__)
+  /**
+   * Subclass hook: the regions that RequestData() turns into the output (field data,
+   * geometry, GetRegionSet()). The default checks the input with CheckRegionInput() and runs
+   * vdls::ComputeHomoRegions() on the whole image with GetRegionOptions(). Return null after
+   * reporting an error to fail the update; a set with Status Aborted gives an empty output.
+   * Extents must be in the input's index space (they are mapped to world coordinates with
+   * the input's origin, spacing and direction). vtkPHomoRegionFilter overrides it to label
+   * only its piece, with a bucket range reduced over all ranks, and to merge the regions that
+   * cross pieces.
+   */
+  virtual std::unique_ptr<vdls::HomoRegionSet> ComputeRegions(vtkImageData* input);
+
+  /**
+   * The input checks of the default ComputeRegions(): a non-empty image with one-component
+   * point scalars of a supported type, in standard memory layout. Fills `scalars` and `kind`
+   * and returns true, or reports the error and returns false.
+   */
+  bool CheckRegionInput(vtkImageData* input, vtkDataArray*& scalars, vdls::ScalarKind& kind);
+
+  /**
+   * vdls::ComputeHomoRegions() options from this filter's settings (NumberOfBuckets,
+   * UseBucketRange, BucketRange) with progress (up to 0.9) and abort callbacks.
+   */
+  vdls::HomoRegionOptions GetRegionOptions();
+#endif
 
   int OutputMode = REGIONS;
   int NumberOfBuckets = 256;
