@@ -263,47 +263,50 @@ int vtkHomoRegionFilter::RequestData(
   const vdls::HomoRegionSet& out = this->OutputMode == BUCKETS ? bucketBoxes : *regions;
   const vtkIdType n = static_cast<vtkIdType>(out.GetNumberOfRegions());
 
-  vtkNew<vtkIntArray> extentArray;
-  extentArray->SetName("RegionExtent");
-  extentArray->SetNumberOfComponents(6);
-  extentArray->SetNumberOfTuples(n);
-  vtkNew<vtkDoubleArray> boundsArray;
-  boundsArray->SetName("RegionBounds");
-  boundsArray->SetNumberOfComponents(6);
-  boundsArray->SetNumberOfTuples(n);
-  vtkNew<vtkIntArray> bucketArray;
-  bucketArray->SetName("RegionBucket");
-  bucketArray->SetNumberOfTuples(n);
-  vtkNew<vtkIdTypeArray> countArray;
-  countArray->SetName("RegionVoxelCount");
-  countArray->SetNumberOfTuples(n);
-  vtkNew<vtkDoubleArray> rangeArray;
-  rangeArray->SetName("RegionValueRange");
-  rangeArray->SetNumberOfComponents(2);
-  rangeArray->SetNumberOfTuples(n);
-  // Millions of regions on noisy data: fill the arrays through their raw pointers.
-  const double* indexToPhysical = &input->GetIndexToPhysicalMatrix()->Element[0][0];
-  int* extentPtr = extentArray->WritePointer(0, 6 * n);
-  double* boundsPtr = boundsArray->WritePointer(0, 6 * n);
-  int* bucketPtr = bucketArray->WritePointer(0, n);
-  vtkIdType* countPtr = countArray->WritePointer(0, n);
-  double* rangePtr = rangeArray->WritePointer(0, 2 * n);
-  for (vtkIdType r = 0; r < n; ++r)
+  if (this->GenerateFieldData)
   {
-    const auto& e = out.Extent[r];
-    std::copy(e.begin(), e.end(), extentPtr + 6 * r);
-    ExtentBounds(indexToPhysical, e, boundsPtr + 6 * r);
-    bucketPtr[r] = out.Bucket[r];
-    countPtr[r] = static_cast<vtkIdType>(out.VoxelCount[r]);
-    rangePtr[2 * r] = out.ValueRange[r][0];
-    rangePtr[2 * r + 1] = out.ValueRange[r][1];
+    vtkNew<vtkIntArray> extentArray;
+    extentArray->SetName("RegionExtent");
+    extentArray->SetNumberOfComponents(6);
+    extentArray->SetNumberOfTuples(n);
+    vtkNew<vtkDoubleArray> boundsArray;
+    boundsArray->SetName("RegionBounds");
+    boundsArray->SetNumberOfComponents(6);
+    boundsArray->SetNumberOfTuples(n);
+    vtkNew<vtkIntArray> bucketArray;
+    bucketArray->SetName("RegionBucket");
+    bucketArray->SetNumberOfTuples(n);
+    vtkNew<vtkIdTypeArray> countArray;
+    countArray->SetName("RegionVoxelCount");
+    countArray->SetNumberOfTuples(n);
+    vtkNew<vtkDoubleArray> rangeArray;
+    rangeArray->SetName("RegionValueRange");
+    rangeArray->SetNumberOfComponents(2);
+    rangeArray->SetNumberOfTuples(n);
+    // Millions of regions on noisy data: fill the arrays through their raw pointers.
+    const double* indexToPhysical = &input->GetIndexToPhysicalMatrix()->Element[0][0];
+    int* extentPtr = extentArray->WritePointer(0, 6 * n);
+    double* boundsPtr = boundsArray->WritePointer(0, 6 * n);
+    int* bucketPtr = bucketArray->WritePointer(0, n);
+    vtkIdType* countPtr = countArray->WritePointer(0, n);
+    double* rangePtr = rangeArray->WritePointer(0, 2 * n);
+    for (vtkIdType r = 0; r < n; ++r)
+    {
+      const auto& e = out.Extent[r];
+      std::copy(e.begin(), e.end(), extentPtr + 6 * r);
+      ExtentBounds(indexToPhysical, e, boundsPtr + 6 * r);
+      bucketPtr[r] = out.Bucket[r];
+      countPtr[r] = static_cast<vtkIdType>(out.VoxelCount[r]);
+      rangePtr[2 * r] = out.ValueRange[r][0];
+      rangePtr[2 * r + 1] = out.ValueRange[r][1];
+    }
+    vtkFieldData* fd = output->GetFieldData();
+    fd->AddArray(extentArray);
+    fd->AddArray(boundsArray);
+    fd->AddArray(bucketArray);
+    fd->AddArray(countArray);
+    fd->AddArray(rangeArray);
   }
-  vtkFieldData* fd = output->GetFieldData();
-  fd->AddArray(extentArray);
-  fd->AddArray(boundsArray);
-  fd->AddArray(bucketArray);
-  fd->AddArray(countArray);
-  fd->AddArray(rangeArray);
   this->UpdateProgress(0.95);
 
   if (this->GenerateGeometry)
@@ -402,6 +405,7 @@ void vtkHomoRegionFilter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BucketRange: " << this->BucketRange[0] << ", " << this->BucketRange[1] << "\n";
   os << indent << "UseBucketRange: " << this->UseBucketRange << "\n";
   os << indent << "GenerateGeometry: " << this->GenerateGeometry << "\n";
+  os << indent << "GenerateFieldData: " << this->GenerateFieldData << "\n";
   os << indent << "MinimumGeometryVoxelCount: " << this->MinimumGeometryVoxelCount << "\n";
   os << indent << "MaximumNumberOfGeometryBoxes: " << this->MaximumNumberOfGeometryBoxes << "\n";
   os << indent << "NumberOfRegions: " << this->GetNumberOfRegions() << "\n";

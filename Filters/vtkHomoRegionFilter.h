@@ -14,7 +14,8 @@
  * world coordinates, with cell data `RegionId`, and field data with one tuple per region:
  * `RegionExtent` (6 ints, inclusive index extent), `RegionBounds` (6 doubles, world),
  * `RegionBucket` (int), `RegionVoxelCount` (id type), `RegionValueRange` (2 doubles). The
- * field data always lists every region; geometry can be limited to regions of at least
+ * field data (unless GenerateFieldData is off) lists every region;
+ * geometry can be limited to regions of at least
  * MinimumGeometryVoxelCount voxels and to the MaximumNumberOfGeometryBoxes largest ones, so
  * that noisy data with millions of regions does not explode the output.
  *
@@ -108,6 +109,17 @@ public:
 
   ///@{
   /**
+   * Whether to emit the per-region field data arrays (default on). Off keeps only the
+   * region set for ComputeVisibleBoxes() and GetRegionSet(): what the mapper needs, at about
+   * half the memory on noisy data.
+   */
+  vtkSetMacro(GenerateFieldData, bool);
+  vtkGetMacro(GenerateFieldData, bool);
+  vtkBooleanMacro(GenerateFieldData, bool);
+  ///@}
+
+  ///@{
+  /**
    * Geometry only for regions of at least this many voxels (default 1: all).
    */
   vtkSetClampMacro(MinimumGeometryVoxelCount, vtkIdType, 1, VTK_ID_MAX);
@@ -196,6 +208,7 @@ protected:
   double BucketRange[2] = { 0.0, 1.0 };
   bool UseBucketRange = false;
   bool GenerateGeometry = true;
+  bool GenerateFieldData = true;
   vtkIdType MinimumGeometryVoxelCount = 1;
   vtkIdType MaximumNumberOfGeometryBoxes = 100000;
   vtkIdType LastCoveredVoxels = 0;

@@ -304,6 +304,7 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
   {
     this->Regions = vtkSmartPointer<vtkHomoRegionFilter>::New();
     this->Regions->GenerateGeometryOff();
+    this->Regions->GenerateFieldDataOff(); // the region set is all the mapper reads
   }
   this->Regions->SetInputData(input);
   const vtkMTimeType before = this->Regions->GetOutput()->GetMTime();

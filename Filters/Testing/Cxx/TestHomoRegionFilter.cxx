@@ -138,6 +138,17 @@ int TestHomoRegionFilter(int, char*[])
     return Fail("MinimumGeometryVoxelCount");
   }
 
+  // Without field data the region set stays for the query.
+  filter->GenerateFieldDataOff();
+  filter->Update();
+  if (filter->GetOutput()->GetFieldData()->GetArray("RegionExtent") ||
+    filter->GetNumberOfRegions() != 3)
+  {
+    return Fail("GenerateFieldDataOff");
+  }
+  filter->GenerateFieldDataOn();
+  filter->Update();
+
   // The query: only 30..200 visible -> the 30 voxel and the 200 region, one box covering them.
   vtkNew<vtkPiecewiseFunction> opacity;
   opacity->AddPoint(0, 0.0);
