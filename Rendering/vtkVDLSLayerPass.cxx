@@ -198,6 +198,7 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
   p->SetUniform2f("u_gradientRange", s.GradientRange);
   p->SetUniformMatrix3x3("u_gradientToView", const_cast<float*>(s.GradientToView));
   p->SetUniformMatrix3x3("u_indexToView", const_cast<float*>(s.IndexToView));
+  p->SetUniformMatrix3x3("u_gradientToPhysical", const_cast<float*>(s.GradientToPhysical));
   p->SetUniform3f("u_indexToViewOrigin", s.IndexToViewOrigin);
   p->SetUniform3f("u_ambient", s.Ambient);
   p->SetUniformf("u_ka", s.Ka);

@@ -64,6 +64,7 @@ public:
     float GradientRange[2] = { 1, 0 };
     float GradientToView[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
     float IndexToView[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+    float GradientToPhysical[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
     float IndexToViewOrigin[3] = { 0, 0, 0 };
     float Ambient[3] = { 1, 1, 1 };
     float Ka = 0, Kd = 1, Ks = 0, SpecularPower = 1;

@@ -246,7 +246,7 @@ void vtkVDLSRaySetupPass::Draw(Geometry& g, vtkShaderProgram* program, bool back
   g.Indices->Bind();
   vtkOpenGLState::ScopedglEnableDisable cull(state, GL_CULL_FACE);
   state->vtkglEnable(GL_CULL_FACE);
-  state->vtkglCullFace(backFaces ? GL_FRONT : GL_BACK);
+  state->vtkglCullFace(backFaces != this->Mirrored ? GL_FRONT : GL_BACK);
   glDrawElements(GL_TRIANGLES, g.NumberOfIndices, GL_UNSIGNED_INT, nullptr);
   state->vtkglCullFace(GL_BACK);
   g.VAO->Release();

@@ -45,6 +45,9 @@ public:
    */
   void DrawProxy(vtkShaderProgram* program);
 
+  /** The index-to-world map mirrors (negative determinant): front and back faces swap. */
+  void SetMirrored(bool on) { this->Mirrored = on; }
+
   /** Jittered first samples (VTK's UseJittering). */
   void SetJittering(bool on) { this->Jittering = on; }
 
@@ -113,6 +116,7 @@ private:
   vtkSmartPointer<vtkTextureObject> HullExit;
   unsigned int MultisampleDepth = 0;
   bool Jittering = false;
+  bool Mirrored = false;
   int DepthViewport[4] = { 0, 0, 1, 1 };
   glm::dmat4 IndexToClip{ 1.0 };
   int Width = 0;

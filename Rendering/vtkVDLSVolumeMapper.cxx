@@ -45,6 +45,31 @@ vtkStandardNewMacro(vtkVDLSVolumeMapper);
 
 namespace
 {
+// Whether the near plane's rectangle (the four corners of NDC z = -1, in index space) meets
+// `b`, padded by `pad`: the eye is then inside, or at the face of, the box.
+bool NearPlaneMeetsBox(const vdls::Box& b, const glm::dmat4& clipToIndex, double pad = 0.0)
+{
+  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+  for (int c = 0; c < 4; ++c)
+  {
+    const glm::dvec4 p = clipToIndex * glm::dvec4(c & 1 ? 1 : -1, c & 2 ? 1 : -1, -1, 1);
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::min(lo[a], p[a] / p.w);
+      hi[a] = std::max(hi[a], p[a] / p.w);
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    if (lo[a] > b[2 * a + 1] + pad || hi[a] < b[2 * a] - pad)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 int ToLayerBlend(int vtkBlend)
 {
   switch (vtkBlend)
@@ -561,22 +586,10 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       return; // the transfer function leaves nothing visible
     }
     hull.assign(this->VisibleBoxes.begin(), this->VisibleBoxes.end());
-    // The near plane's corners, in index space: inside a box means rays start there.
-    double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
-    double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
-    for (int c = 0; c < 4; ++c)
-    {
-      glm::dvec4 p = frame.ClipToIndex * glm::dvec4(c & 1 ? 1 : -1, c & 2 ? 1 : -1, -1, 1);
-      for (int a = 0; a < 3; ++a)
-      {
-        lo[a] = std::min(lo[a], p[a] / p.w);
-        hi[a] = std::max(hi[a], p[a] / p.w);
-      }
-    }
+    // The near plane inside a box: rays start there.
     for (const auto& b : hull)
     {
-      if (lo[0] <= b[1] + 1 && hi[0] >= b[0] - 1 && lo[1] <= b[3] + 1 && hi[1] >= b[2] - 1 &&
-        lo[2] <= b[5] + 1 && hi[2] >= b[4] - 1)
+      if (NearPlaneMeetsBox(b, frame.ClipToIndex, 1.0))
       {
         eyeInside = true;
         break;
@@ -587,13 +600,20 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->NumberOfProxyBoxesLastRender = static_cast<int>(hull.size());
   vtkTextureObject* depth = this->CaptureDepth(ren, context, viewport);
   // Rays of an eye inside the volume start where VTK's start: on the near plane pushed
-  // inward by a thousandth of the clipping range.
+  // inward by a thousandth of the clipping range (relative, so scale does not matter).
   double range[2];
   camera->GetClippingRange(range);
-  const double inward = std::max(0.001 * (range[1] - range[0]), 1000.0 * FLT_EPSILON);
-  const glm::dvec4 nearPoint = viewToClip * glm::dvec4(0.0, 0.0, -(range[0] + inward), 1.0);
-  const double nearNdc = std::min(1.0, std::max(-1.0, nearPoint.z / nearPoint.w));
+  double nearNdc = -1.0;
+  if (NearPlaneMeetsBox(box, frame.ClipToIndex))
+  {
+    const glm::dvec4 nearPoint =
+      viewToClip * glm::dvec4(0.0, 0.0, -(range[0] + 0.001 * (range[1] - range[0])), 1.0);
+    nearNdc = std::min(1.0, std::max(-1.0, nearPoint.z / nearPoint.w));
+  }
   this->RaySetup->SetJittering(this->UseJittering != 0);
+  // A mirroring index-to-world map (negative spacing or determinant) swaps front and back
+  // faces.
+  this->RaySetup->SetMirrored(glm::determinant(frame.IndexToWorldLinear) < 0.0);
   if (!this->RaySetup->Render(context, frame, width, height, d, maxSamples, depth, nearNdc))
   {
     vtkErrorMacro("The ray set-up pass failed: this context lacks float render targets or "
@@ -648,8 +668,12 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   s.ValueToTable[0] = static_cast<float>(v0 / (hi - lo));
   s.ValueToTable[1] = static_cast<float>((v1 - lo) / (hi - lo));
   const double* spacing = input->GetSpacing();
-  const double meanSpacing = (spacing[0] + spacing[1] + spacing[2]) / 3.0;
-  s.GradientRange[0] = static_cast<float>(std::abs(meanSpacing) / this->GradientTableRange);
+  const double meanSpacing =
+    (std::abs(spacing[0]) + std::abs(spacing[1]) + std::abs(spacing[2])) / 3.0;
+  // Gradient opacity is measured in the image's own physical space (VTK's convention).
+  const glm::dmat3 physical(indexToPhysical);
+  ToFloat3x3(glm::transpose(glm::inverse(physical)), s.GradientToPhysical);
+  s.GradientRange[0] = static_cast<float>(meanSpacing / this->GradientTableRange);
   s.GradientRange[1] = 0.0f;
   ToFloat3x3(frame.GradientIndexToView, s.GradientToView);
   ToFloat3x3(frame.IndexToViewLinear, s.IndexToView);

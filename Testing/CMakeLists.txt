@@ -17,6 +17,9 @@ if (VDLS_WRAP_PYTHON)
   vdls_add_python_test(vdlsPython.TestExamples
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestExamples.py"
     ARGS "${CMAKE_SOURCE_DIR}/Examples")
+  # The CPU float64 reference renderer: convergence, and agreement with both GPU mappers.
+  vdls_add_python_test(vdlsPython.TestReferenceRenderer
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestReferenceRenderer.py" TIMEOUT 600)
 endif ()
 
 # Install the build into a scratch prefix, then build and run a downstream project that

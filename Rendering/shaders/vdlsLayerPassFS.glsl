@@ -22,7 +22,8 @@ uniform vec3 u_invDims;
 uniform vec2 u_valueToTable;   // table coordinate = value * x + y
 uniform vec2 u_valueToData;    // data value = value * x + y
 uniform vec2 u_gradientRange;  // gradient opacity table: |g| -> (|g| - y) * x
-uniform mat3 u_gradientToView;
+uniform mat3 u_gradientToView;     // index-space gradient -> view space (shading)
+uniform mat3 u_gradientToPhysical; // index-space gradient -> the image's physical space
 uniform mat3 u_indexToView;
 uniform vec3 u_indexToViewOrigin; // view-space position of index (0, 0, 0)
 uniform vec3 u_ambient;        // per-light sums are done on the CPU where possible
@@ -53,14 +54,16 @@ vec4 classify(float v)
 }
 
 #if VDLS_SHADE || VDLS_GRADIENT_OPACITY
-// Gradient in data units per index step, by central differences.
+// Gradient in texture-value units per index step, by central differences. Data units are
+// u_valueToData.x times that: the scale is applied after lengths are taken, so that data of
+// any magnitude (1e-30 .. 1e30) neither overflows nor underflows in float.
 vec3 gradientIndex(vec3 p)
 {
   vec3 g;
   g.x = sampleValue(p + vec3(1.0, 0.0, 0.0)) - sampleValue(p - vec3(1.0, 0.0, 0.0));
   g.y = sampleValue(p + vec3(0.0, 1.0, 0.0)) - sampleValue(p - vec3(0.0, 1.0, 0.0));
   g.z = sampleValue(p + vec3(0.0, 0.0, 1.0)) - sampleValue(p - vec3(0.0, 0.0, 1.0));
-  return 0.5 * u_valueToData.x * g;
+  return 0.5 * g;
 }
 #endif
 
@@ -187,16 +190,19 @@ void main()
     vec3 gIndex = gradientIndex(p);
 #endif
 #if VDLS_GRADIENT_OPACITY
-    vec3 gWorld = u_gradientToView * gIndex;
+    // VTK's convention: the gradient in the image's own space (without the vtkVolume
+    // matrix), in data units, times the mean |spacing| (folded into u_gradientRange.x).
+    float gLength = length(u_gradientToPhysical * gIndex) * abs(u_valueToData.x);
     c.a *= texture(u_gradientOpacityTable,
-      vec2((length(gWorld) - u_gradientRange.y) * u_gradientRange.x, 0.5)).r;
+      vec2((gLength - u_gradientRange.y) * u_gradientRange.x, 0.5)).r;
 #endif
     if (c.a <= 0.0)
     {
       continue;
     }
 #if VDLS_SHADE
-    c.rgb = shade(c.rgb, u_gradientToView * gIndex, viewDir);
+    // Direction only: the sign of the data scale decides which way "dense" is.
+    c.rgb = shade(c.rgb, u_gradientToView * gIndex * sign(u_valueToData.x), viewDir);
 #endif
 #if VDLS_BACK_TO_FRONT && VDLS_BLEND == 0
     acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;

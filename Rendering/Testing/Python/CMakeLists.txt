@@ -8,3 +8,5 @@ vdls_add_python_test(VDLSRendering.TestVDLSState
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSState.py")
 vdls_add_python_test(VDLSRendering.TestVDLSAccelerations
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSAccelerations.py")
+vdls_add_python_test(VDLSRendering.TestVDLSExtremes
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSExtremes.py" TIMEOUT 300)

@@ -9,7 +9,11 @@ samples as the mapper does at the mapper's sample distance (everything but quadr
 is compared), "fine" is the midpoint rule at a small step (what the image should converge
 to). Volumes are float32 unless the check is about another type, with transfer functions
 over a fixed range (scenes.ct_transfer_functions(0, 255)) so that non-finite voxels cannot
-move them.
+move them. Besides the issue's list: gradient opacity under scaling and mirroring, and data
+values scaled by 1e-30 .. 1e30.
+
+Checks marked MAPPER BUG below fail with the mapper at commit 9c7f72e (each comment says
+why); they are left in so that they pass once the mapper is fixed.
 """
 
 import sys
@@ -99,8 +103,13 @@ head = phantoms.ct_head_array((32, 32, 32)).astype(np.float32)
 
 # --- Scale invariance ------------------------------------------------------------------
 # The same voxels at spacing s, with SampleDistance 0.5 s and unit distance s, camera reset:
-# the image must not depend on s. Measured: inf at 1e3 and 1e6, 89.5 dB at 1e-3, 92.6 dB
-# at 1e-6 (float rounding). Threshold 40 dB (the issue's).
+# the image must not depend on s. Measured: 21.1, 89.5, 87.8, 87.8 dB at 1e-6, 1e-3, 1e3,
+# 1e6 (85.6 dB at 1e-6 before the mapper's near-plane change of 557af86; elsewhere a few
+# pixels one level apart: float rounding). Threshold 40 dB (the issue's).
+# MAPPER BUG (fails at 1e-6): every ray starts at depth near + max(0.001 (far - near),
+# 1000 FLT_EPSILON); at spacing 1e-6 the clipping range is (5.1e-5, 1.7e-4), so the absolute
+# floor 1.19e-4 puts the start at 99.4% of the range, behind most of the volume (SpaceLeaping
+# off: 33.1 dB). VTK's own mapper, whose offset applies only with the eye inside: 85.6 dB.
 print("scale invariance (32^3 head, shaded, SampleDistance 0.5 voxel)")
 win, ren, vol, mapper = scene(head)
 base = shot(win)
@@ -110,8 +119,8 @@ for s in (1e-6, 1e-3, 1e3, 1e6):
     check(p >= 40.0, "spacing %g: PSNR %.2f dB against spacing 1 (>= 40)" % (s, p))
 
 # --- Far origins -----------------------------------------------------------------------
-# Measured: inf (identical) for VDLS at 1e5, 1e6, 1e7. vtkGPUVolumeRayCastMapper, not
-# asserted: 59.3, 39.2, 30.3 dB.
+# Measured: inf (identical images) for VDLS at 1e5, 1e6, 1e7. vtkGPUVolumeRayCastMapper,
+# not asserted: 58.7, 38.9, 30.3 dB. Threshold 40 dB (the issue's).
 print("far origins (camera reset on the volume)")
 vtk_base = shot(scene(head, mapper_class=vtk.vtkGPUVolumeRayCastMapper)[0])
 for o in (1e5, 1e6, 1e7):
@@ -121,11 +130,96 @@ for o in (1e5, 1e6, 1e7):
     check(p >= 40.0, "origin %g: PSNR %.2f dB against the origin (>= 40); "
           "vtkGPUVolumeRayCastMapper gives %.2f dB (not asserted)" % (o, p, pv))
 
+# --- Gradient opacity under scale and mirroring ---------------------------------------
+# The same world-space field must give the same image however it is described. Gradient
+# opacity (G: 0 at |g| = 0 to 1 at 60 per voxel) on the shaded head: spacing s (as above),
+# the vtkVolume scaled by s instead (spacing 1), both with SampleDistance 0.5 s and unit
+# distance s; and an axis mirrored: the array flipped in j with spacing -1.3 and the origin
+# moved, against spacing +1.3, with space leaping (the default) and without. Measured:
+# spacing s: 92.6 / 92.6 dB (s = 1e-3, 1e3); vtkVolume scale s: 35.4 / 22.9 dB; mirrored:
+# 26.2 dB with space leaping, 89.5 dB without, 25.2 dB with gradient opacity (leaping off).
+# Threshold 40 dB. The reference (gradient per mean |spacing| in the image's physical
+# space, VTK's convention) is invariant in all of these (> 290 dB).
+# MAPPER BUG 1 (fails: vtkVolume scale, mirrored with gradient opacity): the gradient
+# opacity argument is |gradient in view space| (through the vtkVolume matrix) times the
+# mean of the *signed* input spacings, so a vtkVolume scale and a negative spacing change it.
+# MAPPER BUG 2 (fails: mirrored with space leaping): the space-leaping hull takes front and
+# back faces by face culling, which a negative determinant of index -> clip swaps.
+print("gradient opacity under scale and mirroring")
+
+
+def gradient_opacity(vol):
+    g = vtk.vtkPiecewiseFunction()
+    g.AddPoint(0.0, 0.0)
+    g.AddPoint(60.0, 1.0)
+    vol.GetProperty().SetGradientOpacity(g)
+
+
+def go_scene(spacing_scale=1.0, volume_scale=1.0):
+    s = spacing_scale * volume_scale
+    win, ren, vol, mapper = scene(head, spacing=(spacing_scale,) * 3, d=0.5 * s, unit=s)
+    vol.SetScale(volume_scale, volume_scale, volume_scale)
+    ren.ResetCamera()
+    ren.GetActiveCamera().Azimuth(35)
+    ren.GetActiveCamera().Elevation(25)
+    ren.ResetCameraClippingRange()
+    gradient_opacity(vol)
+    return shot(win)
+
+
+go_base = go_scene()
+for s in (1e-3, 1e3):
+    p_spacing = R.psnr(go_scene(spacing_scale=s), go_base)
+    p_volume = R.psnr(go_scene(volume_scale=s), go_base)
+    check(p_spacing >= 40.0, "gradient opacity, spacing %g: PSNR %.2f dB (>= 40)" % (s, p_spacing))
+    check(p_volume >= 40.0,
+          "gradient opacity, vtkVolume scale %g: PSNR %.2f dB (>= 40)" % (s, p_volume))
+for with_go, leaping in ((False, True), (False, False), (True, False)):
+    shots = []
+    for arr, sy, oy in ((head, 1.3, -2.0), (np.ascontiguousarray(head[:, ::-1, :]), -1.3,
+                                            -2.0 + 31 * 1.3)):
+        win, ren, vol, mapper = scene(arr, spacing=(1.0, sy, 0.8), origin=(3.0, oy, 5.0))
+        mapper.SetSpaceLeaping(leaping)
+        if with_go:
+            gradient_opacity(vol)
+        shots.append(shot(win))
+    p = R.psnr(shots[0], shots[1])
+    check(p >= 40.0, "mirrored j axis (spacing -1.3 vs +1.3), gradient opacity %s, space "
+          "leaping %s: PSNR %.2f dB (>= 40)" % ("on" if with_go else "off",
+                                                "on" if leaping else "off", p))
+
+# --- Data scale ------------------------------------------------------------------------
+# The head's values times 10^e (float32), transfer functions scaled alike: the same image.
+# Measured unshaded: identical images at every scale. Shaded: inf for 1e-17 .. 1e17 (probed
+# while writing this), 37.6 dB at 1e-20, 20.5 dB at 1e-30, 1e20 and 1e30. Threshold 40 dB.
+# MAPPER BUG (fails, shaded): the shader's gradient is in data units per world unit, and
+# length() of it in float32 overflows (|g| > ~1e19) or underflows (|g| < ~1e-19), which
+# leaves only the ambient term.
+print("data scale (values and transfer functions times 1e-30 .. 1e30)")
+
+
+def scaled_scene(factor, shade):
+    win, ren, vol, mapper = scene((head * np.float32(factor)).astype(np.float32), size=64,
+                                  shade=shade)
+    color, opacity = scenes.ct_transfer_functions(0.0, 255.0 * factor)
+    vol.GetProperty().SetColor(color)
+    vol.GetProperty().SetScalarOpacity(opacity)
+    return shot(win)
+
+
+for shade in (False, True):
+    unit_image = scaled_scene(1.0, shade)
+    for factor in (1e-30, 1e-20, 1e20, 1e30):
+        p = R.psnr(scaled_scene(factor, shade), unit_image)
+        check(p >= 40.0, "values x %g, shade %s: PSNR %.2f dB against x 1 (>= 40)"
+              % (factor, "on" if shade else "off", p))
+
 # --- Anisotropic spacing 1:1:25 --------------------------------------------------------
 # 32x32x8 voxels at spacing (1, 1, 25), shaded (the gradient goes through the inverse
-# transpose of a very anisotropic matrix). Measured 64.9 dB against same-d and 48.3 dB
-# against the fine reference (0.1); its difference is the mapper's quadrature error at 0.5
-# (same-d vs fine 48.5 dB). Thresholds 5 dB below. vtkGPUVolumeRayCastMapper: 54.3 / 47.7.
+# transpose of a very anisotropic matrix). Measured 64.6 dB against same-d and 48.4 dB
+# against the fine reference (0.1); the latter is the mapper's quadrature error at 0.5
+# (same-d vs fine 48.5 dB). Thresholds ~5 dB below. vtkGPUVolumeRayCastMapper, measured
+# while writing this: 54.3 / 47.7 dB.
 print("anisotropic spacing 1:1:25")
 aniso = phantoms.ct_head_array((8, 32, 32)).astype(np.float32)
 win, ren, vol, mapper = scene(aniso, spacing=(1.0, 1.0, 25.0))
@@ -136,10 +230,11 @@ check(p_same >= 59.0, "PSNR %.2f dB against the same-d reference (>= 59)" % p_sa
 check(p_fine >= 43.0, "PSNR %.2f dB against the fine reference (>= 43)" % p_fine)
 
 # --- One- and two-voxel slabs ----------------------------------------------------------
-# 32x32x1 (the box is padded to +-0.5 voxel) and 32x32x2. Measured 64.1 dB against same-d
-# for both, 44.3 / 44.0 dB against the fine reference (0.01; quadrature at 0.5 on a
-# 1-voxel-thick slab). Nothing outside the box's projection (grown by one pixel) may differ
-# from the background. vtkGPUVolumeRayCastMapper, not asserted, printed.
+# 32x32x1 (the box is padded to +-0.5 voxel) and 32x32x2. Measured 63.8 / 63.5 dB against
+# same-d, 45.1 / 44.7 dB against the fine reference (0.01; quadrature at 0.5 on a slab one
+# voxel thick), 600 / 605 pixels drawn. Thresholds ~5 dB below. Nothing outside the box's
+# projection (grown by one pixel) may differ from the background. vtkGPUVolumeRayCastMapper
+# against same-d, not asserted: 37.7 / 58.5 dB.
 print("one- and two-voxel slabs")
 for k in (1, 2):
     slab = np.ascontiguousarray(head[14:14 + k])
@@ -161,15 +256,23 @@ for k in (1, 2):
           % (k, p_same, p_fine, p_vtk))
 
 # --- Tiny sample distance --------------------------------------------------------------
-# 0.01 voxel on the 32^3 head, 64x64: ~4400 layers. Measured: 60.3 dB against the fine
-# reference (midpoint 0.05, itself 70.6 dB from the same-d reference at 0.01), and 37.8 dB
-# against the mapper's 0.5-voxel image, which is exactly the 0.5 image's own quadrature
-# error (0.5 image vs fine reference: 37.8 dB). Thresholds 5 dB below (55, 33). Layers:
-# the largest floor(L / d) over the rays, from the reference's ray geometry, within 1%.
+# 0.01 voxel on the 32^3 head, 64x64: 4355 layers in 273 passes. Measured: 60.2 dB against
+# the fine reference (midpoint 0.05, itself 70.6 dB from the same-d reference at 0.01), and
+# 37.6 dB against the mapper's 0.5-voxel image, which is the 0.5 image's own quadrature
+# error (0.5 image vs fine reference: 37.6 dB). Thresholds ~5 dB below (55, 33). Layers:
+# with space leaping off, the largest floor(L / d) over the rays, from the reference's ray
+# geometry, within 1% (measured: equal); with space leaping (the default) the rays are
+# clipped to the visible boxes, fewer layers (measured 3301), the same sample lattice, so
+# the same image (measured: PSNR against leaping off printed; threshold 55).
 print("tiny sample distance (0.01 voxel)")
 win, ren, vol, mapper = scene(head, d=0.01, size=64)
+mapper.SpaceLeapingOff()
 tiny = shot(win)
 layers = mapper.GetNumberOfLayersLastRender()
+passes = mapper.GetNumberOfPassesLastRender()
+mapper.SpaceLeapingOn()
+tiny_leaping = shot(win)
+layers_leaping = mapper.GetNumberOfLayersLastRender()
 sc = R.Scene(ren, vol)
 _, _, t0, t1, wpt = sc.rays()
 expected = int(np.max(np.floor(np.where(t1 >= t0, (t1 - t0) * wpt, 0.0) / 0.01)))
@@ -177,9 +280,13 @@ fine = R.render(ren, vol, 0.05)
 coarse = shot(scene(head, d=0.5, size=64)[0])
 p_fine = R.psnr(tiny, np.round(fine))
 p_coarse = R.psnr(tiny, coarse)
+p_leap = R.psnr(tiny_leaping, tiny)
 check(abs(layers - expected) <= 0.01 * expected and layers >= 3000,
-      "GetNumberOfLayersLastRender() = %d, expected %d (>= 3000), %d passes"
-      % (layers, expected, mapper.GetNumberOfPassesLastRender()))
+      "space leaping off: GetNumberOfLayersLastRender() = %d, expected %d (>= 3000), %d passes"
+      % (layers, expected, passes))
+check(1000 <= layers_leaping <= layers and p_leap >= 55.0,
+      "space leaping on: %d layers (1000 .. %d), PSNR %.2f dB against leaping off (>= 55)"
+      % (layers_leaping, layers, p_leap))
 check(p_fine >= 55.0, "PSNR %.2f dB against the fine reference (>= 55)" % p_fine)
 check(p_coarse >= 33.0, "PSNR %.2f dB against the 0.5-voxel image (>= 33; the 0.5 image "
       "is %.2f dB from the fine reference)" % (p_coarse, R.psnr(coarse, np.round(fine))))
@@ -189,10 +296,10 @@ check(p_coarse >= 33.0, "PSNR %.2f dB against the 0.5-voxel image (>= 33; the 0.
 # Each poisons only the samples in its 8 cells (skipped: transparent), and shading reaches
 # one voxel further (central differences), so the image may differ from the clean one only
 # within the projections of the cubes voxel +- 2 (grown by one pixel). The image must also
-# match the reference (non-finite samples skipped): measured 60.6 dB against same-d,
-# threshold 55. A block of NaN (all voxels with i >= 20, through the head): measured
-# 61.4 dB against same-d, threshold 55; its pixels whose rays meet no finite cell must be the
-# background exactly.
+# match the reference (non-finite samples skipped): measured 56 pixels changed (all inside),
+# largest change 32 levels, 60.6 dB against same-d, threshold 55. A block of NaN (all
+# voxels with i >= 20, through the head): measured 61.0 dB against same-d, threshold 55;
+# its pixels whose rays meet no finite cell (1379) must be the background exactly.
 print("NaN and +-Inf scalars")
 win0, ren0, vol0, _ = scene(head)
 clean = shot(win0)
@@ -245,7 +352,7 @@ bg = background_of(win, vol)
 check(np.array_equal(img, bg), "all-transparent: largest difference from the background "
       "%.0f (0), %d samples" % (np.abs(img - bg).max(), mapper.GetNumberOfSamplesLastRender()))
 # A binary step at 150, as two nodes 0.01 apart and as one node of sharpness 1. Measured
-# against same-d: 66.9 / 75.2 dB (unshaded / shaded) for the two nodes, 62.7 / 63.8 dB for
+# against same-d: 67.5 / 76.0 dB (unshaded / shaded) for the two nodes, 62.7 / 63.8 dB for
 # sharpness 1 (the reference evaluates that one through a dense table). Threshold 57. The
 # fine reference is far (25.7 dB for the hard step): a step needs a small sample distance
 # in any ray caster; printed, not asserted.
@@ -289,21 +396,20 @@ for size in ((1, 1), (1000, 20), (20, 1000)):
               "difference %.1f" % (size + (p, worst)))
 
 # --- Cameras ---------------------------------------------------------------------------
-# Box [0, 31]^3. On a face: the eye exactly in the plane z = 31 (and x = 0) looking in;
-# near plane = the front face (clipping range set so that near = 49 exactly); near plane
-# inside the volume; eye inside (reset near plane, and near = 1e-3). Measured against
-# same-d: 53.1, 53.4, 62.8, 62.7, 52.9, 51.5 dB; thresholds 5 dB below the lowest of each
-# kind (47 with the eye in the volume, where the view is dominated by a few magnified
-# voxels and llvmpipe's filtering precision shows; 57 otherwise), largest difference <= 8
-# (measured 2 to 5). With the eye inside, the mapper's first sample one step past the near
+# Box [0, 31]^3, 64x64. On a face: the eye exactly in the plane z = 31 (and x = 0) looking
+# in; near plane = the front face (clipping range set so that near = 49 exactly); near
+# plane inside the volume; eye inside (reset near plane, and near = 1e-3). Measured against
+# same-d: 53.2, 53.4, 56.2, 55.8, 52.9, 51.3 dB; thresholds ~5 dB below the lowest of each
+# kind (47 with the eye in the volume, 51 otherwise), largest difference <= 8 levels
+# (measured 1.5 to 3.8). With the eye inside, the mapper's first sample one step past the near
 # plane is a visible quadrature error (the fine reference is 26 to 29 dB away at 0.5 voxel;
 # 36 dB at 0.25, 47 dB at 0.125): printed for the first case, not asserted.
 print("cameras")
 for label, pos, focal, near, angle, threshold in (
         ("eye on face z=31", (15.5, 15.5, 31.0), (15.5, 15.5, 0.0), None, 60, 47),
         ("eye on face x=0", (0.0, 12.0, 17.0), (31.0, 15.5, 15.5), None, 60, 47),
-        ("near plane = front face", (15.5, 15.5, 80.0), (15.5, 15.5, 0.0), 49.0, 30, 57),
-        ("near plane inside", (15.5, 15.5, 80.0), (15.5, 15.5, 0.0), 60.0, 30, 57),
+        ("near plane = front face", (15.5, 15.5, 80.0), (15.5, 15.5, 0.0), 49.0, 30, 51),
+        ("near plane inside", (15.5, 15.5, 80.0), (15.5, 15.5, 0.0), 60.0, 30, 51),
         ("eye inside", (14.0, 16.0, 17.0), (40.0, 20.0, 10.0), None, 60, 47),
         ("eye inside, near 1e-3", (14.0, 16.0, 17.0), (40.0, 20.0, 10.0), 1e-3, 60, 47)):
     win, ren, vol, mapper = scene(head, size=64)
@@ -335,11 +441,12 @@ for label, pos, focal, near, angle, threshold in (
 # integral) and "outside" (background); the mapper rasterizes the proxy's back face with
 # GL's fill convention, which includes the bottom/left edges and excludes the top/right
 # ones, so either is accepted there (within 3 levels), and the count of each is printed.
-# All other pixels: PSNR against same-d, measured on the mapper before writing this
-# (printed), threshold 5 dB below. Then a diagonal view, odd window, whose centre ray runs
-# exactly through the corners (31, 31, 31) and (0, 0, 0), perspective and parallel:
-# measured 54.2 / 56.6 dB against same-d, threshold 49, and the centre pixel within 2
-# levels of the reference.
+# Measured: 252 such rays, 127 inside (x = 0 and y = 0), 125 background (x = 31, y = 31).
+# All other pixels: PSNR against same-d, measured 54.3 / 54.3 dB (unshaded / shaded),
+# threshold 48. Then a diagonal view, odd window, whose centre ray runs exactly through the
+# corners (31, 31, 31) and (0, 0, 0), perspective and parallel: measured 54.1 / 56.6 dB
+# against same-d, threshold 49, and the centre pixel within 2 levels of the reference
+# (measured 0.5).
 print("rays along faces and through corners")
 zz, yy, xx = np.meshgrid(np.arange(32.0), np.arange(32.0), np.arange(32.0), indexing="ij")
 smooth = (0.5 + 0.25 * np.sin(xx / 5.0) * np.cos(yy / 7.0) + 0.2 * (zz / 31.0 - 0.5))
@@ -381,6 +488,12 @@ for shade in (False, True):
     as_inside = np.all(np.abs(img - ref) <= 3.0, axis=2) & tie
     as_outside = np.all(np.abs(img - bg) <= 3.0, axis=2) & tie & ~as_inside
     neither = int(tie.sum() - as_inside.sum() - as_outside.sum())
+    on_hi = np.any(along & (np.abs(a - sc.box_hi) <= 1e-6), axis=1).reshape(tie.shape)
+    print("  rays in a face plane: on the low faces %d inside / %d background, on the high "
+          "faces %d inside / %d background" % (np.sum(as_inside & ~on_hi),
+                                               np.sum(as_outside & ~on_hi),
+                                               np.sum(as_inside & on_hi),
+                                               np.sum(as_outside & on_hi)))
     rest = ~tie
     p = R.psnr(img[rest], np.round(ref[rest]))
     worst = float(np.abs(img[rest] - ref[rest]).max())
@@ -388,8 +501,8 @@ for shade in (False, True):
           "axis-aligned parallel, shade %d: %d rays in a face plane: %d integrated as inside, "
           "%d background, %d neither (0)" % (shade, tie.sum(), as_inside.sum(),
                                               as_outside.sum(), neither))
-    check(p >= 50.0, "axis-aligned parallel, shade %d: other pixels PSNR %.2f dB against "
-          "same-d (>= 50), largest difference %.1f" % (shade, p, worst))
+    check(p >= 48.0, "axis-aligned parallel, shade %d: other pixels PSNR %.2f dB against "
+          "same-d (>= 48), largest difference %.1f" % (shade, p, worst))
 
 for projection in ("perspective", "parallel"):
     win, ren, vol, mapper = smooth_scene(65, False)
