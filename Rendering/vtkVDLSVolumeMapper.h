@@ -107,7 +107,8 @@ public:
 
   ///@{
   /**
-   * Layers evaluated per layer pass (segmented ray traversal; default 16).
+   * Layers evaluated per layer pass (segmented ray traversal; default 32, chosen by the
+   * trade-off study: fewer passes cost less fixed work per ray).
    */
   vtkSetClampMacro(LayersPerPass, int, 1, 4096);
   vtkGetMacro(LayersPerPass, int);
@@ -167,7 +168,7 @@ public:
    * Homo-region space leaping (the paper's §4.1; default on, composite blending only):
    * the volume's homo-regions are found once per change of the data; the transfer function
    * decides which are visible, their boxes (padded by one voxel for interpolation) are merged
-   * into at most SpaceLeapingBoxBudget boxes (default 64), and rays are clipped to the hull
+   * into at most SpaceLeapingBoxBudget boxes (default 512), and rays are clipped to the hull
    * of those boxes, on the same sample lattice. A transfer-function edit re-queries the
    * regions; it does not rescan the voxels.
    */
@@ -201,7 +202,7 @@ public:
   ///@{
   /**
    * Early ray termination (the paper's future work; default on, front-to-back composite and
-   * iso-surface only): every TerminationCheckInterval passes (default 2) the accumulated
+   * iso-surface only): every TerminationCheckInterval passes (default 1) the accumulated
    * opacity is read back; rays past EarlyRayTerminationThreshold (default 0.99) are masked
    * out of later passes and dropped from the quadtree.
    */
@@ -274,19 +275,19 @@ protected:
   float FinalColorLevel = 0.5f;
   vtkTypeBool AutoAdjustSampleDistances = 1;
   double ImageSampleDistance = 1.0;
-  int LayersPerPass = 16;
+  int LayersPerPass = 32;
   int TraversalOrder = FRONT_TO_BACK;
   bool PlainMean = false;
   bool HalfFloatAccumulation = false;
   bool VTKCompatibleIntegerScaling = true;
 
   bool SpaceLeaping = true;
-  int SpaceLeapingBoxBudget = 64;
+  int SpaceLeapingBoxBudget = 512;
   int NumberOfProxyBoxesLastRender = 0;
   int NumberOfRegionScans = 0;
   bool EarlyRayTermination = true;
   double EarlyRayTerminationThreshold = 0.99;
-  int TerminationCheckInterval = 2;
+  int TerminationCheckInterval = 1;
   bool ScreenQuadtree = true;
   int QuadtreeLeafSize = 16;
   int QuadtreeMergeThreshold = 16;
