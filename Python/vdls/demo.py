@@ -74,7 +74,7 @@ def main(argv=None):
     print()
     _, opacity = head_transfer_functions()
     boxes = vtk.vtkIntArray()
-    nboxes = regions.ComputeVisibleBoxes(opacity, 64, boxes)
+    nboxes = regions.ComputeVisibleBoxes(opacity, 512, boxes)  # the mapper's default budget
     print("homo-regions: %d regions in %.3f s; %d space-leaping boxes cover %.1f%% of the volume"
           % (regions.GetNumberOfRegions(), t_regions, nboxes,
              100.0 * regions.GetLastCoveredVoxels() / n))
