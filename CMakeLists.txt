@@ -31,7 +31,7 @@ set(vdls_vtk_components
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
   FiltersCore FiltersSources FiltersGeneral ImagingCore
   IOImage IOLegacy IOXML
-  RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
+  ParallelCore RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
   InteractionStyle TestingCore TestingRendering
   WrappingPythonCore mpi)
 find_package(VTK 9.1 REQUIRED COMPONENTS ${vdls_vtk_components} OPTIONAL_COMPONENTS Python)
@@ -65,10 +65,10 @@ set(BUILD_SHARED_LIBS ON)
 include("${CMAKE_CURRENT_SOURCE_DIR}/cmake/vdlsTesting.cmake")
 
 vtk_module_find_modules(vdls_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Filters"
-  "${CMAKE_CURRENT_SOURCE_DIR}/Rendering")
+  "${CMAKE_CURRENT_SOURCE_DIR}/FiltersParallel" "${CMAKE_CURRENT_SOURCE_DIR}/Rendering")
 vtk_module_scan(
   MODULE_FILES        ${vdls_module_files}
-  REQUEST_MODULES     VDLS::Filters VDLS::Rendering
+  REQUEST_MODULES     VDLS::Filters VDLS::FiltersParallel VDLS::Rendering
   PROVIDES_MODULES    vdls_modules
   ENABLE_TESTS        "${BUILD_TESTING}")
 

@@ -1,13 +1,18 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="filters">
-    <SourceProxy name="HomoRegions" class="vtkHomoRegionFilter" label="Homo-Region Boxes">
+    <SourceProxy name="HomoRegions" class="vtkPHomoRegionFilter" label="Homo-Region Boxes">
       <Documentation
         short_help="Bounding boxes of the homo-regions of a scalar volume."
         long_help="Sorts voxels into value buckets and finds the face-connected regions of one bucket (homo-regions), emitting each region's bounding box, for space leaping and inspection.">
         Sorts voxels into buckets (the value itself for 8-bit data, otherwise equal
-        intervals over the scalar range) and finds the maximal face-connected regions of one
-        bucket. Emits each region's bounding box as geometry with field data RegionExtent,
-        RegionBounds, RegionBucket, RegionVoxelCount and RegionValueRange.
+        intervals over the finite scalar range of the whole volume) and finds the maximal
+        face-connected regions of one bucket. Emits each region's bounding box as geometry
+        (cell data RegionId) with field data RegionExtent, RegionBounds, RegionBucket,
+        RegionVoxelCount and RegionValueRange, one tuple per region. In parallel (pvserver
+        or pvbatch with MPI) each rank labels only its piece, the scalar range is reduced
+        over all ranks, and the regions that cross pieces are merged on rank 0, which
+        outputs exactly the regions of a serial run (in the same order); the other ranks
+        output empty field data and no boxes.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -18,7 +23,10 @@
           <DataType value="vtkImageData"/>
         </DataTypeDomain>
         <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
-        <Documentation>A one-component image (point scalars).</Documentation>
+        <Documentation>
+          The image to analyse: its active point scalars, one component, any integer or
+          floating-point type (NaN and infinite voxels belong to no region).
+        </Documentation>
       </InputProperty>
       <IntVectorProperty name="OutputMode" command="SetOutputMode" number_of_elements="1"
         default_values="0">
@@ -26,39 +34,142 @@
           <Entry value="0" text="Regions"/>
           <Entry value="1" text="Buckets"/>
         </EnumerationDomain>
-        <Documentation>One box per homo-region, or one per bucket (the union of its regions).</Documentation>
+        <Documentation>
+          Regions: one box and one field-data tuple per homo-region. Buckets: one per
+          non-empty bucket, the bounding box of the union of its regions (the paper's
+          per-iso-value boxes), with their summed voxel count and joint value range.
+        </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfBuckets" command="SetNumberOfBuckets"
         number_of_elements="1" default_values="256">
         <IntRangeDomain name="range" min="1" max="65535"/>
-        <Documentation>Buckets for data that is not 8-bit integer.</Documentation>
+        <Documentation>
+          Number of equal-width buckets over the scalar range (or BucketRange) for data
+          that is not 8-bit integer; 8-bit data uses one bucket per value unless
+          UseBucketRange is on. Fewer buckets give fewer, larger regions.
+        </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="UseBucketRange" command="SetUseBucketRange"
         number_of_elements="1" default_values="0">
         <BooleanDomain name="bool"/>
-        <Documentation>Bucket over BucketRange instead of the data range.</Documentation>
+        <Documentation>
+          Bucket over BucketRange instead of the finite scalar range of the whole volume
+          (for all data types, 8-bit included); values outside it go to the end buckets.
+        </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="BucketRange" command="SetBucketRange"
         number_of_elements="2" default_values="0 1">
-        <Documentation>The value range the buckets span when UseBucketRange is on.</Documentation>
+        <Documentation>
+          The value range [low, high] the NumberOfBuckets buckets span when UseBucketRange
+          is on (low must not exceed high).
+        </Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="GenerateGeometry" command="SetGenerateGeometry"
         number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
-        <Documentation>Emit box geometry (field data is always produced).</Documentation>
+        <Documentation>
+          Emit the boxes as geometry (six quads per box, cell data RegionId). The field
+          data always lists every region.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="GenerateFieldData" command="SetGenerateFieldData"
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>
+          Emit the per-region field data arrays (RegionExtent, RegionBounds, RegionBucket,
+          RegionVoxelCount, RegionValueRange). Off keeps only the boxes, for very noisy
+          data.
+        </Documentation>
       </IntVectorProperty>
       <IdTypeVectorProperty name="MinimumGeometryVoxelCount"
         command="SetMinimumGeometryVoxelCount" number_of_elements="1" default_values="1">
-        <Documentation>Geometry only for regions of at least this many voxels.</Documentation>
+        <Documentation>
+          Draw boxes only for regions of at least this many voxels, so that noise does not
+          bury the large regions (field data still lists every region).
+        </Documentation>
       </IdTypeVectorProperty>
       <IdTypeVectorProperty name="MaximumNumberOfGeometryBoxes"
         command="SetMaximumNumberOfGeometryBoxes" number_of_elements="1"
         default_values="100000">
-        <Documentation>At most this many boxes of geometry, largest regions first (0: no limit).</Documentation>
+        <Documentation>
+          At most this many boxes of geometry, the regions with most voxels first (0: no
+          limit); a warning says when boxes were left out.
+        </Documentation>
       </IdTypeVectorProperty>
       <Hints>
         <ShowInMenu category="VDLS"/>
       </Hints>
     </SourceProxy>
+  </ProxyGroup>
+  <ProxyGroup name="representations">
+    <RepresentationProxy name="VDLSVolumeRepresentation"
+      class="vtkVDLSVolumeRepresentation"
+      processes="client|renderserver|dataserver"
+      base_proxygroup="representations"
+      base_proxyname="UniformGridVolumeRepresentation">
+      <Documentation
+        short_help="Volume rendering of image data by View Dependent Layer Sampling.">
+        ParaView's image volume representation (the one "Volume" uses) drawn by
+        vtkVDLSVolumeMapper instead of VTK's GPU ray caster: same colour map, opacity map,
+        scalar opacity unit distance, shading and blend mode, and in parallel each rank
+        renders its piece and the view composites them in visibility order.
+      </Documentation>
+      <IntVectorProperty name="LayersPerPass" command="SetLayersPerPass"
+        number_of_elements="1" default_values="32" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="4096"/>
+        <Documentation>
+          Layers of samples evaluated by one layer pass of vtkVDLSVolumeMapper (segmented
+          ray traversal). Fewer layers per pass mean more passes; the picture is the same.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="ImageSampleDistance" command="SetImageSampleDistance"
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.25" max="16"/>
+        <Documentation>
+          Pixels per ray along each image axis: 1 casts one ray per pixel, 2 a quarter of the
+          rays (upsampled bilinearly), for faster interaction on large views.
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="TraversalOrder" command="SetTraversalOrder"
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Front to back"/>
+          <Entry value="1" text="Back to front"/>
+        </EnumerationDomain>
+        <Documentation>
+          Order in which the composite layer passes fold into the image: front to back
+          ("under" blending) or back to front ("over"); the picture is the same up to
+          rounding.
+        </Documentation>
+      </IntVectorProperty>
+      <!-- End of VDLSVolumeRepresentation -->
+    </RepresentationProxy>
+
+    <Extension name="UniformGridRepresentation">
+      <Documentation>
+        Adds "VDLS Volume" to the representation types of image data.
+      </Documentation>
+      <RepresentationType subproxy="VDLSVolumeRepresentation" text="VDLS Volume"/>
+      <SubProxy>
+        <Proxy name="VDLSVolumeRepresentation" proxygroup="representations"
+          proxyname="VDLSVolumeRepresentation"/>
+        <!-- Colour map, opacity map, array, shading, blend mode...: the "Volume" ones. -->
+        <ShareProperties subproxy="VolumeRepresentation">
+          <Exception name="Input"/>
+          <Exception name="Visibility"/>
+        </ShareProperties>
+        <ExposedProperties>
+          <PropertyGroup label="VDLS Volume">
+            <Property name="LayersPerPass"/>
+            <Property name="ImageSampleDistance"/>
+            <Property name="TraversalOrder"/>
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="Representation" value="VDLS Volume"/>
+            </Hints>
+          </PropertyGroup>
+        </ExposedProperties>
+      </SubProxy>
+    </Extension>
   </ProxyGroup>
 </ServerManagerConfiguration>

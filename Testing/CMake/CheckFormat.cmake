@@ -1,6 +1,7 @@
 # Fails when any of the project's C++ sources differs from what clang-format makes of it.
 file(GLOB_RECURSE sources
   "${SOURCE_DIR}/Filters/*.h" "${SOURCE_DIR}/Filters/*.cxx"
+  "${SOURCE_DIR}/FiltersParallel/*.h" "${SOURCE_DIR}/FiltersParallel/*.cxx"
   "${SOURCE_DIR}/Rendering/*.h" "${SOURCE_DIR}/Rendering/*.cxx"
   "${SOURCE_DIR}/Plugin/*.h" "${SOURCE_DIR}/Plugin/*.cxx"
   "${SOURCE_DIR}/Testing/*.h" "${SOURCE_DIR}/Testing/*.cxx")

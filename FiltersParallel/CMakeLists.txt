@@ -1,0 +1,5 @@
+set(classes
+  vtkPHomoRegionFilter)
+
+vtk_module_add_module(VDLS::FiltersParallel
+  CLASSES ${classes})

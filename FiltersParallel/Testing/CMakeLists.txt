@@ -1,0 +1,3 @@
+if (VDLS_WRAP_PYTHON)
+  add_subdirectory(Python)
+endif ()

@@ -1,0 +1,94 @@
+#include "vtkVDLSVolumeRepresentation.h"
+
+#include "vtkInformation.h"
+#include "vtkObjectFactory.h"
+#include "vtkPVRenderView.h"
+#include "vtkRenderer.h"
+#include "vtkVDLSVolumeMapper.h"
+
+vtkStandardNewMacro(vtkVDLSVolumeRepresentation);
+
+vtkVDLSVolumeRepresentation::vtkVDLSVolumeRepresentation()
+{
+  // The base class creates a vtkMultiBlockVolumeMapper; the rest of it (data delivery,
+  // ordered compositing, the outline LOD, the forwarding of the volume property, the choice
+  // of the scalar array in UpdateMapperParameters()) works with any vtkVolumeMapper.
+  this->VolumeMapper = vtkSmartPointer<vtkVDLSVolumeMapper>::New();
+}
+
+vtkVDLSVolumeRepresentation::~vtkVDLSVolumeRepresentation()
+{
+  this->RestoreVolumePeeling();
+}
+
+int vtkVDLSVolumeRepresentation::ProcessViewRequest(
+  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  if (request_type == vtkPVView::REQUEST_RENDER())
+  {
+    // Volumes peeled with translucent geometry are drawn by the peeling pass's own protocol,
+    // which only vtkOpenGLGPUVolumeRayCastMapper speaks: draw after the translucent pass.
+    auto* view = vtkPVRenderView::SafeDownCast(this->GetView());
+    vtkRenderer* renderer = view ? view->GetRenderer() : nullptr;
+    if (renderer && renderer->GetUseDepthPeelingForVolumes())
+    {
+      renderer->SetUseDepthPeelingForVolumes(false);
+      this->PeelingRenderer = renderer;
+    }
+  }
+  return 1;
+}
+
+void vtkVDLSVolumeRepresentation::SetVisibility(bool visible)
+{
+  if (!visible)
+  {
+    this->RestoreVolumePeeling();
+  }
+  this->Superclass::SetVisibility(visible);
+}
+
+bool vtkVDLSVolumeRepresentation::RemoveFromView(vtkView* view)
+{
+  this->RestoreVolumePeeling();
+  return this->Superclass::RemoveFromView(view);
+}
+
+void vtkVDLSVolumeRepresentation::RestoreVolumePeeling()
+{
+  if (this->PeelingRenderer)
+  {
+    this->PeelingRenderer->SetUseDepthPeelingForVolumes(true);
+    this->PeelingRenderer = nullptr;
+  }
+}
+
+vtkVDLSVolumeMapper* vtkVDLSVolumeRepresentation::GetVDLSMapper()
+{
+  return vtkVDLSVolumeMapper::SafeDownCast(this->VolumeMapper);
+}
+
+void vtkVDLSVolumeRepresentation::SetLayersPerPass(int layers)
+{
+  this->GetVDLSMapper()->SetLayersPerPass(layers);
+}
+
+void vtkVDLSVolumeRepresentation::SetImageSampleDistance(double distance)
+{
+  this->GetVDLSMapper()->SetImageSampleDistance(distance);
+}
+
+void vtkVDLSVolumeRepresentation::SetTraversalOrder(int order)
+{
+  this->GetVDLSMapper()->SetTraversalOrder(order);
+}
+
+void vtkVDLSVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "VDLSMapper: " << this->GetVDLSMapper() << "\n";
+}

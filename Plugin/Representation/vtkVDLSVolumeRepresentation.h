@@ -1,0 +1,81 @@
+/**
+ * @class   vtkVDLSVolumeRepresentation
+ * @brief   ParaView's image volume representation drawn by vtkVDLSVolumeMapper.
+ *
+ * The "VDLS Volume" representation type of image data in ParaView. It is
+ * vtkImageVolumeRepresentation (what "Volume" uses for vtkImageData) with the volume mapper
+ * replaced by vtkVDLSVolumeMapper, so everything else is ParaView's: the volume property
+ * gets the representation's colour map (LookupTable, a vtkColorTransferFunction) and opacity
+ * map (ScalarOpacityFunction, a vtkPiecewiseFunction), scalar opacity unit distance,
+ * interpolation, shading and blend mode; the image stays on the ranks that hold it (outline
+ * LOD elsewhere); and in parallel each rank renders its own piece and the view composites
+ * the pieces in visibility order (the representation asks for ordered compositing with its
+ * piece bounds as the partition). Piece boundaries are exact: the mapper's proxy box is the
+ * piece's point extent, and pieces split by cells share their boundary layer, so adjacent
+ * boxes touch without overlapping.
+ *
+ * Translucent geometry: ParaView peels volumes together with translucent surfaces
+ * (vtkDualDepthPeelingPass, the view's DepthPeelingForVolumes), which only VTK's GPU ray
+ * caster takes part in; this mapper drawn inside it leaves no trace. So while a VDLS Volume
+ * is visible in a view, it switches the view renderer's UseDepthPeelingForVolumes off (the
+ * volume is then drawn after the translucent geometry, as VTK does with that setting off)
+ * and switches it back on when it is hidden or removed, if it was on before.
+ *
+ * Only one-component point scalars of a vtkImageData are drawn (the mapper's limits:
+ * no cell data, no multi-component or 2D transfer functions, no cropping); cropping and
+ * render-mode settings of the base class have no effect.
+ */
+#ifndef vtkVDLSVolumeRepresentation_h
+#define vtkVDLSVolumeRepresentation_h
+
+#include "VDLSVolumeRepresentationModule.h" // For export macro
+#include "vtkImageVolumeRepresentation.h"
+#include "vtkWeakPointer.h" // For the renderer whose volume peeling is off
+
+class vtkRenderer;
+class vtkVDLSVolumeMapper;
+
+class VDLSVOLUMEREPRESENTATION_EXPORT vtkVDLSVolumeRepresentation
+  : public vtkImageVolumeRepresentation
+{
+public:
+  static vtkVDLSVolumeRepresentation* New();
+  vtkTypeMacro(vtkVDLSVolumeRepresentation, vtkImageVolumeRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Forwarded to vtkVDLSVolumeMapper (see there): layers per layer pass, pixels per ray,
+   * front-to-back (0) or back-to-front (1) traversal.
+   */
+  void SetLayersPerPass(int layers);
+  void SetImageSampleDistance(double distance);
+  void SetTraversalOrder(int order);
+  ///@}
+
+  /**
+   * The mapper, for its statistics (samples, passes, time of the last render).
+   */
+  vtkVDLSVolumeMapper* GetVDLSMapper();
+
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
+  void SetVisibility(bool visible) override;
+
+protected:
+  vtkVDLSVolumeRepresentation();
+  ~vtkVDLSVolumeRepresentation() override;
+
+  bool RemoveFromView(vtkView* view) override;
+
+  /** Gives back the renderer's depth peeling for volumes, if this representation took it. */
+  void RestoreVolumePeeling();
+
+  vtkWeakPointer<vtkRenderer> PeelingRenderer;
+
+private:
+  vtkVDLSVolumeRepresentation(const vtkVDLSVolumeRepresentation&) = delete;
+  void operator=(const vtkVDLSVolumeRepresentation&) = delete;
+};
+
+#endif
