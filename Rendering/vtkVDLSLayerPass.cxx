@@ -15,6 +15,7 @@
 #include "vdlsResolveFS.h"
 #include "vtkVDLSRaySetupPass.h"
 
+#include <algorithm>
 #include <sstream>
 
 vtkStandardNewMacro(vtkVDLSLayerPass);
@@ -36,7 +37,8 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_SHADE " << (s.Shade ? 1 : 0) << "\n"
     << "#define VDLS_GRADIENT_OPACITY " << (s.GradientOpacity ? 1 : 0) << "\n"
     << "#define VDLS_PLAIN_MEAN " << (s.PlainMean ? 1 : 0) << "\n"
-    << "#define VDLS_TERMINATION " << (s.EarlyRayTermination ? 1 : 0) << "\n";
+    << "#define VDLS_TERMINATION " << (s.EarlyRayTermination ? 1 : 0) << "\n"
+    << "#define VDLS_COUNT 1\n";
   return d.str();
 }
 
@@ -93,33 +95,48 @@ bool vtkVDLSLayerPass::Prepare(
     {
       return false;
     }
+    // Per-ray evaluated-sample counts, blended additively beside the accumulation: needs
+    // per-target blend functions (OpenGL 4.0).
+    this->CanCount = GLEW_VERSION_4_0 || GLEW_ARB_draw_buffers_blend;
+    if (this->Counts)
+    {
+      this->Counts->ReleaseGraphicsResources(context);
+    }
+    this->Counts = vtkSmartPointer<vtkTextureObject>::New();
+    this->Counts->SetContext(context);
+    this->Counts->SetInternalFormat(GL_R32F);
+    this->Counts->SetFormat(GL_RED);
+    this->Counts->SetDataType(GL_FLOAT);
+    this->Counts->SetMinificationFilter(vtkTextureObject::Nearest);
+    this->Counts->SetMagnificationFilter(vtkTextureObject::Nearest);
+    this->Counts->Allocate2D(width, height, 1, VTK_FLOAT);
     this->Framebuffer = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
     this->Framebuffer->SetContext(context);
     context->GetState()->PushFramebufferBindings();
     this->Framebuffer->Bind();
     this->Framebuffer->AddColorAttachment(0, this->Accumulation);
+    this->Framebuffer->AddColorAttachment(1, this->Counts);
     context->GetState()->PopFramebufferBindings();
     this->Width = width;
     this->Height = height;
     this->TargetHalf = half;
-    if (this->Terminated)
+    if (this->OpacitySoFar)
     {
-      this->Terminated->ReleaseGraphicsResources(context);
-      this->Terminated = nullptr;
+      this->OpacitySoFar->ReleaseGraphicsResources(context);
+      this->OpacitySoFar = nullptr;
     }
   }
-  if (settings.EarlyRayTermination && !this->Terminated)
+  if (settings.EarlyRayTermination && !this->OpacitySoFar)
   {
-    this->Terminated = vtkSmartPointer<vtkTextureObject>::New();
-    this->Terminated->SetContext(context);
-    this->Terminated->SetInternalFormat(GL_R8);
-    this->Terminated->SetFormat(GL_RED);
-    this->Terminated->SetDataType(GL_UNSIGNED_BYTE);
-    this->Terminated->SetMinificationFilter(vtkTextureObject::Nearest);
-    this->Terminated->SetMagnificationFilter(vtkTextureObject::Nearest);
-    std::vector<unsigned char> zeros(static_cast<size_t>(width) * height, 0);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    if (!this->Terminated->Create2DFromRaw(width, height, 1, VTK_UNSIGNED_CHAR, zeros.data()))
+    this->OpacitySoFar = vtkSmartPointer<vtkTextureObject>::New();
+    this->OpacitySoFar->SetContext(context);
+    this->OpacitySoFar->SetInternalFormat(GL_R32F);
+    this->OpacitySoFar->SetFormat(GL_RED);
+    this->OpacitySoFar->SetDataType(GL_FLOAT);
+    this->OpacitySoFar->SetMinificationFilter(vtkTextureObject::Nearest);
+    this->OpacitySoFar->SetMagnificationFilter(vtkTextureObject::Nearest);
+    std::vector<float> zeros(static_cast<size_t>(width) * height, 0.0f);
+    if (!this->OpacitySoFar->Create2DFromRaw(width, height, 1, VTK_FLOAT, zeros.data()))
     {
       return false;
     }
@@ -145,17 +162,44 @@ void vtkVDLSLayerPass::ReadAlpha(const int rect[4], std::vector<float>& alpha)
   }
 }
 
-void vtkVDLSLayerPass::SetTerminated(const int rect[4], const std::vector<unsigned char>& flags)
+void vtkVDLSLayerPass::SetOpacitySoFar(const int rect[4], const std::vector<float>& alpha)
 {
-  if (!this->Terminated)
+  if (!this->OpacitySoFar)
   {
     return;
   }
-  this->Terminated->Bind();
+  this->OpacitySoFar->Bind();
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexSubImage2D(GL_TEXTURE_2D, 0, rect[0], rect[1], rect[2] - rect[0], rect[3] - rect[1], GL_RED,
-    GL_UNSIGNED_BYTE, flags.data());
-  this->Terminated->Deactivate();
+    GL_FLOAT, alpha.data());
+  this->OpacitySoFar->Deactivate();
+}
+
+double vtkVDLSLayerPass::CountEvaluatedSamples(const int rect[4])
+{
+  if (!this->CanCount || !this->Framebuffer)
+  {
+    return -1.0;
+  }
+  const int w = rect[2] - rect[0], h = rect[3] - rect[1];
+  std::vector<float> counts(static_cast<size_t>(std::max(0, w)) * std::max(0, h));
+  if (counts.empty())
+  {
+    return 0.0;
+  }
+  vtkOpenGLState* state = this->Context->GetState();
+  state->PushReadFramebufferBinding();
+  this->Framebuffer->Bind(GL_READ_FRAMEBUFFER);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(rect[0], rect[1], w, h, GL_RED, GL_FLOAT, counts.data());
+  state->PopReadFramebufferBinding();
+  double total = 0.0;
+  for (float c : counts)
+  {
+    total += c;
+  }
+  return total;
 }
 
 void vtkVDLSLayerPass::Clear()
@@ -169,14 +213,16 @@ void vtkVDLSLayerPass::Clear()
   const float big = this->Current.HalfFloat ? 6.0e4f : 1e30f;
   const int mode = this->Current.BlendMode;
   const float v = mode == MAXIMUM ? -big : (mode == MINIMUM ? big : 0.0f);
-  state->vtkglClearColor(v, v, v, v);
-  state->vtkglClear(GL_COLOR_BUFFER_BIT);
+  this->Framebuffer->ActivateDrawBuffers(2);
+  const float neutral[4] = { v, v, v, v }, zero[4] = { 0, 0, 0, 0 };
+  glClearBufferfv(GL_COLOR, 0, neutral);
+  glClearBufferfv(GL_COLOR, 1, zero);
   state->PopFramebufferBindings();
-  if (this->Terminated)
+  if (this->OpacitySoFar)
   {
     const int all[4] = { 0, 0, this->Width, this->Height };
-    this->SetTerminated(
-      all, std::vector<unsigned char>(static_cast<size_t>(this->Width) * this->Height, 0));
+    this->SetOpacitySoFar(
+      all, std::vector<float>(static_cast<size_t>(this->Width) * this->Height, 0.0f));
   }
 }
 
@@ -219,10 +265,11 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     p->SetUniform1fv("u_isoValues", s.NumberOfIsoValues, s.IsoValues);
   }
   p->SetUniform1fv("u_averageRange", 2, s.AverageRange);
-  if (s.EarlyRayTermination && this->Terminated)
+  if (s.EarlyRayTermination && this->OpacitySoFar)
   {
-    this->Terminated->Activate();
-    p->SetUniformi("u_terminated", this->Terminated->GetTextureUnit());
+    this->OpacitySoFar->Activate();
+    p->SetUniformi("u_opacitySoFar", this->OpacitySoFar->GetTextureUnit());
+    p->SetUniformf("u_terminationAlpha", s.TerminationAlpha);
   }
 }
 
@@ -242,7 +289,7 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
 
   state->PushFramebufferBindings();
   this->Framebuffer->Bind();
-  this->Framebuffer->ActivateDrawBuffers(1);
+  this->Framebuffer->ActivateDrawBuffers(this->CanCount ? 2 : 1);
   vtkOpenGLState::ScopedglViewport viewport(state);
   vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
   vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
@@ -279,11 +326,30 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
       }
       break;
   }
+  GLint equation = GL_FUNC_ADD, srcRGB = GL_ONE, dstRGB = GL_ZERO, srcA = GL_ONE, dstA = GL_ZERO;
+  if (this->CanCount)
+  {
+    // The sample counts add up, whatever the image's blending (reset afterwards: blend
+    // state per target is global, and the state cache only knows the common one).
+    glGetIntegerv(GL_BLEND_EQUATION_RGB, &equation);
+    glGetIntegerv(GL_BLEND_SRC_RGB, &srcRGB);
+    glGetIntegerv(GL_BLEND_DST_RGB, &dstRGB);
+    glGetIntegerv(GL_BLEND_SRC_ALPHA, &srcA);
+    glGetIntegerv(GL_BLEND_DST_ALPHA, &dstA);
+    glBlendEquationi(1, GL_FUNC_ADD);
+    glBlendFunci(1, GL_ONE, GL_ONE);
+  }
   for (int r = 0; r < numberOfRects; ++r)
   {
     const int* rect = rects + 4 * r;
     state->vtkglScissor(rect[0], rect[1], rect[2] - rect[0], rect[3] - rect[1]);
     this->LayerQuad->Render();
+  }
+  if (this->CanCount)
+  {
+    glBlendEquationi(1, static_cast<GLenum>(equation));
+    glBlendFuncSeparatei(1, static_cast<GLenum>(srcRGB), static_cast<GLenum>(dstRGB),
+      static_cast<GLenum>(srcA), static_cast<GLenum>(dstA));
   }
   state->vtkglBlendEquation(GL_FUNC_ADD);
   state->PopFramebufferBindings();
@@ -295,9 +361,9 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
   {
     this->Current.GradientOpacityTable->Deactivate();
   }
-  if (this->Current.EarlyRayTermination && this->Terminated)
+  if (this->Current.EarlyRayTermination && this->OpacitySoFar)
   {
-    this->Terminated->Deactivate();
+    this->OpacitySoFar->Deactivate();
   }
 }
 
@@ -339,7 +405,7 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
 size_t vtkVDLSLayerPass::GetTargetBytes() const
 {
   return static_cast<size_t>(this->Width) * this->Height *
-    ((this->TargetHalf ? 8 : 16) + (this->Terminated ? 1 : 0));
+    ((this->TargetHalf ? 8 : 16) + (this->Counts ? 4 : 0) + (this->OpacitySoFar ? 4 : 0));
 }
 
 void vtkVDLSLayerPass::ReleaseGraphicsResources(vtkWindow* window)
@@ -360,11 +426,14 @@ void vtkVDLSLayerPass::ReleaseGraphicsResources(vtkWindow* window)
   {
     this->Framebuffer->ReleaseGraphicsResources(window);
   }
-  if (this->Terminated && window)
+  for (auto* t : { &this->OpacitySoFar, &this->Counts })
   {
-    this->Terminated->ReleaseGraphicsResources(window);
+    if (*t && window)
+    {
+      (*t)->ReleaseGraphicsResources(window);
+    }
+    *t = nullptr;
   }
-  this->Terminated = nullptr;
   this->Accumulation = nullptr;
   this->Framebuffer = nullptr;
   this->Width = this->Height = 0;

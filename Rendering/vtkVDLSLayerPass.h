@@ -55,6 +55,7 @@ public:
     bool PlainMean = false;
     bool HalfFloat = false;
     bool EarlyRayTermination = false;
+    float TerminationAlpha = 1.0f;
     vtkTextureObject* Volume = nullptr;
     vtkTextureObject* ColorTable = nullptr;
     vtkTextureObject* GradientOpacityTable = nullptr;
@@ -108,10 +109,18 @@ public:
   void ReadAlpha(const int rect[4], std::vector<float>& alpha);
 
   /**
-   * Early ray termination: marks the rays of `rect` whose `terminated` flag is set (row by
-   * row); later layer passes discard them first thing. Clear() unmarks all.
+   * Early ray termination: the accumulated opacity of the rays of `rect` (row by row) as of
+   * now. Later layer passes discard the rays past the threshold first thing, and stop the
+   * others inside their segment as soon as they pass it. Clear() resets it to 0.
    */
-  void SetTerminated(const int rect[4], const std::vector<unsigned char>& terminated);
+  void SetOpacitySoFar(const int rect[4], const std::vector<float>& alpha);
+
+  /**
+   * Samples the layer passes evaluated since Clear(), counted per ray in a second target
+   * (exact, whatever stopped the rays), over `rect`. -1 when the context cannot blend two
+   * targets differently (OpenGL < 4.0): the caller then estimates.
+   */
+  double CountEvaluatedSamples(const int rect[4]);
 
   vtkTextureObject* GetAccumulation() const { return this->Accumulation; }
   size_t GetTargetBytes() const;
@@ -131,7 +140,9 @@ private:
   vtkOpenGLRenderWindow* Context = nullptr;
   vtkSmartPointer<vtkOpenGLFramebufferObject> Framebuffer;
   vtkSmartPointer<vtkTextureObject> Accumulation;
-  vtkSmartPointer<vtkTextureObject> Terminated;
+  vtkSmartPointer<vtkTextureObject> OpacitySoFar;
+  vtkSmartPointer<vtkTextureObject> Counts;
+  bool CanCount = false;
   vtkOpenGLQuadHelper* LayerQuad = nullptr;
   vtkShaderProgram* ResolveProgram = nullptr;
   std::string ResolveSource;

@@ -645,6 +645,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   s.HalfFloat = this->HalfFloatAccumulation;
   s.EarlyRayTermination = this->EarlyRayTermination && !s.BackToFront &&
     (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE);
+  s.TerminationAlpha = static_cast<float>(this->EarlyRayTerminationThreshold);
   s.Volume = this->Volume->GetTexture();
   s.ColorTable = this->ColorTable;
   s.GradientOpacityTable = this->GradientOpacityTable;
@@ -765,9 +766,8 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   };
   std::vector<vdls::QuadtreeNode> nodes = buildNodes();
   this->NumberOfQuadtreeNodesLastRender = static_cast<int>(nodes.size());
-  std::vector<unsigned char> terminated(live.size(), 0);
   std::vector<float> alpha;
-  double evaluated = 0.0;
+  double scheduled = 0.0; // samples the drawn layers hold: the estimate without counting
   const int passes = (total + lpp - 1) / lpp;
   for (int p = 0; p < passes; ++p)
   {
@@ -775,20 +775,21 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const int first = pass * lpp;
     if (s.EarlyRayTermination && p > 0 && p % this->TerminationCheckInterval == 0)
     {
+      // The rays' opacity so far: the shader stops rays at the threshold, and rays past it
+      // leave the quadtree.
       this->Layers->ReadAlpha(rect.data(), alpha);
+      this->Layers->SetOpacitySoFar(rect.data(), alpha);
       bool changed = false;
       for (size_t i = 0; i < live.size(); ++i)
       {
         if (live[i] > first && alpha[i] >= this->EarlyRayTerminationThreshold)
         {
           live[i] = 0.0f;
-          terminated[i] = 1;
           changed = true;
         }
       }
       if (changed)
       {
-        this->Layers->SetTerminated(rect.data(), terminated);
         nodes = buildNodes();
       }
     }
@@ -804,13 +805,16 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     for (float c : live)
     {
-      evaluated += std::min<double>(lpp, std::max<double>(0.0, c - first));
+      scheduled += std::min<double>(lpp, std::max<double>(0.0, c - first));
     }
     this->Layers->DrawLayers(first, lpp, rects.data(), static_cast<int>(rects.size() / 4),
       this->RaySetup->GetEntryTexture(), this->RaySetup->GetDeltaTexture());
     ++this->NumberOfPassesLastRender;
   }
-  this->NumberOfSamplesLastRender = evaluated;
+  // Exact when the context can count per ray (OpenGL 4.0); else the samples scheduled,
+  // an upper bound when rays stop inside their segments.
+  const double counted = this->Layers->CountEvaluatedSamples(rect.data());
+  this->NumberOfSamplesLastRender = counted >= 0.0 ? counted : scheduled;
   this->Layers->Resolve(viewport, this->RaySetup);
   glFinish();
   this->TimeToDraw =

@@ -203,8 +203,9 @@ public:
   /**
    * Early ray termination (the paper's future work; default on, front-to-back composite and
    * iso-surface only): every TerminationCheckInterval passes (default 1) the accumulated
-   * opacity is read back; rays past EarlyRayTerminationThreshold (default 0.99) are masked
-   * out of later passes and dropped from the quadtree.
+   * opacity is read back; rays past EarlyRayTerminationThreshold (default 1 - 1/255, VTK's)
+   * are masked out of later passes and dropped from the quadtree, and the others stop inside
+   * their segment as soon as they pass it.
    */
   vtkSetMacro(EarlyRayTermination, bool);
   vtkGetMacro(EarlyRayTermination, bool);
@@ -286,7 +287,7 @@ protected:
   int NumberOfProxyBoxesLastRender = 0;
   int NumberOfRegionScans = 0;
   bool EarlyRayTermination = true;
-  double EarlyRayTerminationThreshold = 0.99;
+  double EarlyRayTerminationThreshold = 1.0 - 1.0 / 255.0;
   int TerminationCheckInterval = 1;
   bool ScreenQuadtree = true;
   int QuadtreeLeafSize = 16;

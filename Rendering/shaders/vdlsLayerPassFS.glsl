@@ -8,7 +8,9 @@
 // VDLS_BLEND: 0 composite, 1 maximum, 2 minimum, 3 average, 4 additive, 5 iso-surface.
 // VDLS_BACK_TO_FRONT: composite the segment back to front (blended "over").
 // VDLS_SHADE, VDLS_GRADIENT_OPACITY: gradients by central differences on the fly.
-// VDLS_TERMINATION: early ray termination through a mask refreshed every few passes.
+// VDLS_TERMINATION: early ray termination from the rays' opacity so far, refreshed every
+// few passes: rays past the threshold are discarded, the others stop inside their segment.
+// The second output counts the samples evaluated (blended additively).
 
 in vec2 texCoord;
 uniform sampler2D u_entry;
@@ -40,7 +42,8 @@ uniform float u_isoValues[8];
 uniform int u_numberOfIsoValues;
 uniform float u_averageRange[2];
 #if VDLS_TERMINATION
-uniform sampler2D u_terminated; // early ray termination: 1 where the ray is opaque enough
+uniform sampler2D u_opacitySoFar; // accumulated opacity as of the last check
+uniform float u_terminationAlpha;
 #endif
 
 float sampleValue(vec3 p)
@@ -115,7 +118,8 @@ void main()
   }
   ivec2 px = ivec2(gl_FragCoord.xy);
 #if VDLS_TERMINATION
-  if (texelFetch(u_terminated, px, 0).r > 0.5)
+  float opacitySoFar = texelFetch(u_opacitySoFar, px, 0).r;
+  if (opacitySoFar >= u_terminationAlpha)
   {
     discard;
   }
@@ -129,6 +133,7 @@ void main()
   }
   vec3 entry = texelFetch(u_entry, px, 0).xyz;
   int end = min(n, u_firstLayer + u_layerCount);
+  float evaluated = 0.0; // samples fetched by this fragment
 #if VDLS_SHADE
   // The direction to the eye from the ray's entry, as VTK's ray caster takes it (also for
   // parallel projection); headlights shine along it.
@@ -141,6 +146,7 @@ void main()
 #if VDLS_BLEND == 5
   float previous = sampleValue(entry + float(u_firstLayer - 1) * dv.xyz);
   bool havePrevious = u_firstLayer > 0 && !isnan(previous);
+  evaluated += 1.0;
 #endif
 #if VDLS_BACK_TO_FRONT && VDLS_BLEND == 0
   for (int k = end - 1; k >= u_firstLayer; --k)
@@ -150,6 +156,7 @@ void main()
   {
     vec3 p = entry + float(k) * dv.xyz; // direct positions: no drift over layers
     float v = sampleValue(p);
+    evaluated += 1.0;
     if (isnan(v))
     {
 #if VDLS_BLEND == 5
@@ -208,13 +215,16 @@ void main()
     acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
 #else
     acc += (1.0 - acc.a) * vec4(c.rgb * c.a, c.a);
-    if (acc.a >= 0.999)
+#if VDLS_TERMINATION
+    if (opacitySoFar + (1.0 - opacitySoFar) * acc.a >= u_terminationAlpha)
     {
       break;
     }
 #endif
+#endif
   }
   gl_FragData[0] = acc;
+  gl_FragData[1] = vec4(evaluated);
 
 #elif VDLS_BLEND == 1 || VDLS_BLEND == 2
   // Maximum / minimum intensity: the extreme value; the resolve pass classifies it.
@@ -226,6 +236,7 @@ void main()
   for (int k = u_firstLayer; k < end; ++k)
   {
     float v = sampleValue(entry + float(k) * dv.xyz);
+    evaluated += 1.0;
     if (!isnan(v))
     {
 #if VDLS_BLEND == 1
@@ -236,6 +247,7 @@ void main()
     }
   }
   gl_FragData[0] = vec4(extreme);
+  gl_FragData[1] = vec4(evaluated);
 
 #elif VDLS_BLEND == 3 || VDLS_BLEND == 4
   // Sums over the normalised value s (VTK's convention), blended additively across passes.
@@ -245,6 +257,7 @@ void main()
   for (int k = u_firstLayer; k < end; ++k)
   {
     float v = sampleValue(entry + float(k) * dv.xyz);
+    evaluated += 1.0;
     if (isnan(v))
     {
       continue;
@@ -265,5 +278,6 @@ void main()
 #endif
   }
   gl_FragData[0] = sum;
+  gl_FragData[1] = vec4(evaluated);
 #endif
 }
