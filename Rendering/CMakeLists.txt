@@ -4,6 +4,7 @@ set(classes
 
 # GL helpers of the mapper: not wrapped, not installed.
 set(private_classes
+  vdlsFloatTexture
   vtkVDLSLayerPass
   vtkVDLSRaySetupPass
   vtkVDLSVolumeTexture)

@@ -1,5 +1,7 @@
 #include "vtkVDLSLayerPass.h"
 
+#include "vdlsFloatTexture.h"
+
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkOpenGLQuadHelper.h"
@@ -82,16 +84,8 @@ bool vtkVDLSLayerPass::Prepare(
     {
       this->Accumulation->ReleaseGraphicsResources(context);
     }
-    this->Accumulation = vtkSmartPointer<vtkTextureObject>::New();
-    this->Accumulation->SetContext(context);
-    this->Accumulation->SetInternalFormat(half ? GL_RGBA16F : GL_RGBA32F);
-    this->Accumulation->SetFormat(GL_RGBA);
-    this->Accumulation->SetDataType(GL_FLOAT);
-    this->Accumulation->SetMinificationFilter(vtkTextureObject::Linear);
-    this->Accumulation->SetMagnificationFilter(vtkTextureObject::Linear);
-    this->Accumulation->SetWrapS(vtkTextureObject::ClampToEdge);
-    this->Accumulation->SetWrapT(vtkTextureObject::ClampToEdge);
-    if (!this->Accumulation->Allocate2D(width, height, 4, VTK_FLOAT))
+    this->Accumulation = vdls::MakeFloatTexture(context, width, height, 4, half, true);
+    if (!this->Accumulation)
     {
       return false;
     }
@@ -102,14 +96,7 @@ bool vtkVDLSLayerPass::Prepare(
     {
       this->Counts->ReleaseGraphicsResources(context);
     }
-    this->Counts = vtkSmartPointer<vtkTextureObject>::New();
-    this->Counts->SetContext(context);
-    this->Counts->SetInternalFormat(GL_R32F);
-    this->Counts->SetFormat(GL_RED);
-    this->Counts->SetDataType(GL_FLOAT);
-    this->Counts->SetMinificationFilter(vtkTextureObject::Nearest);
-    this->Counts->SetMagnificationFilter(vtkTextureObject::Nearest);
-    this->Counts->Allocate2D(width, height, 1, VTK_FLOAT);
+    this->Counts = vdls::MakeFloatTexture(context, width, height, 1);
     this->Framebuffer = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
     this->Framebuffer->SetContext(context);
     context->GetState()->PushFramebufferBindings();
@@ -128,15 +115,10 @@ bool vtkVDLSLayerPass::Prepare(
   }
   if (settings.EarlyRayTermination && !this->OpacitySoFar)
   {
-    this->OpacitySoFar = vtkSmartPointer<vtkTextureObject>::New();
-    this->OpacitySoFar->SetContext(context);
-    this->OpacitySoFar->SetInternalFormat(GL_R32F);
-    this->OpacitySoFar->SetFormat(GL_RED);
-    this->OpacitySoFar->SetDataType(GL_FLOAT);
-    this->OpacitySoFar->SetMinificationFilter(vtkTextureObject::Nearest);
-    this->OpacitySoFar->SetMagnificationFilter(vtkTextureObject::Nearest);
     std::vector<float> zeros(static_cast<size_t>(width) * height, 0.0f);
-    if (!this->OpacitySoFar->Create2DFromRaw(width, height, 1, VTK_FLOAT, zeros.data()))
+    this->OpacitySoFar =
+      vdls::MakeFloatTexture(context, width, height, 1, false, false, zeros.data());
+    if (!this->OpacitySoFar)
     {
       return false;
     }

@@ -1,5 +1,7 @@
 #include "vtkVDLSRaySetupPass.h"
 
+#include "vdlsFloatTexture.h"
+
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLBufferObject.h"
 #include "vtkOpenGLFramebufferObject.h"
@@ -28,21 +30,6 @@ vtkVDLSRaySetupPass::~vtkVDLSRaySetupPass() = default;
 
 namespace
 {
-vtkSmartPointer<vtkTextureObject> MakeTarget(vtkOpenGLRenderWindow* context, int w, int h)
-{
-  auto t = vtkSmartPointer<vtkTextureObject>::New();
-  t->SetContext(context);
-  t->SetInternalFormat(GL_RGBA32F);
-  t->SetFormat(GL_RGBA);
-  t->SetDataType(GL_FLOAT);
-  t->SetMinificationFilter(vtkTextureObject::Nearest);
-  t->SetMagnificationFilter(vtkTextureObject::Nearest);
-  t->SetWrapS(vtkTextureObject::ClampToEdge);
-  t->SetWrapT(vtkTextureObject::ClampToEdge);
-  t->Allocate2D(w, h, 4, VTK_FLOAT);
-  return t;
-}
-
 void ToFloat(const glm::dmat4& m, float out[16])
 {
   const double* p = glm::value_ptr(m);
@@ -63,8 +50,8 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
   {
     this->Framebuffer = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
     this->Framebuffer->SetContext(context);
-    this->Entry = MakeTarget(context, width, height);
-    this->Delta = MakeTarget(context, width, height);
+    this->Entry = vdls::MakeFloatTexture(context, width, height, 4);
+    this->Delta = vdls::MakeFloatTexture(context, width, height, 4);
     this->Width = width;
     this->Height = height;
     state->PushFramebufferBindings();
@@ -259,22 +246,8 @@ bool vtkVDLSRaySetupPass::RenderHull(vtkOpenGLRenderWindow* context, int width, 
     static_cast<int>(this->HullExit->GetHeight()) != height ||
     this->HullExit->GetContext() != context)
   {
-    auto make = [&]()
-    {
-      auto t = vtkSmartPointer<vtkTextureObject>::New();
-      t->SetContext(context);
-      t->SetInternalFormat(GL_R32F);
-      t->SetFormat(GL_RED);
-      t->SetDataType(GL_FLOAT);
-      t->SetMinificationFilter(vtkTextureObject::Nearest);
-      t->SetMagnificationFilter(vtkTextureObject::Nearest);
-      t->SetWrapS(vtkTextureObject::ClampToEdge);
-      t->SetWrapT(vtkTextureObject::ClampToEdge);
-      t->Allocate2D(width, height, 1, VTK_FLOAT);
-      return t;
-    };
-    this->HullEntry = make();
-    this->HullExit = make();
+    this->HullEntry = vdls::MakeFloatTexture(context, width, height, 1);
+    this->HullExit = vdls::MakeFloatTexture(context, width, height, 1);
     this->HullFramebuffer = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
     this->HullFramebuffer->SetContext(context);
     state->PushFramebufferBindings();

@@ -1,5 +1,6 @@
 #include "vtkVDLSVolumeMapper.h"
 
+#include "vdlsFloatTexture.h"
 #include "vdlsHomoRegions.h"
 #include "vdlsRayFrame.h"
 #include "vdlsScreenQuadtree.h"
@@ -130,22 +131,12 @@ double SmallestNodeSpacing(vtkPiecewiseFunction* f, vtkColorTransferFunction* c)
 void UploadTable(vtkSmartPointer<vtkTextureObject>& tex, vtkOpenGLRenderWindow* context,
   const std::vector<float>& rgba, bool linear)
 {
-  if (!tex)
+  if (tex)
   {
-    tex = vtkSmartPointer<vtkTextureObject>::New();
+    tex->ReleaseGraphicsResources(context);
   }
-  tex->SetContext(context);
-  tex->ReleaseGraphicsResources(context);
-  tex->SetInternalFormat(GL_RGBA32F);
-  tex->SetFormat(GL_RGBA);
-  tex->SetDataType(GL_FLOAT);
-  tex->SetWrapS(vtkTextureObject::ClampToEdge);
-  tex->SetWrapT(vtkTextureObject::ClampToEdge);
-  const int filter = linear ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
-  tex->SetMinificationFilter(filter);
-  tex->SetMagnificationFilter(filter);
-  tex->Create2DFromRaw(
-    static_cast<unsigned int>(rgba.size() / 4), 1, 4, VTK_FLOAT, const_cast<float*>(rgba.data()));
+  tex = vdls::MakeFloatTexture(
+    context, static_cast<int>(rgba.size() / 4), 1, 4, false, linear, rgba.data());
 }
 }
 

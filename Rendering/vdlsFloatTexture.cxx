@@ -1,0 +1,28 @@
+#include "vdlsFloatTexture.h"
+
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkTextureObject.h"
+#include "vtk_glew.h"
+
+namespace vdls
+{
+vtkSmartPointer<vtkTextureObject> MakeFloatTexture(vtkOpenGLRenderWindow* context, int width,
+  int height, int components, bool half, bool linear, const float* data)
+{
+  auto t = vtkSmartPointer<vtkTextureObject>::New();
+  t->SetContext(context);
+  const bool rgba = components == 4;
+  t->SetInternalFormat(rgba ? (half ? GL_RGBA16F : GL_RGBA32F) : (half ? GL_R16F : GL_R32F));
+  t->SetFormat(rgba ? GL_RGBA : GL_RED);
+  t->SetDataType(GL_FLOAT);
+  const int filter = linear ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
+  t->SetMinificationFilter(filter);
+  t->SetMagnificationFilter(filter);
+  t->SetWrapS(vtkTextureObject::ClampToEdge);
+  t->SetWrapT(vtkTextureObject::ClampToEdge);
+  const int n = rgba ? 4 : 1;
+  const bool ok = data ? t->Create2DFromRaw(width, height, n, VTK_FLOAT, const_cast<float*>(data))
+                       : t->Allocate2D(width, height, n, VTK_FLOAT);
+  return ok ? t : nullptr;
+}
+}

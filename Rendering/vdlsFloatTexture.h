@@ -1,0 +1,27 @@
+/**
+ * @file   vdlsFloatTexture.h
+ * @brief  Float textures as the mapper's passes use them: render targets and lookup tables.
+ *
+ * One place for the 1- or 4-channel, 16- or 32-bit float 2D textures of the ray set-up,
+ * layer and resolve passes, clamped to the edge, with nearest or linear filtering.
+ */
+#ifndef vdlsFloatTexture_h
+#define vdlsFloatTexture_h
+
+#include "vtkSmartPointer.h" // For the result
+
+class vtkOpenGLRenderWindow;
+class vtkTextureObject;
+
+namespace vdls
+{
+/**
+ * A `width` x `height` float texture with `components` (1 or 4) channels, 32-bit (or 16-bit
+ * when `half`), filtered linearly or nearest, holding `data` (row by row) or undefined
+ * contents when `data` is null. Null when the context cannot make it.
+ */
+vtkSmartPointer<vtkTextureObject> MakeFloatTexture(vtkOpenGLRenderWindow* context, int width,
+  int height, int components, bool half = false, bool linear = false, const float* data = nullptr);
+}
+
+#endif
