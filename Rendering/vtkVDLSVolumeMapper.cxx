@@ -166,6 +166,10 @@ double vtkVDLSVolumeMapper::GetTextureBytes() const
   {
     tables += 16.0 * this->GradientOpacityTable->GetWidth();
   }
+  if (this->Depth)
+  {
+    tables += 4.0 * this->Depth->GetWidth() * this->Depth->GetHeight(); // the depth copy
+  }
   return static_cast<double>(this->Volume->GetTextureBytes()) + tables +
     static_cast<double>(this->RaySetup->GetTargetBytes() + this->Layers->GetTargetBytes());
 }
