@@ -11,6 +11,7 @@ set(private_classes
 
 # Pure geometry (GLM, no GL), unit-tested on its own.
 set(nowrap_classes
+  vdlsBrickMap
   vdlsRayFrame
   vdlsScreenQuadtree)
 

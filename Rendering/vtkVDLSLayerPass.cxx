@@ -3,11 +3,13 @@
 #include "vdlsFloatTexture.h"
 
 #include "vtkObjectFactory.h"
+#include "vtkOpenGLBufferObject.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkOpenGLQuadHelper.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLShaderCache.h"
 #include "vtkOpenGLState.h"
+#include "vtkOpenGLVertexArrayObject.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
 #include "vtk_glew.h"
@@ -40,7 +42,8 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_GRADIENT_OPACITY " << (s.GradientOpacity ? 1 : 0) << "\n"
     << "#define VDLS_PLAIN_MEAN " << (s.PlainMean ? 1 : 0) << "\n"
     << "#define VDLS_TERMINATION " << (s.EarlyRayTermination ? 1 : 0) << "\n"
-    << "#define VDLS_COUNT 1\n";
+    << "#define VDLS_COUNT 1\n"
+    << "#define VDLS_BRICKS " << (s.Occupancy ? 1 : 0) << "\n";
   return d.str();
 }
 
@@ -247,6 +250,13 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     p->SetUniform1fv("u_isoValues", s.NumberOfIsoValues, s.IsoValues);
   }
   p->SetUniform1fv("u_averageRange", 2, s.AverageRange);
+  if (s.Occupancy)
+  {
+    s.Occupancy->Activate();
+    p->SetUniformi("u_occupancy", s.Occupancy->GetTextureUnit());
+    p->SetUniformf("u_brickSize", s.BrickSize);
+    p->SetUniform3f("u_maxIndex", s.MaxIndex);
+  }
   if (s.EarlyRayTermination && this->OpacitySoFar)
   {
     this->OpacitySoFar->Activate();
@@ -321,12 +331,39 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
     glBlendEquationi(1, GL_FUNC_ADD);
     glBlendFunci(1, GL_ONE, GL_ONE);
   }
+  // Every rectangle (quadtree node) of the pass as two triangles of one draw: the
+  // rasterization rules cover each pixel of adjacent nodes exactly once.
+  std::vector<float> verts;
+  verts.reserve(static_cast<size_t>(numberOfRects) * 24);
+  const float sx = 2.0f / this->Width, sy = 2.0f / this->Height;
   for (int r = 0; r < numberOfRects; ++r)
   {
     const int* rect = rects + 4 * r;
-    state->vtkglScissor(rect[0], rect[1], rect[2] - rect[0], rect[3] - rect[1]);
-    this->LayerQuad->Render();
+    const float x0 = rect[0] * sx - 1.0f, x1 = rect[2] * sx - 1.0f;
+    const float y0 = rect[1] * sy - 1.0f, y1 = rect[3] * sy - 1.0f;
+    const float quad[6][2] = { { x0, y0 }, { x1, y0 }, { x1, y1 }, { x0, y0 }, { x1, y1 },
+      { x0, y1 } };
+    for (const auto& v : quad)
+    {
+      verts.insert(verts.end(), { v[0], v[1], 0.5f * (v[0] + 1.0f), 0.5f * (v[1] + 1.0f) });
+    }
   }
+  if (!this->RectsVAO)
+  {
+    this->RectsVAO = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
+    this->RectsVBO = vtkSmartPointer<vtkOpenGLBufferObject>::New();
+    this->RectsVBO->SetType(vtkOpenGLBufferObject::ArrayBuffer);
+  }
+  this->RectsVBO->Upload(verts, vtkOpenGLBufferObject::ArrayBuffer);
+  this->RectsVAO->ShaderProgramChanged();
+  this->RectsVAO->Bind();
+  this->RectsVAO->AddAttributeArray(
+    p, this->RectsVBO, "ndCoordIn", 0, 4 * sizeof(float), VTK_FLOAT, 2, false);
+  this->RectsVAO->AddAttributeArray(
+    p, this->RectsVBO, "texCoordIn", 2 * sizeof(float), 4 * sizeof(float), VTK_FLOAT, 2, false);
+  state->vtkglDisable(GL_SCISSOR_TEST);
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(verts.size() / 4));
+  this->RectsVAO->Release();
   if (this->CanCount)
   {
     glBlendEquationi(1, static_cast<GLenum>(equation));
@@ -346,6 +383,10 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
   if (this->Current.EarlyRayTermination && this->OpacitySoFar)
   {
     this->OpacitySoFar->Deactivate();
+  }
+  if (this->Current.Occupancy)
+  {
+    this->Current.Occupancy->Deactivate();
   }
 }
 
@@ -399,6 +440,13 @@ void vtkVDLSLayerPass::ReleaseGraphicsResources(vtkWindow* window)
   delete this->LayerQuad;
   this->LayerQuad = nullptr;
   this->ResolveProgram = nullptr;
+  if (this->RectsVAO)
+  {
+    this->RectsVAO->ReleaseGraphicsResources();
+    this->RectsVBO->ReleaseGraphicsResources();
+  }
+  this->RectsVAO = nullptr;
+  this->RectsVBO = nullptr;
   this->Defines.clear();
   if (this->Accumulation && window)
   {

@@ -21,7 +21,9 @@
 #include <string> // For defines
 #include <vector> // For read-backs
 
+class vtkOpenGLBufferObject;
 class vtkOpenGLFramebufferObject;
+class vtkOpenGLVertexArrayObject;
 class vtkOpenGLQuadHelper;
 class vtkOpenGLRenderWindow;
 class vtkShaderProgram;
@@ -56,6 +58,9 @@ public:
     bool HalfFloat = false;
     bool EarlyRayTermination = false;
     float TerminationAlpha = 1.0f;
+    vtkTextureObject* Occupancy = nullptr; ///< min-max bricks (composite), or null
+    float BrickSize = 8.0f;
+    float MaxIndex[3] = { 0, 0, 0 };
     vtkTextureObject* Volume = nullptr;
     vtkTextureObject* ColorTable = nullptr;
     vtkTextureObject* GradientOpacityTable = nullptr;
@@ -140,6 +145,8 @@ private:
   vtkOpenGLRenderWindow* Context = nullptr;
   vtkSmartPointer<vtkOpenGLFramebufferObject> Framebuffer;
   vtkSmartPointer<vtkTextureObject> Accumulation;
+  vtkSmartPointer<vtkOpenGLVertexArrayObject> RectsVAO; // all of a pass's rectangles
+  vtkSmartPointer<vtkOpenGLBufferObject> RectsVBO;      // in one draw
   vtkSmartPointer<vtkTextureObject> OpacitySoFar;
   vtkSmartPointer<vtkTextureObject> Counts;
   bool CanCount = false;

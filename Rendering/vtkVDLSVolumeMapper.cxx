@@ -1,5 +1,6 @@
 #include "vtkVDLSVolumeMapper.h"
 
+#include "vdlsBrickMap.h"
 #include "vdlsFloatTexture.h"
 #include "vdlsHomoRegions.h"
 #include "vdlsRayFrame.h"
@@ -372,6 +373,81 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
   return true;
 }
 
+vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(vtkOpenGLRenderWindow* context,
+  vtkDataArray* scalars, const int dims[3], const double valueScale[2])
+{
+  if (!this->Bricks || this->BricksArray != scalars || this->BricksTime != scalars->GetMTime() ||
+    this->Bricks->BrickSize != this->BrickSize)
+  {
+    this->Bricks = std::make_unique<vdls::BrickMap>();
+    void* raw = scalars->GetVoidPointer(0);
+    switch (scalars->GetDataType())
+    {
+      vtkTemplateMacro(
+        this->Bricks->Compute(static_cast<const VTK_TT*>(raw), dims, this->BrickSize));
+      default:
+        return nullptr;
+    }
+    this->BricksArray = scalars;
+    this->BricksTime = scalars->GetMTime();
+    this->OccupancyKey[0] = -1;
+  }
+  const int key[2] = { this->NumberOfTableBuilds, this->BrickSize };
+  if (this->Occupancy && this->Occupancy->GetContext() == context &&
+    std::equal(key, key + 2, this->OccupancyKey))
+  {
+    return this->Occupancy;
+  }
+  // A brick is visible when any table entry its value range can reach (linear filtering
+  // reads two neighbours) has opacity: prefix counts over the table answer that in O(1).
+  const std::vector<float>& table = this->Table->GetTable();
+  const int w = this->Table->GetNumberOfEntries();
+  std::vector<int> prefix(static_cast<size_t>(w) + 1, 0);
+  for (int e = 0; e < w; ++e)
+  {
+    prefix[e + 1] = prefix[e] + (table[4 * static_cast<size_t>(e) + 3] > 0.0f ? 1 : 0);
+  }
+  const double lo = this->Table->GetRange()[0], hi = this->Table->GetRange()[1];
+  auto entry = [&](double v)
+  {
+    const double s = (v * valueScale[0] + valueScale[1] - lo) / (hi - lo);
+    const double x = s * w - 0.5;
+    return static_cast<int>(std::max(0.0, std::min<double>(w - 1, std::floor(x))));
+  };
+  const std::vector<unsigned char> occupancy = this->Bricks->Occupancy(
+    [&](double a, double b)
+    {
+      const int e0 = std::max(0, entry(a) - 1), e1 = std::min(w - 1, entry(b) + 1);
+      return prefix[e1 + 1] - prefix[e0] > 0;
+    });
+  if (!this->Occupancy)
+  {
+    this->Occupancy = vtkSmartPointer<vtkTextureObject>::New();
+  }
+  this->Occupancy->SetContext(context);
+  this->Occupancy->ReleaseGraphicsResources(context);
+  this->Occupancy->SetInternalFormat(GL_R8);
+  this->Occupancy->SetFormat(GL_RED);
+  this->Occupancy->SetDataType(GL_UNSIGNED_BYTE);
+  this->Occupancy->SetMinificationFilter(vtkTextureObject::Nearest);
+  this->Occupancy->SetMagnificationFilter(vtkTextureObject::Nearest);
+  this->Occupancy->SetWrapS(vtkTextureObject::ClampToEdge);
+  this->Occupancy->SetWrapT(vtkTextureObject::ClampToEdge);
+  this->Occupancy->SetWrapR(vtkTextureObject::ClampToEdge);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  const auto& n = this->Bricks->Bricks;
+  if (!this->Occupancy->Create3DFromRaw(
+        n[0], n[1], n[2], 1, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(occupancy.data())))
+  {
+    return nullptr;
+  }
+  std::copy(key, key + 2, this->OccupancyKey);
+  this->OccupiedBrickFraction = occupancy.empty()
+    ? 1.0
+    : std::count(occupancy.begin(), occupancy.end(), 255) / static_cast<double>(occupancy.size());
+  return this->Occupancy;
+}
+
 vtkTextureObject* vtkVDLSVolumeMapper::CaptureDepth(
   vtkRenderer* ren, vtkOpenGLRenderWindow* context, const int viewport[4])
 {
@@ -642,6 +718,22 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE);
   s.TerminationAlpha = static_cast<float>(this->EarlyRayTerminationThreshold);
   s.Volume = this->Volume->GetTexture();
+  if (this->BrickSkipping && blend == vtkVDLSLayerPass::COMPOSITE)
+  {
+    int bdims[3];
+    input->GetDimensions(bdims);
+    s.Occupancy = this->UpdateOccupancy(context, scalars, bdims, valueScale);
+    // Adaptive: with (nearly) every brick visible there is nothing to skip, only lookups.
+    if (this->OccupiedBrickFraction > 0.9)
+    {
+      s.Occupancy = nullptr;
+    }
+    s.BrickSize = static_cast<float>(this->BrickSize);
+    for (int a = 0; a < 3; ++a)
+    {
+      s.MaxIndex[a] = static_cast<float>(bdims[a] - 1);
+    }
+  }
   s.ColorTable = this->ColorTable;
   s.GradientOpacityTable = this->GradientOpacityTable;
   const int filter = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION
@@ -744,19 +836,24 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   auto buildNodes = [&]()
   {
     std::vector<vdls::QuadtreeNode> n;
+    const float most = *std::max_element(live.begin(), live.end());
+    if (most <= 0)
+    {
+      return n;
+    }
     if (this->ScreenQuadtree)
     {
       n = vdls::BuildScreenQuadtree(live, rw, rh, { { rect[0], rect[1] } }, this->QuadtreeLeafSize,
         this->QuadtreeMergeThreshold);
-    }
-    else
-    {
-      const float most = *std::max_element(live.begin(), live.end());
-      if (most > 0)
+      // Adaptive: a tree that saves under a tenth of the fragment work costs more in
+      // bookkeeping than it saves; draw the rectangle whole then.
+      if (vdls::QuadtreeFragmentLayers(n) < 0.9 * double(rw) * rh * most)
       {
-        n.push_back({ rect, static_cast<int>(most) });
+        return n;
       }
+      n.clear();
     }
+    n.push_back({ rect, static_cast<int>(most) });
     return n;
   };
   std::vector<vdls::QuadtreeNode> nodes = buildNodes();
@@ -821,7 +918,7 @@ void vtkVDLSVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   this->Volume->ReleaseGraphicsResources(window);
   this->RaySetup->ReleaseGraphicsResources(window);
   this->Layers->ReleaseGraphicsResources(window);
-  for (auto* t : { &this->ColorTable, &this->GradientOpacityTable, &this->Depth })
+  for (auto* t : { &this->ColorTable, &this->GradientOpacityTable, &this->Depth, &this->Occupancy })
   {
     if (*t)
     {
@@ -852,6 +949,8 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "VTKCompatibleIntegerScaling: " << this->VTKCompatibleIntegerScaling << "\n";
   os << indent << "SpaceLeaping: " << this->SpaceLeaping << "\n";
   os << indent << "SpaceLeapingBoxBudget: " << this->SpaceLeapingBoxBudget << "\n";
+  os << indent << "BrickSkipping: " << this->BrickSkipping << "\n";
+  os << indent << "BrickSize: " << this->BrickSize << "\n";
   os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
   os << indent << "EarlyRayTerminationThreshold: " << this->EarlyRayTerminationThreshold << "\n";
   os << indent << "TerminationCheckInterval: " << this->TerminationCheckInterval << "\n";

@@ -32,9 +32,14 @@
 #include "vtkVolumeMapper.h"
 
 #include <array>  // For boxes
+#include <memory> // For the bricks
 #include <vector> // For boxes
 
 class vtkHomoRegionFilter;
+namespace vdls
+{
+struct BrickMap;
+}
 class vtkImageData;
 class vtkOpenGLRenderWindow;
 class vtkTextureObject;
@@ -185,10 +190,27 @@ public:
 
   ///@{
   /**
+   * In-ray empty-space skipping (default on, composite blending): min-max bricks of
+   * BrickSize^3 voxels (default 8) are computed once per change of the data; the transfer
+   * function marks the bricks that hold nothing visible, and a ray jumps over such a brick
+   * to its far face. Exact: a sample in an empty brick is transparent. Complements the
+   * homo-region hull, which only clips where rays start and end. Skipped for a frame when
+   * over 90% of the bricks are visible (nothing to gain but lookups).
+   */
+  vtkSetMacro(BrickSkipping, bool);
+  vtkGetMacro(BrickSkipping, bool);
+  vtkBooleanMacro(BrickSkipping, bool);
+  vtkSetClampMacro(BrickSize, int, 2, 64);
+  vtkGetMacro(BrickSize, int);
+  ///@}
+
+  ///@{
+  /**
    * Dynamic screen quadtree (the paper's §4.2; default on): leaf tiles of QuadtreeLeafSize
    * pixels (default 16) keep their rays' largest sample count (LMSP); siblings whose LMSPs
    * differ by less than QuadtreeMergeThreshold layers (default 16) merge; each node is drawn
    * only for its own number of layers. Off: every pass covers the volume's whole projection.
+   * A tree that would save under 10% of the fragment work is not used for that pass.
    */
   vtkSetMacro(ScreenQuadtree, bool);
   vtkGetMacro(ScreenQuadtree, bool);
@@ -265,6 +287,13 @@ protected:
    */
   bool UpdateVisibleBoxes(vtkImageData* input, vtkVolume* vol, const double valueScale[2]);
 
+  /**
+   * In-ray skipping: the occupancy texture of the min-max bricks for the current data and
+   * classification table, or null after an error.
+   */
+  vtkTextureObject* UpdateOccupancy(vtkOpenGLRenderWindow* context, vtkDataArray* scalars,
+    const int dims[3], const double valueScale[2]);
+
   /** Copies the opaque geometry's depth of the renderer's viewport, when there is any. */
   vtkTextureObject* CaptureDepth(
     vtkRenderer* ren, vtkOpenGLRenderWindow* context, const int viewport[4]);
@@ -286,6 +315,8 @@ protected:
   int SpaceLeapingBoxBudget = 512;
   int NumberOfProxyBoxesLastRender = 0;
   int NumberOfRegionScans = 0;
+  bool BrickSkipping = true;
+  int BrickSize = 8;
   bool EarlyRayTermination = true;
   double EarlyRayTerminationThreshold = 1.0 - 1.0 / 255.0;
   int TerminationCheckInterval = 1;
@@ -318,6 +349,12 @@ private:
   vtkMTimeType BoxesTime = 0;
   double BoxesKey[3] = { 0, 0, 0 };
   std::vector<std::array<double, 6>> VisibleBoxes;
+  std::unique_ptr<vdls::BrickMap> Bricks;
+  vtkDataArray* BricksArray = nullptr;
+  vtkMTimeType BricksTime = 0;
+  int OccupancyKey[2] = { -1, -1 }; // table builds, brick size
+  vtkSmartPointer<vtkTextureObject> Occupancy;
+  double OccupiedBrickFraction = 1.0;
   vtkMTimeType TableBuildTime = 0;
   double TableKey[6] = { 0, 0, 0, 0, 0, 0 };
   double ValueToTable[2] = { 1, 0 };

@@ -11,6 +11,7 @@
 // VDLS_TERMINATION: early ray termination from the rays' opacity so far, refreshed every
 // few passes: rays past the threshold are discarded, the others stop inside their segment.
 // The second output counts the samples evaluated (blended additively).
+// VDLS_BRICKS: composite rays skip the empty min-max bricks they cross.
 
 in vec2 texCoord;
 uniform sampler2D u_entry;
@@ -41,6 +42,30 @@ uniform int u_twoSided;
 uniform float u_isoValues[8];
 uniform int u_numberOfIsoValues;
 uniform float u_averageRange[2];
+#if VDLS_BRICKS
+uniform sampler3D u_occupancy; // min-max bricks: 0 where every sample is transparent
+uniform float u_brickSize;
+uniform vec3 u_maxIndex;       // dims - 1
+// Steps from sample p to the first sample past its brick's faces along `dir`.
+float stepsOutOfBrick(vec3 p, vec3 dir, vec3 brick)
+{
+  vec3 lo = brick * u_brickSize;
+  vec3 hi = lo + u_brickSize;
+  vec3 t = vec3(1e30);
+  for (int a = 0; a < 3; ++a)
+  {
+    if (dir[a] > 0.0)
+    {
+      t[a] = (hi[a] - p[a]) / dir[a];
+    }
+    else if (dir[a] < 0.0)
+    {
+      t[a] = (lo[a] - p[a]) / dir[a];
+    }
+  }
+  return max(1.0, ceil(min(min(t.x, t.y), t.z)));
+}
+#endif
 #if VDLS_TERMINATION
 uniform sampler2D u_opacitySoFar; // accumulated opacity as of the last check
 uniform float u_terminationAlpha;
@@ -134,6 +159,9 @@ void main()
   vec3 entry = texelFetch(u_entry, px, 0).xyz;
   int end = min(n, u_firstLayer + u_layerCount);
   float evaluated = 0.0; // samples fetched by this fragment
+#if VDLS_BRICKS
+  vec3 occupiedBrick = vec3(-1.0);
+#endif
 #if VDLS_SHADE
   // The direction to the eye from the ray's entry, as VTK's ray caster takes it (also for
   // parallel projection); headlights shine along it.
@@ -155,6 +183,21 @@ void main()
 #endif
   {
     vec3 p = entry + float(k) * dv.xyz; // direct positions: no drift over layers
+#if VDLS_BRICKS && VDLS_BLEND == 0
+    // In-ray empty-space skipping: a sample in an empty brick is exactly transparent, and so
+    // are the following ones up to the brick's faces.
+    vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
+    if (brick != occupiedBrick && texelFetch(u_occupancy, ivec3(brick), 0).r < 0.5)
+    {
+#if VDLS_BACK_TO_FRONT
+      k -= int(stepsOutOfBrick(p, -dv.xyz, brick)) - 1;
+#else
+      k += int(stepsOutOfBrick(p, dv.xyz, brick)) - 1;
+#endif
+      continue;
+    }
+    occupiedBrick = brick; // looked up once per brick the ray enters
+#endif
     float v = sampleValue(p);
     evaluated += 1.0;
     if (isnan(v))

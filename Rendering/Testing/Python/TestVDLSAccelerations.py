@@ -1,4 +1,5 @@
-"""Each acceleration (homo-region space leaping, screen quadtree, early ray termination)
+"""Each acceleration (homo-region space leaping, brick skipping, screen quadtree, early ray
+termination)
 saves work, as the statistics show, and turning it off changes the image by less than the
 quality tolerance. A transfer-function edit re-queries the regions without rescanning."""
 
@@ -21,7 +22,8 @@ def render(**settings):
 
 
 full, fm, _, _ = render()
-basic, bm, _, _ = render(SpaceLeaping=False, ScreenQuadtree=False, EarlyRayTermination=False)
+basic, bm, _, _ = render(SpaceLeaping=False, ScreenQuadtree=False, EarlyRayTermination=False,
+                         BrickSkipping=False)
 p = t.psnr(full, basic)
 print("all on vs all off: %.1f dB; samples %d vs %d; fragments %d vs %d" % (
     p, fm.GetNumberOfSamplesLastRender(), bm.GetNumberOfSamplesLastRender(),
@@ -30,6 +32,7 @@ if p < TOLERANCE_DB:
     t.fail("accelerations change the image: %.1f dB" % p)
 
 checks = (("SpaceLeaping", "GetNumberOfSamplesLastRender"),
+          ("BrickSkipping", "GetNumberOfSamplesLastRender"),
           ("EarlyRayTermination", "GetNumberOfSamplesLastRender"),
           ("ScreenQuadtree", "GetNumberOfRayFragmentsLastRender"))
 for name, stat in checks:
