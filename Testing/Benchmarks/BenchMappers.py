@@ -292,6 +292,8 @@ def make_mapper(kind, d_world):
             m.SpaceLeapingOff()
             m.ScreenQuadtreeOff()
             m.EarlyRayTerminationOff()
+            if hasattr(m, "BrickSkippingOff"):
+                m.BrickSkippingOff()
     elif kind in ("vtk-gpu", "reference"):
         m = vtk.vtkGPUVolumeRayCastMapper()
         m.LockSampleDistanceToInputSpacingOff()
