@@ -845,9 +845,9 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       n = vdls::BuildScreenQuadtree(live, rw, rh, { { rect[0], rect[1] } }, this->QuadtreeLeafSize,
         this->QuadtreeMergeThreshold);
-      // Adaptive: a tree that saves under a tenth of the fragment work costs more in
+      // Adaptive: a tree that saves under 30% of the fragment work costs more in
       // bookkeeping than it saves; draw the rectangle whole then.
-      if (vdls::QuadtreeFragmentLayers(n) < 0.9 * double(rw) * rh * most)
+      if (vdls::QuadtreeFragmentLayers(n) < 0.7 * double(rw) * rh * most)
       {
         return n;
       }

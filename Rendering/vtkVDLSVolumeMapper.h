@@ -207,10 +207,12 @@ public:
   ///@{
   /**
    * Dynamic screen quadtree (the paper's §4.2; default on): leaf tiles of QuadtreeLeafSize
-   * pixels (default 16) keep their rays' largest sample count (LMSP); siblings whose LMSPs
-   * differ by less than QuadtreeMergeThreshold layers (default 16) merge; each node is drawn
+   * pixels (default 64) keep their rays' largest sample count (LMSP); siblings whose LMSPs
+   * differ by less than QuadtreeMergeThreshold layers (default 64) merge; each node is drawn
    * only for its own number of layers. Off: every pass covers the volume's whole projection.
-   * A tree that would save under 10% of the fragment work is not used for that pass.
+   * A tree that would save under 30% of the fragment work is not used for that pass
+   * (measured: on llvmpipe small quads cost more than their early-discarded fragments, so
+   * the defaults are coarse: 64-pixel leaves merged within 64 layers).
    */
   vtkSetMacro(ScreenQuadtree, bool);
   vtkGetMacro(ScreenQuadtree, bool);
@@ -321,8 +323,8 @@ protected:
   double EarlyRayTerminationThreshold = 1.0 - 1.0 / 255.0;
   int TerminationCheckInterval = 1;
   bool ScreenQuadtree = true;
-  int QuadtreeLeafSize = 16;
-  int QuadtreeMergeThreshold = 16;
+  int QuadtreeLeafSize = 64;
+  int QuadtreeMergeThreshold = 64;
   double NumberOfRayFragmentsLastRender = 0;
   int NumberOfQuadtreeNodesLastRender = 0;
   double NumberOfSamplesLastRender = 0;

@@ -31,14 +31,18 @@ print("all on vs all off: %.1f dB; samples %d vs %d; fragments %d vs %d" % (
 if p < TOLERANCE_DB:
     t.fail("accelerations change the image: %.1f dB" % p)
 
-checks = (("SpaceLeaping", "GetNumberOfSamplesLastRender"),
-          ("BrickSkipping", "GetNumberOfSamplesLastRender"),
-          ("EarlyRayTermination", "GetNumberOfSamplesLastRender"),
-          ("ScreenQuadtree", "GetNumberOfRayFragmentsLastRender"))
-for name, stat in checks:
-    off, om, _, _ = render(**{name: False})
-    q = t.psnr(full, off)
-    saved = getattr(om, stat)() - getattr(fm, stat)()
+# The quadtree's defaults are coarse (64-pixel leaves, tuned for llvmpipe): on this small
+# image it is tested with 16-pixel leaves, on and off alike.
+fine_tree = {"QuadtreeLeafSize": 16, "QuadtreeMergeThreshold": 16}
+checks = (("SpaceLeaping", "GetNumberOfSamplesLastRender", {}),
+          ("BrickSkipping", "GetNumberOfSamplesLastRender", {}),
+          ("EarlyRayTermination", "GetNumberOfSamplesLastRender", {}),
+          ("ScreenQuadtree", "GetNumberOfRayFragmentsLastRender", fine_tree))
+for name, stat, extra in checks:
+    on, onm, _, _ = render(**extra) if extra else (full, fm, None, None)
+    off, om, _, _ = render(**dict(extra, **{name: False}))
+    q = t.psnr(on, off)
+    saved = getattr(om, stat)() - getattr(onm, stat)()
     print("%-20s off: %.1f dB from on; %s saves %d" % (name, q, stat[3:], saved))
     if q < TOLERANCE_DB:
         t.fail("%s changes the image: %.1f dB" % (name, q))
