@@ -6,14 +6,8 @@ and a window, so that examples, tests and benchmarks render the same things.
 
 import vtk
 
-BLEND_SETTERS = {
-    "composite": "SetBlendModeToComposite",
-    "maximum": "SetBlendModeToMaximumIntensity",
-    "minimum": "SetBlendModeToMinimumIntensity",
-    "average": "SetBlendModeToAverageIntensity",
-    "additive": "SetBlendModeToAdditive",
-    "isosurface": "SetBlendModeToIsoSurface",
-}
+# The blend-mode setters by name, shared with the command line.
+from vdls.render import BLEND_SETTERS  # noqa: E402,F401
 
 
 def ct_transfer_functions(lo=0.0, hi=255.0):
