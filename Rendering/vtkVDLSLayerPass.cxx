@@ -43,7 +43,11 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_PLAIN_MEAN " << (s.PlainMean ? 1 : 0) << "\n"
     << "#define VDLS_TERMINATION " << (s.EarlyRayTermination ? 1 : 0) << "\n"
     << "#define VDLS_COUNT 1\n"
-    << "#define VDLS_BRICKS " << (s.Occupancy ? 1 : 0) << "\n";
+    << "#define VDLS_BRICKS " << (s.Occupancy ? 1 : 0) << "\n"
+    << "#define VDLS_LIGHTS " << s.NumberOfLights << "\n"
+    << "#define VDLS_HEADLIGHTS " << s.HeadlightMask << "\n"
+    << "#define VDLS_SPECULAR " << (s.Specular ? 1 : 0) << "\n"
+    << "#define VDLS_TWO_SIDED " << (s.TwoSided ? 1 : 0) << "\n";
   return d.str();
 }
 
@@ -236,14 +240,12 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
   p->SetUniformf("u_kd", s.Kd);
   p->SetUniformf("u_ks", s.Ks);
   p->SetUniformf("u_specularPower", s.SpecularPower);
-  p->SetUniformi("u_numberOfLights", s.NumberOfLights);
   if (s.NumberOfLights > 0)
   {
     p->SetUniform3fv("u_lightDirection", s.NumberOfLights, s.LightDirection);
     p->SetUniform3fv("u_lightDiffuse", s.NumberOfLights, s.LightDiffuse);
     p->SetUniform3fv("u_lightSpecular", s.NumberOfLights, s.LightSpecular);
   }
-  p->SetUniformi("u_twoSided", s.TwoSided);
   p->SetUniformi("u_numberOfIsoValues", s.NumberOfIsoValues);
   if (s.NumberOfIsoValues > 0)
   {

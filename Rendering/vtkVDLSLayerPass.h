@@ -75,6 +75,8 @@ public:
     float Ambient[3] = { 1, 1, 1 };
     float Ka = 0, Kd = 1, Ks = 0, SpecularPower = 1;
     int NumberOfLights = 0;
+    int HeadlightMask = 0; ///< bit l: light l is a headlight (shines along the ray)
+    bool Specular = false; ///< some light adds a specular term (Ks and its colour nonzero)
     float LightDirection[18] = {};
     float LightDiffuse[18] = {};
     float LightSpecular[18] = {};

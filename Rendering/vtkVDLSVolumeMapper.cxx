@@ -790,7 +790,11 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     const int l = s.NumberOfLights++;
     glm::dvec3 dir(0.0);
-    if (!light->LightTypeIsHeadlight())
+    if (light->LightTypeIsHeadlight())
+    {
+      s.HeadlightMask |= 1 << l;
+    }
+    else
     {
       double p[3], f[3];
       light->GetTransformedPosition(p);
@@ -806,6 +810,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       s.LightDirection[3 * l + c] = static_cast<float>(dir[c]);
       s.LightDiffuse[3 * l + c] = static_cast<float>(dc[c] * intensity);
       s.LightSpecular[3 * l + c] = static_cast<float>(sc[c] * intensity);
+      s.Specular = s.Specular || (s.Ks > 0.0f && s.LightSpecular[3 * l + c] != 0.0f);
     }
   }
   if (blend == vtkVDLSLayerPass::ISOSURFACE)

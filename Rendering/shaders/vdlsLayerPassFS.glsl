@@ -34,11 +34,9 @@ uniform float u_ka;
 uniform float u_kd;
 uniform float u_ks;
 uniform float u_specularPower;
-uniform int u_numberOfLights;
 uniform vec3 u_lightDirection[6]; // view space, pointing from the surface to the light
 uniform vec3 u_lightDiffuse[6];
 uniform vec3 u_lightSpecular[6];
-uniform int u_twoSided;
 uniform float u_isoValues[8];
 uniform int u_numberOfIsoValues;
 uniform float u_averageRange[2];
@@ -96,40 +94,36 @@ vec3 gradientIndex(vec3 p)
 #endif
 
 #if VDLS_SHADE
+// VDLS_LIGHTS lights (compile-time, so the loop unrolls); bit l of VDLS_HEADLIGHTS marks a
+// headlight, which shines along the ray. VDLS_SPECULAR is 0 when no light can add a
+// specular term (ks or every specular colour zero), VDLS_TWO_SIDED follows the renderer.
 vec3 shade(vec3 color, vec3 gView, vec3 viewDir)
 {
-  float len = length(gView);
+  float len2 = dot(gView, gView);
   vec3 result = u_ka * u_ambient * color;
-  if (len <= 0.0)
+  if (len2 <= 0.0 || isnan(len2)) // no direction, or a NaN neighbour: ambient only
   {
     return clamp(result, 0.0, 1.0);
   }
   // The surface normal points against the gradient (from dense to empty).
-  vec3 normal = -gView / len;
-  for (int l = 0; l < u_numberOfLights; ++l)
+  vec3 normal = -gView * inversesqrt(len2);
+  for (int l = 0; l < VDLS_LIGHTS; ++l)
   {
-    // A zero direction marks a headlight: it shines along the ray.
-    vec3 ldir = u_lightDirection[l];
-    if (dot(ldir, ldir) == 0.0)
-    {
-      ldir = viewDir;
-    }
+    vec3 ldir = ((VDLS_HEADLIGHTS >> l) & 1) != 0 ? viewDir : u_lightDirection[l];
     float nDotL = dot(normal, ldir);
-    if (nDotL < 0.0 && u_twoSided != 0)
+#if VDLS_TWO_SIDED
+    nDotL = abs(nDotL);
+#endif
+    result += u_kd * max(nDotL, 0.0) * u_lightDiffuse[l] * color;
+#if VDLS_SPECULAR
+    // Phong: the reflected light direction against the direction to the eye.
+    vec3 r = 2.0 * dot(normal, ldir) * normal - ldir;
+    float rDotV = dot(r, viewDir);
+    if (nDotL > 0.0 && rDotV > 0.0)
     {
-      nDotL = -nDotL;
+      result += u_ks * pow(rDotV, u_specularPower) * u_lightSpecular[l];
     }
-    if (nDotL > 0.0)
-    {
-      result += u_kd * nDotL * u_lightDiffuse[l] * color;
-      // Phong: the reflected light direction against the direction to the eye.
-      vec3 r = 2.0 * dot(normal, ldir) * normal - ldir;
-      float rDotV = dot(r, viewDir);
-      if (rDotV > 0.0)
-      {
-        result += u_ks * pow(rDotV, u_specularPower) * u_lightSpecular[l];
-      }
-    }
+#endif
   }
   return clamp(result, 0.0, 1.0);
 }
@@ -235,6 +229,12 @@ void main()
     vec4 c = classify(hitValue);
 #else
     vec4 c = classify(v);
+#endif
+#if !VDLS_GRADIENT_OPACITY
+    if (c.a <= 0.0)
+    {
+      continue;
+    }
 #endif
 #if VDLS_GRADIENT_OPACITY || VDLS_SHADE
     vec3 gIndex = gradientIndex(p);
