@@ -5,6 +5,7 @@ set(classes
 # GL helpers of the mapper: not wrapped, not installed.
 set(private_classes
   vdlsFloatTexture
+  vtkVDLSGradientAtlasTexture
   vtkVDLSLayerPass
   vtkVDLSRaySetupPass
   vtkVDLSVolumeTexture)
@@ -12,6 +13,7 @@ set(private_classes
 # Pure geometry (GLM, no GL), unit-tested on its own.
 set(nowrap_classes
   vdlsBrickMap
+  vdlsGradientAtlas
   vdlsRayFrame
   vdlsScreenQuadtree)
 

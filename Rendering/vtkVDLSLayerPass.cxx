@@ -44,6 +44,7 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_TERMINATION " << (s.EarlyRayTermination ? 1 : 0) << "\n"
     << "#define VDLS_COUNT 1\n"
     << "#define VDLS_BRICKS " << (s.Occupancy ? 1 : 0) << "\n"
+    << "#define VDLS_ATLAS " << (s.Atlas ? 1 : 0) << "\n"
     << "#define VDLS_LIGHTS " << s.NumberOfLights << "\n"
     << "#define VDLS_HEADLIGHTS " << s.HeadlightMask << "\n"
     << "#define VDLS_SPECULAR " << (s.Specular ? 1 : 0) << "\n"
@@ -218,8 +219,11 @@ void vtkVDLSLayerPass::Clear()
 void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
 {
   const Settings& s = this->Current;
-  s.Volume->Activate();
-  p->SetUniformi("u_volume", s.Volume->GetTextureUnit());
+  if (s.Volume)
+  {
+    s.Volume->Activate();
+    p->SetUniformi("u_volume", s.Volume->GetTextureUnit());
+  }
   s.ColorTable->Activate();
   p->SetUniformi("u_colorTable", s.ColorTable->GetTextureUnit());
   if (s.GradientOpacity && s.GradientOpacityTable)
@@ -256,6 +260,18 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
   {
     s.Occupancy->Activate();
     p->SetUniformi("u_occupancy", s.Occupancy->GetTextureUnit());
+  }
+  if (s.Atlas && s.Pages)
+  {
+    s.Pages->Activate();
+    s.Atlas->Activate();
+    p->SetUniformi("u_pages", s.Pages->GetTextureUnit());
+    p->SetUniformi("u_atlas", s.Atlas->GetTextureUnit());
+    p->SetUniform3f("u_invAtlasDims", s.InvAtlasDims);
+    p->SetUniformf("u_atlasScale", s.AtlasScale);
+  }
+  if (s.Occupancy || s.Atlas)
+  {
     p->SetUniformf("u_brickSize", s.BrickSize);
     p->SetUniform3f("u_maxIndex", s.MaxIndex);
   }
@@ -376,7 +392,10 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
   state->PopFramebufferBindings();
   entry->Deactivate();
   delta->Deactivate();
-  this->Current.Volume->Deactivate();
+  if (this->Current.Volume)
+  {
+    this->Current.Volume->Deactivate();
+  }
   this->Current.ColorTable->Deactivate();
   if (this->Current.GradientOpacity && this->Current.GradientOpacityTable)
   {
@@ -386,9 +405,12 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
   {
     this->OpacitySoFar->Deactivate();
   }
-  if (this->Current.Occupancy)
+  for (vtkTextureObject* t : { this->Current.Occupancy, this->Current.Pages, this->Current.Atlas })
   {
-    this->Current.Occupancy->Deactivate();
+    if (t)
+    {
+      t->Deactivate();
+    }
   }
 }
 

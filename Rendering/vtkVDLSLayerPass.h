@@ -59,6 +59,10 @@ public:
     bool EarlyRayTermination = false;
     float TerminationAlpha = 1.0f;
     vtkTextureObject* Occupancy = nullptr; ///< min-max bricks (composite), or null
+    vtkTextureObject* Pages = nullptr;     ///< gradient atlas pages (shaded composite), or null
+    vtkTextureObject* Atlas = nullptr;     ///< gradient atlas texels, with Pages
+    float InvAtlasDims[3] = { 1, 1, 1 };
+    float AtlasScale = 1.0f;
     float BrickSize = 8.0f;
     float MaxIndex[3] = { 0, 0, 0 };
     vtkTextureObject* Volume = nullptr;

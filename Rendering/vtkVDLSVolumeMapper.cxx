@@ -5,6 +5,7 @@
 #include "vdlsHomoRegions.h"
 #include "vdlsRayFrame.h"
 #include "vdlsScreenQuadtree.h"
+#include "vtkVDLSGradientAtlasTexture.h"
 #include "vtkVDLSLayerPass.h"
 #include "vtkVDLSRaySetupPass.h"
 #include "vtkVDLSTransferFunctionTable.h"
@@ -146,6 +147,7 @@ vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
   , RaySetup(vtkSmartPointer<vtkVDLSRaySetupPass>::New())
   , Layers(vtkSmartPointer<vtkVDLSLayerPass>::New())
   , Table(vtkSmartPointer<vtkVDLSTransferFunctionTable>::New())
+  , GradientAtlas(vtkSmartPointer<vtkVDLSGradientAtlasTexture>::New())
 {
 }
 
@@ -154,6 +156,18 @@ vtkVDLSVolumeMapper::~vtkVDLSVolumeMapper() = default;
 int vtkVDLSVolumeMapper::GetNumberOfVolumeUploads() const
 {
   return this->Volume->GetNumberOfUploads();
+}
+
+double vtkVDLSVolumeMapper::GetVolumeTextureBytes() const
+{
+  double occupancy = 0;
+  if (this->Occupancy)
+  {
+    occupancy = static_cast<double>(this->Occupancy->GetWidth()) * this->Occupancy->GetHeight() *
+      this->Occupancy->GetDepth();
+  }
+  return static_cast<double>(this->Volume->GetTextureBytes()) +
+    static_cast<double>(this->GradientAtlas->GetTextureBytes()) + occupancy;
 }
 
 double vtkVDLSVolumeMapper::GetTextureBytes() const
@@ -172,6 +186,7 @@ double vtkVDLSVolumeMapper::GetTextureBytes() const
     tables += 4.0 * this->Depth->GetWidth() * this->Depth->GetHeight(); // the depth copy
   }
   return static_cast<double>(this->Volume->GetTextureBytes()) + tables +
+    static_cast<double>(this->GradientAtlas->GetTextureBytes()) +
     static_cast<double>(this->RaySetup->GetTargetBytes() + this->Layers->GetTargetBytes());
 }
 
@@ -442,6 +457,7 @@ vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(vtkOpenGLRenderWindow* co
     return nullptr;
   }
   std::copy(key, key + 2, this->OccupancyKey);
+  this->OccupancyBytes = occupancy;
   this->OccupiedBrickFraction = occupancy.empty()
     ? 1.0
     : std::count(occupancy.begin(), occupancy.end(), 255) / static_cast<double>(occupancy.size());
@@ -734,13 +750,55 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       s.MaxIndex[a] = static_cast<float>(bdims[a] - 1);
     }
   }
+  if (this->PrecomputedGradients && blend == vtkVDLSLayerPass::COMPOSITE &&
+    (s.Shade || s.GradientOpacity))
+  {
+    // Value and gradient of the visible bricks in one atlas; every brick when brick
+    // skipping is off.
+    int adims[3];
+    input->GetDimensions(adims);
+    const int b = this->BrickSize;
+    std::vector<unsigned char> visible = this->OccupancyBytes;
+    if (!this->BrickSkipping || visible.empty())
+    {
+      visible.assign(static_cast<size_t>((adims[0] + b - 1) / b) * ((adims[1] + b - 1) / b) *
+          ((adims[2] + b - 1) / b),
+        255);
+    }
+    std::string error;
+    if (this->GradientAtlas->Update(
+          context, scalars, adims, this->Volume->GetValueToData(), b, visible, error))
+    {
+      const vdls::GradientAtlas& layout = this->GradientAtlas->GetLayout();
+      s.Pages = this->GradientAtlas->GetPages();
+      s.Atlas = this->GradientAtlas->GetAtlas();
+      s.Occupancy = nullptr; // the pages say which bricks are empty
+      s.AtlasScale = layout.Scale();
+      s.BrickSize = static_cast<float>(b);
+      for (int a = 0; a < 3; ++a)
+      {
+        s.InvAtlasDims[a] = 1.0f / static_cast<float>(layout.Dims[a]);
+        s.MaxIndex[a] = static_cast<float>(adims[a] - 1);
+      }
+    }
+    else
+    {
+      vtkWarningMacro("Gradients computed on the fly: " << error << ".");
+    }
+  }
   s.ColorTable = this->ColorTable;
   s.GradientOpacityTable = this->GradientOpacityTable;
   const int filter = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION
     ? vtkTextureObject::Linear
     : vtkTextureObject::Nearest;
-  s.Volume->SetMinificationFilter(filter);
-  s.Volume->SetMagnificationFilter(filter);
+  for (vtkTextureObject* t : { s.Volume, s.Atlas })
+  {
+    if (t)
+    {
+      t->SetMinificationFilter(filter);
+      t->SetMagnificationFilter(filter);
+    }
+  }
   int dims[3];
   input->GetDimensions(dims);
   for (int a = 0; a < 3; ++a)
@@ -921,6 +979,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 void vtkVDLSVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 {
   this->Volume->ReleaseGraphicsResources(window);
+  this->GradientAtlas->ReleaseGraphicsResources(window);
   this->RaySetup->ReleaseGraphicsResources(window);
   this->Layers->ReleaseGraphicsResources(window);
   for (auto* t : { &this->ColorTable, &this->GradientOpacityTable, &this->Depth, &this->Occupancy })

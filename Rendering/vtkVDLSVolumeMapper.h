@@ -44,6 +44,7 @@ class vtkImageData;
 class vtkOpenGLRenderWindow;
 class vtkTextureObject;
 class vtkVDLSLayerPass;
+class vtkVDLSGradientAtlasTexture;
 class vtkVDLSRaySetupPass;
 class vtkVDLSTransferFunctionTable;
 class vtkVDLSVolumeTexture;
@@ -206,6 +207,22 @@ public:
 
   ///@{
   /**
+   * Precomputed gradients for shaded composite rendering (default on): the visible bricks
+   * (those BrickSkipping keeps; all of them when it is off) hold value and central-
+   * difference gradient per voxel in one atlas texture, so that a sample is one filtered
+   * read instead of seven. The same gradient as on the fly (trilinear interpolation commutes
+   * with central differences); for 8-bit data quantised per brick to 1/254 of the brick's
+   * largest component. Only the visible bricks are stored: 4 bytes per stored voxel for
+   * 8-bit data (plus the one-voxel overlap per brick), 16 otherwise. Off: gradients on the
+   * fly, no extra texture.
+   */
+  vtkSetMacro(PrecomputedGradients, bool);
+  vtkGetMacro(PrecomputedGradients, bool);
+  vtkBooleanMacro(PrecomputedGradients, bool);
+  ///@}
+
+  ///@{
+  /**
    * Dynamic screen quadtree (the paper's §4.2; default on): leaf tiles of QuadtreeLeafSize
    * pixels (default 64) keep their rays' largest sample count (LMSP); siblings whose LMSPs
    * differ by less than QuadtreeMergeThreshold layers (default 64) merge; each node is drawn
@@ -261,6 +278,11 @@ public:
   vtkGetMacro(TimeToDraw, double);
   vtkGetMacro(SampleDistanceLastRender, double);
   double GetTextureBytes() const;
+  /**
+   * Bytes of the textures that hold the volume itself (scalar texture, gradient atlas and
+   * its pages, brick occupancy), without tables and per-pixel targets.
+   */
+  double GetVolumeTextureBytes() const;
   ///@}
 
   /**
@@ -318,6 +340,7 @@ protected:
   int NumberOfProxyBoxesLastRender = 0;
   int NumberOfRegionScans = 0;
   bool BrickSkipping = true;
+  bool PrecomputedGradients = true;
   int BrickSize = 8;
   bool EarlyRayTermination = true;
   double EarlyRayTerminationThreshold = 1.0 - 1.0 / 255.0;
@@ -356,7 +379,9 @@ private:
   vtkMTimeType BricksTime = 0;
   int OccupancyKey[2] = { -1, -1 }; // table builds, brick size
   vtkSmartPointer<vtkTextureObject> Occupancy;
+  std::vector<unsigned char> OccupancyBytes; // per brick, 255: visible
   double OccupiedBrickFraction = 1.0;
+  vtkSmartPointer<vtkVDLSGradientAtlasTexture> GradientAtlas;
   vtkMTimeType TableBuildTime = 0;
   double TableKey[6] = { 0, 0, 0, 0, 0, 0 };
   double ValueToTable[2] = { 1, 0 };

@@ -12,6 +12,8 @@
 // few passes: rays past the threshold are discarded, the others stop inside their segment.
 // The second output counts the samples evaluated (blended additively).
 // VDLS_BRICKS: composite rays skip the empty min-max bricks they cross.
+// VDLS_ATLAS: composite rays read value and gradient of the visible bricks from one atlas
+// (vdlsGradientAtlas.h), through a page per brick; empty pages are skipped as VDLS_BRICKS.
 
 in vec2 texCoord;
 uniform sampler2D u_entry;
@@ -40,8 +42,16 @@ uniform vec3 u_lightSpecular[6];
 uniform float u_isoValues[8];
 uniform int u_numberOfIsoValues;
 uniform float u_averageRange[2];
+#if VDLS_ATLAS
+uniform sampler3D u_pages; // per brick: atlas texel of its voxel 0; w < 0: empty
+uniform sampler3D u_atlas; // (value, gradient) per texel of the visible bricks
+uniform vec3 u_invAtlasDims;
+uniform float u_atlasScale; // texture units per atlas unit
+#endif
 #if VDLS_BRICKS
 uniform sampler3D u_occupancy; // min-max bricks: 0 where every sample is transparent
+#endif
+#if VDLS_BRICKS || VDLS_ATLAS
 uniform float u_brickSize;
 uniform vec3 u_maxIndex;       // dims - 1
 // Steps from sample p to the first sample past its brick's faces along `dir`.
@@ -177,7 +187,24 @@ void main()
 #endif
   {
     vec3 p = entry + float(k) * dv.xyz; // direct positions: no drift over layers
-#if VDLS_BRICKS && VDLS_BLEND == 0
+#if VDLS_ATLAS && VDLS_BLEND == 0
+    // Value and gradient from the brick's page; an empty page is skipped to its faces.
+    vec3 q = clamp(p, vec3(0.0), u_maxIndex);
+    vec3 brick = floor(q / u_brickSize);
+    vec4 page = texelFetch(u_pages, ivec3(brick), 0);
+    if (page.w < 0.0)
+    {
+#if VDLS_BACK_TO_FRONT
+      k -= int(stepsOutOfBrick(p, -dv.xyz, brick)) - 1;
+#else
+      k += int(stepsOutOfBrick(p, dv.xyz, brick)) - 1;
+#endif
+      continue;
+    }
+    vec4 texel = u_atlasScale *
+      texture(u_atlas, (page.xyz + (q - brick * u_brickSize) + 0.5) * u_invAtlasDims);
+    float v = texel.r;
+#elif VDLS_BRICKS && VDLS_BLEND == 0
     // In-ray empty-space skipping: a sample in an empty brick is exactly transparent, and so
     // are the following ones up to the brick's faces.
     vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
@@ -191,8 +218,10 @@ void main()
       continue;
     }
     occupiedBrick = brick; // looked up once per brick the ray enters
-#endif
     float v = sampleValue(p);
+#else
+    float v = sampleValue(p);
+#endif
     evaluated += 1.0;
     if (isnan(v))
     {
@@ -236,7 +265,9 @@ void main()
       continue;
     }
 #endif
-#if VDLS_GRADIENT_OPACITY || VDLS_SHADE
+#if VDLS_ATLAS && VDLS_BLEND == 0
+    vec3 gIndex = texel.gba;
+#elif VDLS_GRADIENT_OPACITY || VDLS_SHADE
     vec3 gIndex = gradientIndex(p);
 #endif
 #if VDLS_GRADIENT_OPACITY

@@ -6,10 +6,11 @@ mapper by mapper (the order rotates every frame, so that drift on a shared machi
 over all mappers), with the same camera, the same transfer functions and the same sample
 distance (AutoAdjustSampleDistances off):
 
-* ``vdls-basic``: vdls.vtkVDLSVolumeMapper with SpaceLeaping, ScreenQuadtree and
-  EarlyRayTermination off (plain layer sampling);
+* ``vdls-basic``: vdls.vtkVDLSVolumeMapper with SpaceLeaping, ScreenQuadtree,
+  EarlyRayTermination, BrickSkipping and PrecomputedGradients off (plain layer sampling);
 * ``vdls``: vdls.vtkVDLSVolumeMapper with its defaults (homo-region space leaping, dynamic
-  screen quadtree, early ray termination);
+  screen quadtree, early ray termination, min-max bricks, precomputed gradients of the
+  visible bricks);
 * ``vtk-gpu``: vtkGPUVolumeRayCastMapper;
 * ``vtk-fixed``: vtkFixedPointVolumeRayCastMapper (CPU, multithreaded, ImageSampleDistance 1);
 * and, untimed, the reference of the PSNR column: vtkGPUVolumeRayCastMapper at a quarter of
@@ -292,8 +293,8 @@ def make_mapper(kind, d_world):
             m.SpaceLeapingOff()
             m.ScreenQuadtreeOff()
             m.EarlyRayTerminationOff()
-            if hasattr(m, "BrickSkippingOff"):
-                m.BrickSkippingOff()
+            m.BrickSkippingOff()
+            m.PrecomputedGradientsOff()
     elif kind in ("vtk-gpu", "reference"):
         m = vtk.vtkGPUVolumeRayCastMapper()
         m.LockSampleDistanceToInputSpacingOff()
@@ -524,6 +525,7 @@ def run_scene(step, steps, scene, image, args):
                              if reference is not None else None))
         if k in ("vdls", "vdls-basic"):
             row["texture_bytes"] = float(v.mapper.GetTextureBytes())
+            row["volume_texture_bytes"] = float(v.mapper.GetVolumeTextureBytes())
             row["texture_note"] = "GetTextureBytes()"
         elif k == "vtk-gpu":
             total_b, parts = vtk_gpu_texture_bytes(image, v.volume.GetProperty(), size, size)
@@ -540,7 +542,7 @@ def run_scene(step, steps, scene, image, args):
     dims = image.GetDimensions()
     scalars = image.GetPointData().GetScalars()
     result = dict(
-        name=scene.name, title=scene.title, dims=list(dims),
+        name=scene.name, title=scene.title, dims=list(dims), voxels=dims[0] * dims[1] * dims[2],
         dtype=scalars.GetDataTypeAsString(), range=list(scalars.GetRange()),
         sample_distance_world=d_world, rows=rows,
         psnr_vdls_vs_vtk_gpu=psnr_of(pair_mses), psnr_vdls_vs_basic=psnr_of(basic_mses),
@@ -719,14 +721,16 @@ def make_report(results, sweeps, skipped, args, wall_s, renderer="?"):
         L.append("")
         L.append("## Memory")
         L.append("")
-        L.append("| scene | VDLS enhanced | VDLS basic | "
+        L.append("| scene | VDLS enhanced | of it volume textures, bytes/voxel | VDLS basic | "
                  "vtk-gpu estimate (volume + tables + depth) "
                  "| vtk-fixed extra RAM (gradients + min-max + image + tables) |")
-        L.append("|---|---:|---:|---:|---:|")
+        L.append("|---|---:|---:|---:|---:|---:|")
         for r in results:
             g = r["rows"]["vtk-gpu"]["texture_parts"]
             c = r["rows"]["vtk-fixed"]["cpu_parts"]
+            vb = r["rows"]["vdls"]["volume_texture_bytes"]
             L.append(f"| {r['name']} | {fmt_bytes(r['rows']['vdls']['texture_bytes'])} | "
+                     f"{fmt_bytes(vb)} = {vb / r['voxels']:.2f} | "
                      f"{fmt_bytes(r['rows']['vdls-basic']['texture_bytes'])} | "
                      f"{fmt_bytes(r['rows']['vtk-gpu']['texture_bytes'])} = "
                      f"{g['volume'] / MIB:.2f} + {g['tables'] / MIB:.3f} + "

@@ -1,4 +1,6 @@
-// The GL-free algorithms of the mapper: the screen quadtree and the ray frame geometry.
+// The GL-free algorithms of the mapper: the screen quadtree, the ray frame geometry and the
+// gradient atlas.
+#include "vdlsGradientAtlas.h"
 #include "vdlsRayFrame.h"
 #include "vdlsScreenQuadtree.h"
 
@@ -7,6 +9,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <vector>
 
 namespace
 {
@@ -47,6 +50,105 @@ bool Covers(
     }
   }
   return true;
+}
+
+// Trilinear interpolation of a 4-channel grid at continuous index p (clamped to the grid),
+// as a linearly filtered, edge-clamped texture reads it.
+template <typename Get>
+double Trilinear(Get get, const int dims[3], const double p[3])
+{
+  int i0[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double q = std::min<double>(dims[a] - 1, std::max(0.0, p[a]));
+    i0[a] = std::min(dims[a] - 2 < 0 ? 0 : dims[a] - 2, static_cast<int>(std::floor(q)));
+    f[a] = q - i0[a];
+  }
+  double sum = 0;
+  for (int c = 0; c < 8; ++c)
+  {
+    int ijk[3];
+    double w = 1;
+    for (int a = 0; a < 3; ++a)
+    {
+      const int up = (c >> a) & 1;
+      ijk[a] = std::min(dims[a] - 1, i0[a] + up);
+      w *= up ? f[a] : 1 - f[a];
+    }
+    sum += w * get(ijk[0], ijk[1], ijk[2]);
+  }
+  return sum;
+}
+
+// The atlas's value and gradient at p against the on-the-fly ones: central differences
+// (one index step) of the trilinear interpolant. Returns the largest difference.
+template <typename T>
+double AtlasError(const std::vector<T>& volume, const int dims[3], int brick, double unit)
+{
+  const int bricks[3] = { (dims[0] + brick - 1) / brick, (dims[1] + brick - 1) / brick,
+    (dims[2] + brick - 1) / brick };
+  std::vector<unsigned char> occupancy(static_cast<size_t>(bricks[0]) * bricks[1] * bricks[2]);
+  for (size_t c = 0; c < occupancy.size(); ++c)
+  {
+    occupancy[c] = (c * 7) % 3 ? 255 : 0;
+  }
+  vdls::GradientAtlas atlas;
+  if (!atlas.Build(volume.data(), dims, brick, occupancy, 256))
+  {
+    return 1e30;
+  }
+  auto value = [&](int i, int j, int k)
+  { return static_cast<double>(volume[(static_cast<size_t>(k) * dims[1] + j) * dims[0] + i]); };
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double worst = 0;
+  int tested = 0;
+  for (int n = 0; n < 4000; ++n)
+  {
+    const double p[3] = { u(rng) * (dims[0] - 1), u(rng) * (dims[1] - 1), u(rng) * (dims[2] - 1) };
+    int b[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      b[a] = static_cast<int>(std::floor(p[a] / brick));
+    }
+    const size_t c = (static_cast<size_t>(b[2]) * bricks[1] + b[1]) * bricks[0] + b[0];
+    const float* page = &atlas.Pages[4 * c];
+    if ((page[3] < 0) != (occupancy[c] == 0))
+    {
+      return 1e30;
+    }
+    if (page[3] < 0)
+    {
+      continue;
+    }
+    ++tested;
+    double local[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      local[a] = page[a] + (p[a] - b[a] * brick);
+    }
+    for (int ch = 0; ch < 4; ++ch)
+    {
+      auto texel = [&](int i, int j, int k)
+      {
+        return static_cast<double>(
+          atlas
+            .Texels[4 * ((static_cast<size_t>(k) * atlas.Dims[1] + j) * atlas.Dims[0] + i) + ch]);
+      };
+      const double got = Trilinear(texel, atlas.Dims.data(), local) * atlas.Scale();
+      double want = Trilinear(value, dims, p);
+      if (ch > 0)
+      {
+        double hi[3] = { p[0], p[1], p[2] }, lo[3] = { p[0], p[1], p[2] };
+        hi[ch - 1] += 1;
+        lo[ch - 1] -= 1;
+        want = 0.5 * (Trilinear(value, dims, hi) - Trilinear(value, dims, lo));
+      }
+      worst = std::max(worst, std::fabs(got - want * unit));
+    }
+  }
+  return tested > 100 ? worst : 1e30;
 }
 }
 
@@ -183,6 +285,33 @@ int TestVDLSPureAlgorithms(int, char*[])
   if (!(drift > 1e-4) || vdls::IncrementalDrift(glm::dvec3(1), glm::dvec3(0.5), 4) != 0.0)
   {
     return Fail("incremental drift");
+  }
+  // Gradient atlas: exact value and central-difference gradient, by trilinear reads, in
+  // every visible brick (partial bricks at the far faces included), for floats in texture
+  // units and for bytes (byte units, read back times Scale()).
+  {
+    const int dims[3] = { 13, 10, 9 };
+    std::mt19937 rng(11);
+    std::vector<float> f(13 * 10 * 9);
+    std::vector<unsigned char> bytes(f.size());
+    for (size_t i = 0; i < f.size(); ++i)
+    {
+      f[i] = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
+      bytes[i] = static_cast<unsigned char>(rng() % 256);
+    }
+    const double ef = AtlasError(f, dims, 4, 1.0);
+    const double eb = AtlasError(bytes, dims, 4, 1.0 / 255.0);
+    std::cout << "gradient atlas: largest error " << ef << " (float), " << eb << " (bytes)\n";
+    if (!(ef < 1e-5) || !(eb < 1e-5))
+    {
+      return Fail("gradient atlas against on-the-fly central differences");
+    }
+    vdls::GradientAtlas tooBig;
+    const std::vector<unsigned char> all(4 * 3 * 3, 255);
+    if (tooBig.Build(f.data(), dims, 4, all, 8))
+    {
+      return Fail("gradient atlas beyond the texture size limit");
+    }
   }
   std::cout << "TestVDLSPureAlgorithms passed\n";
   return 0;

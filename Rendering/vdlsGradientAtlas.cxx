@@ -1,0 +1,61 @@
+#include "vdlsGradientAtlas.h"
+
+#include <cmath> // For cbrt
+
+namespace vdls
+{
+
+bool GradientAtlas::Layout(
+  const int dims[3], int brickSize, const std::vector<unsigned char>& occupancy, int maxSize)
+{
+  this->BrickSize = std::max(1, brickSize);
+  const int b = this->BrickSize, e = b + 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Bricks[a] = std::max(1, (dims[a] + b - 1) / b);
+  }
+  const size_t n = static_cast<size_t>(this->Bricks[0]) * this->Bricks[1] * this->Bricks[2];
+  if (occupancy.size() != n)
+  {
+    return false;
+  }
+  int m = 0;
+  for (unsigned char o : occupancy)
+  {
+    m += o ? 1 : 0;
+  }
+  this->NumberOfStoredBricks = m;
+  // Slots in a near-cubic grid: wasted slots stay under one row and one layer.
+  const int most = std::max(1, maxSize / e);
+  const int want = std::max(1, m);
+  this->Grid[0] = std::min(most, static_cast<int>(std::ceil(std::cbrt(double(want)))));
+  this->Grid[1] =
+    std::min(most, static_cast<int>(std::ceil(std::sqrt(double(want) / this->Grid[0]))));
+  this->Grid[2] = (want + this->Grid[0] * this->Grid[1] - 1) / (this->Grid[0] * this->Grid[1]);
+  if (this->Grid[2] > most)
+  {
+    return false;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Dims[a] = this->Grid[a] * e;
+  }
+  this->Pages.assign(4 * n, -1.0f);
+  int slot = 0;
+  for (size_t c = 0; c < n; ++c)
+  {
+    if (!occupancy[c])
+    {
+      continue;
+    }
+    const int sxy = this->Grid[0] * this->Grid[1];
+    this->Pages[4 * c + 0] = static_cast<float>((slot % this->Grid[0]) * e);
+    this->Pages[4 * c + 1] = static_cast<float>(((slot / this->Grid[0]) % this->Grid[1]) * e);
+    this->Pages[4 * c + 2] = static_cast<float>((slot / sxy) * e);
+    this->Pages[4 * c + 3] = 0.0f;
+    ++slot;
+  }
+  return true;
+}
+
+} // namespace vdls

@@ -1,0 +1,144 @@
+/**
+ * @file   vdlsGradientAtlas.h
+ * @brief  The visible bricks of a volume, value and gradient per texel, packed (no GL).
+ *
+ * Shading needs the gradient at every sample; by central differences on the fly that is six
+ * more filtered volume reads per sample. Central differences are linear and shift
+ * invariant, so the trilinear interpolation of per-voxel central differences *is* the
+ * central difference of the trilinear interpolant (also at the clamped edges): storing them
+ * per voxel gives the same gradient in one read. To hold only what the transfer function
+ * shows, only the visible bricks (the min-max bricks of vdlsBrickMap.h) are stored: each
+ * brick's BrickSize^3 voxels plus the one-voxel overlap on its upper faces that trilinear
+ * reads need, (BrickSize + 1)^3 texels, in an atlas; a page per brick says where its texels
+ * are, or that it is empty (a sample there is transparent).
+ *
+ * Texels are (value, gradient x, y, z). For 8-bit data in byte units, which half floats
+ * hold exactly (values 0..255, gradients -127.5..127.5 in halves), so they go up as
+ * RGBA16F, 8 bytes a texel; for every other type in texture units (those of the plain
+ * volume texture, vtkVDLSVolumeTexture) as RGBA32F. Texture units = texel * Scale().
+ * (Four bytes a texel, with the gradient quantised per brick, measured 45.6 dB against
+ * the exact gradient on the CT phantom: too coarse next to a 40 dB sampling error.)
+ *
+ * The gradient per index step is 0.5 * (f(i + 1) - f(i - 1)), neighbours clamped to the
+ * volume, NaN where a neighbour is NaN: what the layer pass computes on the fly.
+ */
+#ifndef vdlsGradientAtlas_h
+#define vdlsGradientAtlas_h
+
+#include <algorithm> // For min/max
+#include <array>     // For sizes
+#include <cstddef>   // For size_t
+#include <vector>    // For texels
+
+namespace vdls
+{
+
+struct GradientAtlas
+{
+  int BrickSize = 8;
+  std::array<int, 3> Bricks{ { 0, 0, 0 } }; ///< bricks per axis of the volume
+  std::array<int, 3> Grid{ { 1, 1, 1 } };   ///< atlas slots per axis
+  std::array<int, 3> Dims{ { 1, 1, 1 } };   ///< atlas texels per axis
+  int NumberOfStoredBricks = 0;
+  /**
+   * Four floats per brick (x fastest): the atlas texel of its voxel (0, 0, 0), and 0, or -1
+   * for an empty brick.
+   */
+  std::vector<float> Pages;
+  bool Half = false;         ///< texels in byte units, for RGBA16F (8-bit data)
+  std::vector<float> Texels; ///< four per texel, x fastest
+
+  /** Texture units per texel unit. */
+  float Scale() const { return this->Half ? 1.0f / 255.0f : 1.0f; }
+
+  /** Bytes of texture the pages and the atlas take. */
+  size_t TextureBytes() const
+  {
+    const size_t texels = static_cast<size_t>(this->Dims[0]) * this->Dims[1] * this->Dims[2];
+    return this->Pages.size() * sizeof(float) + texels * (this->Half ? 8 : 16);
+  }
+
+  /**
+   * Lays out the bricks that `occupancy` (one byte per brick, non-zero: visible) marks in an
+   * atlas of at most `maxSize` texels per axis and fills it from `values` (dims[0] x dims[1]
+   * x dims[2], x fastest: the bytes of 8-bit data, or floats in texture units). False when the
+   * visible bricks do not fit.
+   */
+  template <typename T>
+  bool Build(const T* values, const int dims[3], int brickSize,
+    const std::vector<unsigned char>& occupancy, int maxSize);
+
+private:
+  bool Layout(
+    const int dims[3], int brickSize, const std::vector<unsigned char>& occupancy, int maxSize);
+};
+
+template <typename T>
+bool GradientAtlas::Build(const T* values, const int dims[3], int brickSize,
+  const std::vector<unsigned char>& occupancy, int maxSize)
+{
+  if (!this->Layout(dims, brickSize, occupancy, maxSize))
+  {
+    return false;
+  }
+  this->Half = sizeof(T) == 1;
+  const size_t texels = static_cast<size_t>(this->Dims[0]) * this->Dims[1] * this->Dims[2];
+  this->Texels.assign(4 * texels, 0.0f);
+  const int b = this->BrickSize, e = b + 1;
+  const size_t sx = 1, sy = static_cast<size_t>(dims[0]), sz = sy * dims[1];
+  std::vector<float> brick(4 * static_cast<size_t>(e) * e * e);
+  for (size_t c = 0; c < occupancy.size(); ++c)
+  {
+    float* page = &this->Pages[4 * c];
+    if (page[3] < 0.0f)
+    {
+      continue;
+    }
+    const int bi = static_cast<int>(c % this->Bricks[0]);
+    const int bj = static_cast<int>((c / this->Bricks[0]) % this->Bricks[1]);
+    const int bk = static_cast<int>(c / (static_cast<size_t>(this->Bricks[0]) * this->Bricks[1]));
+    // The brick's texels, clamped to the volume.
+    size_t t = 0;
+    for (int z = 0; z < e; ++z)
+    {
+      const int k = std::min(bk * b + z, dims[2] - 1);
+      for (int y = 0; y < e; ++y)
+      {
+        const int j = std::min(bj * b + y, dims[1] - 1);
+        for (int x = 0; x < e; ++x, ++t)
+        {
+          const int i = std::min(bi * b + x, dims[0] - 1);
+          const int ijk[3] = { i, j, k };
+          const size_t step[3] = { sx, sy, sz };
+          const size_t at = i * sx + j * sy + k * sz;
+          brick[4 * t] = static_cast<float>(values[at]);
+          for (int a = 0; a < 3; ++a)
+          {
+            const size_t up = ijk[a] + 1 < dims[a] ? at + step[a] : at;
+            const size_t down = ijk[a] > 0 ? at - step[a] : at;
+            const float g =
+              0.5f * (static_cast<float>(values[up]) - static_cast<float>(values[down]));
+            brick[4 * t + 1 + a] = g;
+          }
+        }
+      }
+    }
+    t = 0;
+    for (int z = 0; z < e; ++z)
+    {
+      for (int y = 0; y < e; ++y)
+      {
+        const size_t out =
+          (static_cast<size_t>(page[2] + z) * this->Dims[1] + (page[1] + y)) * this->Dims[0] +
+          static_cast<size_t>(page[0]);
+        std::copy(&brick[4 * t], &brick[4 * (t + e)], &this->Texels[4 * out]);
+        t += e;
+      }
+    }
+  }
+  return true;
+}
+
+} // namespace vdls
+
+#endif

@@ -1,0 +1,70 @@
+/**
+ * @class   vtkVDLSGradientAtlasTexture
+ * @brief   The visible bricks, value and gradient per texel, as 3D textures (see
+ *          vdlsGradientAtlas.h): what shaded composite layer passes read instead of the
+ *          plain volume, one filtered read per sample instead of seven.
+ *
+ * Two textures: the pages (one RGBA32F texel per brick: atlas origin and gradient scale, or
+ * empty) and the atlas (RGBA8 for 8-bit data, RGBA32F otherwise). Rebuilt when the data,
+ * the brick size or the visible bricks change, i.e. on transfer-function edits that change
+ * which bricks show; the voxels are read again only inside visible bricks.
+ */
+#ifndef vtkVDLSGradientAtlasTexture_h
+#define vtkVDLSGradientAtlasTexture_h
+
+#include "vtkObject.h"
+#include "vtkSmartPointer.h" // For the textures
+
+#include "vdlsGradientAtlas.h" // For the layout
+
+#include <string> // For the error text
+#include <vector> // For the occupancy
+
+class vtkDataArray;
+class vtkOpenGLRenderWindow;
+class vtkTextureObject;
+class vtkWindow;
+
+class vtkVDLSGradientAtlasTexture : public vtkObject
+{
+public:
+  static vtkVDLSGradientAtlasTexture* New();
+  vtkTypeMacro(vtkVDLSGradientAtlasTexture, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /**
+   * Builds and uploads the atlas of the bricks `occupancy` marks visible, from `scalars`
+   * (dims, one component) mapped to texture units by `valueToData` (data = texture value *
+   * [0] + [1]), unless the same inputs are resident. False (and `error`) when it does not fit.
+   */
+  bool Update(vtkOpenGLRenderWindow* context, vtkDataArray* scalars, const int dims[3],
+    const double valueToData[2], int brickSize, const std::vector<unsigned char>& occupancy,
+    std::string& error);
+
+  vtkTextureObject* GetPages() const { return this->Pages; }
+  vtkTextureObject* GetAtlas() const { return this->Atlas; }
+  const vdls::GradientAtlas& GetLayout() const { return this->Layout; }
+  size_t GetTextureBytes() const { return this->Atlas ? this->Layout.TextureBytes() : 0; }
+  int GetNumberOfBuilds() const { return this->NumberOfBuilds; }
+
+  void ReleaseGraphicsResources(vtkWindow* window);
+
+protected:
+  vtkVDLSGradientAtlasTexture();
+  ~vtkVDLSGradientAtlasTexture() override;
+
+private:
+  vtkVDLSGradientAtlasTexture(const vtkVDLSGradientAtlasTexture&) = delete;
+  void operator=(const vtkVDLSGradientAtlasTexture&) = delete;
+
+  vdls::GradientAtlas Layout;
+  vtkSmartPointer<vtkTextureObject> Pages;
+  vtkSmartPointer<vtkTextureObject> Atlas;
+  vtkOpenGLRenderWindow* Context = nullptr;
+  vtkDataArray* Array = nullptr;
+  vtkMTimeType ArrayMTime = 0;
+  std::vector<unsigned char> Occupancy;
+  int NumberOfBuilds = 0;
+};
+
+#endif
