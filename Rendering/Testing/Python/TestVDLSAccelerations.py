@@ -1,11 +1,14 @@
 """Each acceleration (homo-region space leaping, brick skipping, screen quadtree, early ray
-termination)
-saves work, as the statistics show, and turning it off changes the image by less than the
-quality tolerance. A transfer-function edit re-queries the regions without rescanning."""
+termination) saves work, as the statistics show, and turning it off changes the image by less than the
+quality tolerance. Precomputed gradients are as accurate as gradients on the fly against
+the float64 reference. A transfer-function edit re-queries the regions without rescanning."""
 
 import vtk
 
+import numpy as np
+
 import vdls
+import vdls_reference as R
 import vdls_testing as t
 from vdls import phantoms, scenes
 
@@ -48,6 +51,26 @@ for name, stat, extra in checks:
         t.fail("%s changes the image: %.1f dB" % (name, q))
     if saved <= 0:
         t.fail("%s saves nothing" % name)
+
+# Precomputed gradients read the same gradient with float filtering weights, where
+# llvmpipe filters the 8-bit volume with 8-bit weights: the images differ by more than
+# rounding (measured 47-48 dB on the CT phantom), so each is held against the float64
+# reference at the same sample distance, and the atlas must be at least as close.
+_, on_m, win_on, vol_on = render()
+ren_on = win_on.GetRenderers().GetFirstRenderer()
+reference = np.round(R.render(ren_on, vol_on, on_m.GetSampleDistance(), placement="mapper"))
+on = t.to_numpy(t.capture(win_on))
+off, om, win_off, _ = render(PrecomputedGradients=False)
+p_on, p_off = R.psnr(on, reference), R.psnr(t.to_numpy(off), reference)
+print("PrecomputedGradients: %.2f dB against the reference, off %.2f dB; on/off %.1f dB; "
+      "volume textures %d vs %d bytes" % (p_on, p_off, t.psnr(full, off),
+                                          on_m.GetVolumeTextureBytes(),
+                                          om.GetVolumeTextureBytes()))
+if p_on < p_off - 0.1:
+    t.fail("precomputed gradients are less accurate than on the fly: %.2f < %.2f dB"
+           % (p_on, p_off))
+if not 0 < om.GetVolumeTextureBytes() < on_m.GetVolumeTextureBytes():
+    t.fail("without precomputed gradients no atlas should be held")
 
 # A transfer-function edit: new boxes, same region scan.
 img, mapper, win, vol = render()
