@@ -44,16 +44,10 @@ bool GradientAtlas::Layout(
   int slot = 0;
   for (size_t c = 0; c < n; ++c)
   {
-    if (!occupancy[c])
+    if (occupancy[c])
     {
-      continue;
+      this->Pages[4 * c] = static_cast<float>(slot++);
     }
-    const int sxy = this->Grid[0] * this->Grid[1];
-    this->Pages[4 * c + 0] = static_cast<float>((slot % this->Grid[0]) * e);
-    this->Pages[4 * c + 1] = static_cast<float>(((slot / this->Grid[0]) % this->Grid[1]) * e);
-    this->Pages[4 * c + 2] = static_cast<float>((slot / sxy) * e);
-    this->Pages[4 * c + 3] = 0.0f;
-    ++slot;
   }
   return true;
 }

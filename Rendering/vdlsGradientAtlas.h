@@ -12,12 +12,15 @@
  * reads need, (BrickSize + 1)^3 texels, in an atlas; a page per brick says where its texels
  * are, or that it is empty (a sample there is transparent).
  *
- * Texels are (value, gradient x, y, z). For 8-bit data in byte units, which half floats
- * hold exactly (values 0..255, gradients -127.5..127.5 in halves), so they go up as
- * RGBA16F, 8 bytes a texel; for every other type in texture units (those of the plain
- * volume texture, vtkVDLSVolumeTexture) as RGBA32F. Texture units = texel * Scale().
- * (Four bytes a texel, with the gradient quantised per brick, measured 45.6 dB against
- * the exact gradient on the CT phantom: too coarse next to a 40 dB sampling error.)
+ * Texels are (value, gradient x, y, z), in one of three encodings:
+ * - Float32 (data other than 8-bit): texture units (those of the plain volume texture,
+ *   vtkVDLSVolumeTexture), RGBA32F, 16 bytes a texel, exact.
+ * - Half16 (8-bit data): byte units, which half floats hold exactly (values 0..255,
+ *   gradients -127.5..127.5 in halves), RGBA16F, 8 bytes a texel, exact.
+ * - Byte8 (8-bit data): RGBA8, 4 bytes a texel: the value byte exact, each gradient
+ *   component quantised per brick to 1/127 of the brick's largest |component| (zero exact).
+ * Decoded: value = texel.r * ValueScale(), gradient = (texel.gba - GradientZero()) * page
+ * scales, in texture units.
  *
  * The gradient per index step is 0.5 * (f(i + 1) - f(i - 1)), neighbours clamped to the
  * volume, NaN where a neighbour is NaN: what the layer pass computes on the fly.
@@ -27,6 +30,7 @@
 
 #include <algorithm> // For min/max
 #include <array>     // For sizes
+#include <cmath>     // For fabs
 #include <cstddef>   // For size_t
 #include <vector>    // For texels
 
@@ -40,33 +44,54 @@ struct GradientAtlas
   std::array<int, 3> Grid{ { 1, 1, 1 } };   ///< atlas slots per axis
   std::array<int, 3> Dims{ { 1, 1, 1 } };   ///< atlas texels per axis
   int NumberOfStoredBricks = 0;
+  enum Encoding
+  {
+    Float32,
+    Half16,
+    Byte8
+  };
+  Encoding Format = Float32;
   /**
-   * Four floats per brick (x fastest): the atlas texel of its voxel (0, 0, 0), and 0, or -1
-   * for an empty brick.
+   * Four floats per brick (x fastest): its atlas slot (slot s sits at texel
+   * (BrickSize + 1) * (s % Grid[0], s / Grid[0] % Grid[1], s / (Grid[0] Grid[1]))), -1 for
+   * an empty brick, and the scale of each gradient component.
    */
   std::vector<float> Pages;
-  bool Half = false;         ///< texels in byte units, for RGBA16F (8-bit data)
-  std::vector<float> Texels; ///< four per texel, x fastest
+  std::vector<float> Texels;        ///< Float32 and Half16: four per texel, x fastest
+  std::vector<unsigned char> Bytes; ///< Byte8: four per texel, x fastest
 
-  /** Texture units per texel unit. */
-  float Scale() const { return this->Half ? 1.0f / 255.0f : 1.0f; }
+  float ValueScale() const { return this->Format == Half16 ? 1.0f / 255.0f : 1.0f; }
+  float GradientZero() const { return this->Format == Byte8 ? 127.0f / 255.0f : 0.0f; }
+  int BytesPerTexel() const
+  {
+    return this->Format == Float32 ? 16 : (this->Format == Half16 ? 8 : 4);
+  }
 
   /** Bytes of texture the pages and the atlas take. */
   size_t TextureBytes() const
   {
     const size_t texels = static_cast<size_t>(this->Dims[0]) * this->Dims[1] * this->Dims[2];
-    return this->Pages.size() * sizeof(float) + texels * (this->Half ? 8 : 16);
+    return this->Pages.size() * sizeof(float) + texels * this->BytesPerTexel();
+  }
+
+  /** The first atlas texel of slot `s`. */
+  std::array<int, 3> SlotOrigin(int s) const
+  {
+    const int e = this->BrickSize + 1;
+    return { { (s % this->Grid[0]) * e, (s / this->Grid[0] % this->Grid[1]) * e,
+      (s / (this->Grid[0] * this->Grid[1])) * e } };
   }
 
   /**
    * Lays out the bricks that `occupancy` (one byte per brick, non-zero: visible) marks in an
    * atlas of at most `maxSize` texels per axis and fills it from `values` (dims[0] x dims[1]
-   * x dims[2], x fastest: the bytes of 8-bit data, or floats in texture units). False when the
-   * visible bricks do not fit.
+   * x dims[2], x fastest: the bytes of 8-bit data, or floats in texture units), encoded as
+   * Half16 or Byte8 (`compact`) for bytes, Float32 otherwise. False when the visible bricks
+   * do not fit.
    */
   template <typename T>
   bool Build(const T* values, const int dims[3], int brickSize,
-    const std::vector<unsigned char>& occupancy, int maxSize);
+    const std::vector<unsigned char>& occupancy, int maxSize, bool compact = false);
 
 private:
   bool Layout(
@@ -75,29 +100,33 @@ private:
 
 template <typename T>
 bool GradientAtlas::Build(const T* values, const int dims[3], int brickSize,
-  const std::vector<unsigned char>& occupancy, int maxSize)
+  const std::vector<unsigned char>& occupancy, int maxSize, bool compact)
 {
   if (!this->Layout(dims, brickSize, occupancy, maxSize))
   {
     return false;
   }
-  this->Half = sizeof(T) == 1;
+  this->Format = sizeof(T) != 1 ? Float32 : (compact ? Byte8 : Half16);
   const size_t texels = static_cast<size_t>(this->Dims[0]) * this->Dims[1] * this->Dims[2];
-  this->Texels.assign(4 * texels, 0.0f);
+  this->Texels.assign(this->Format == Byte8 ? 0 : 4 * texels, 0.0f);
+  this->Bytes.assign(this->Format == Byte8 ? 4 * texels : 0, 0);
+  const float unit = this->Format == Float32 ? 1.0f : 1.0f / 255.0f; // texture units per texel unit
   const int b = this->BrickSize, e = b + 1;
   const size_t sx = 1, sy = static_cast<size_t>(dims[0]), sz = sy * dims[1];
   std::vector<float> brick(4 * static_cast<size_t>(e) * e * e);
   for (size_t c = 0; c < occupancy.size(); ++c)
   {
     float* page = &this->Pages[4 * c];
-    if (page[3] < 0.0f)
+    if (page[0] < 0.0f)
     {
       continue;
     }
+    const std::array<int, 3> origin = this->SlotOrigin(static_cast<int>(page[0]));
     const int bi = static_cast<int>(c % this->Bricks[0]);
     const int bj = static_cast<int>((c / this->Bricks[0]) % this->Bricks[1]);
     const int bk = static_cast<int>(c / (static_cast<size_t>(this->Bricks[0]) * this->Bricks[1]));
-    // The brick's texels, clamped to the volume.
+    // The brick's texels, clamped to the volume, and its largest gradient components.
+    float largest[3] = { 0.0f, 0.0f, 0.0f };
     size_t t = 0;
     for (int z = 0; z < e; ++z)
     {
@@ -119,9 +148,14 @@ bool GradientAtlas::Build(const T* values, const int dims[3], int brickSize,
             const float g =
               0.5f * (static_cast<float>(values[up]) - static_cast<float>(values[down]));
             brick[4 * t + 1 + a] = g;
+            largest[a] = std::fabs(g) > largest[a] ? std::fabs(g) : largest[a]; // NaN: no
           }
         }
       }
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      page[1 + a] = this->Format == Byte8 ? largest[a] / 127.0f : unit;
     }
     t = 0;
     for (int z = 0; z < e; ++z)
@@ -129,10 +163,25 @@ bool GradientAtlas::Build(const T* values, const int dims[3], int brickSize,
       for (int y = 0; y < e; ++y)
       {
         const size_t out =
-          (static_cast<size_t>(page[2] + z) * this->Dims[1] + (page[1] + y)) * this->Dims[0] +
-          static_cast<size_t>(page[0]);
-        std::copy(&brick[4 * t], &brick[4 * (t + e)], &this->Texels[4 * out]);
-        t += e;
+          (static_cast<size_t>(origin[2] + z) * this->Dims[1] + (origin[1] + y)) * this->Dims[0] +
+          origin[0];
+        if (this->Format != Byte8)
+        {
+          std::copy(&brick[4 * t], &brick[4 * (t + e)], &this->Texels[4 * out]);
+          t += e;
+          continue;
+        }
+        for (int x = 0; x < e; ++x, ++t)
+        {
+          unsigned char* o = &this->Bytes[4 * (out + x)];
+          o[0] = static_cast<unsigned char>(brick[4 * t]);
+          for (int a = 0; a < 3; ++a)
+          {
+            const float q =
+              largest[a] > 0.0f ? 127.0f + 127.0f * brick[4 * t + 1 + a] / largest[a] : 127.0f;
+            o[1 + a] = static_cast<unsigned char>(std::min(254.0f, std::max(0.0f, q + 0.5f)));
+          }
+        }
       }
     }
   }

@@ -41,14 +41,14 @@ void TextureValues(const T* p, size_t n, const double valueToData[2],
   }
 }
 
-vtkSmartPointer<vtkTextureObject> Make3D(
-  vtkOpenGLRenderWindow* context, const int dims[3], bool half, bool linear, float* data)
+vtkSmartPointer<vtkTextureObject> Make3D(vtkOpenGLRenderWindow* context, const int dims[3],
+  int internalFormat, bool linear, int type, void* data)
 {
   auto t = vtkSmartPointer<vtkTextureObject>::New();
   t->SetContext(context);
-  t->SetInternalFormat(half ? GL_RGBA16F : GL_RGBA32F);
+  t->SetInternalFormat(internalFormat);
   t->SetFormat(GL_RGBA);
-  t->SetDataType(GL_FLOAT);
+  t->SetDataType(type == VTK_FLOAT ? GL_FLOAT : GL_UNSIGNED_BYTE);
   const int filter = linear ? vtkTextureObject::Linear : vtkTextureObject::Nearest;
   t->SetMinificationFilter(filter);
   t->SetMagnificationFilter(filter);
@@ -56,18 +56,18 @@ vtkSmartPointer<vtkTextureObject> Make3D(
   t->SetWrapT(vtkTextureObject::ClampToEdge);
   t->SetWrapR(vtkTextureObject::ClampToEdge);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  const bool ok = t->Create3DFromRaw(dims[0], dims[1], dims[2], 4, VTK_FLOAT, data);
+  const bool ok = t->Create3DFromRaw(dims[0], dims[1], dims[2], 4, type, data);
   return ok ? t : nullptr;
 }
 }
 
 bool vtkVDLSGradientAtlasTexture::Update(vtkOpenGLRenderWindow* context, vtkDataArray* scalars,
   const int dims[3], const double valueToData[2], int brickSize,
-  const std::vector<unsigned char>& occupancy, std::string& error)
+  const std::vector<unsigned char>& occupancy, bool compact, std::string& error)
 {
   if (this->Atlas && this->Context == context && this->Array == scalars &&
     this->ArrayMTime == scalars->GetMTime() && this->Layout.BrickSize == brickSize &&
-    this->Occupancy == occupancy)
+    this->Occupancy == occupancy && this->Compact == compact)
   {
     return true;
   }
@@ -86,7 +86,7 @@ bool vtkVDLSGradientAtlasTexture::Update(vtkOpenGLRenderWindow* context, vtkData
   const int maxSize = std::max(1, vtkTextureObject::GetMaximumTextureSize3D(context));
   const bool built = bytes.empty()
     ? this->Layout.Build(floats.data(), dims, brickSize, occupancy, maxSize)
-    : this->Layout.Build(bytes.data(), dims, brickSize, occupancy, maxSize);
+    : this->Layout.Build(bytes.data(), dims, brickSize, occupancy, maxSize, compact);
   if (!built)
   {
     error = "the visible bricks do not fit one 3D texture";
@@ -94,10 +94,17 @@ bool vtkVDLSGradientAtlasTexture::Update(vtkOpenGLRenderWindow* context, vtkData
   }
   const auto& b = this->Layout.Bricks;
   const int pageDims[3] = { b[0], b[1], b[2] };
-  this->Pages = Make3D(context, pageDims, false, false, this->Layout.Pages.data());
-  this->Atlas =
-    Make3D(context, this->Layout.Dims.data(), this->Layout.Half, true, this->Layout.Texels.data());
-  std::vector<float>().swap(this->Layout.Texels); // not needed once uploaded
+  this->Pages = Make3D(context, pageDims, GL_RGBA32F, false, VTK_FLOAT, this->Layout.Pages.data());
+  const auto format = this->Layout.Format;
+  this->Atlas = format == vdls::GradientAtlas::Byte8
+    ? Make3D(context, this->Layout.Dims.data(), GL_RGBA8, true, VTK_UNSIGNED_CHAR,
+        this->Layout.Bytes.data())
+    : Make3D(context, this->Layout.Dims.data(),
+        format == vdls::GradientAtlas::Half16 ? GL_RGBA16F : GL_RGBA32F, true, VTK_FLOAT,
+        this->Layout.Texels.data());
+  // Not needed once uploaded.
+  std::vector<float>().swap(this->Layout.Texels);
+  std::vector<unsigned char>().swap(this->Layout.Bytes);
   if (!this->Pages || !this->Atlas)
   {
     this->ReleaseGraphicsResources(context);
@@ -108,6 +115,7 @@ bool vtkVDLSGradientAtlasTexture::Update(vtkOpenGLRenderWindow* context, vtkData
   this->Array = scalars;
   this->ArrayMTime = scalars->GetMTime();
   this->Occupancy = occupancy;
+  this->Compact = compact;
   ++this->NumberOfBuilds;
   return true;
 }

@@ -4,8 +4,8 @@
  *          vdlsGradientAtlas.h): what shaded composite layer passes read instead of the
  *          plain volume, one filtered read per sample instead of seven.
  *
- * Two textures: the pages (one RGBA32F texel per brick: atlas origin and gradient scale, or
- * empty) and the atlas (RGBA8 for 8-bit data, RGBA32F otherwise). Rebuilt when the data,
+ * Two textures: the pages (one RGBA32F texel per brick: atlas slot or empty, gradient
+ * scales) and the atlas (for 8-bit data RGBA16F, or RGBA8 when compact; RGBA32F otherwise). Rebuilt when the data,
  * the brick size or the visible bricks change, i.e. on transfer-function edits that change
  * which bricks show; the voxels are read again only inside visible bricks.
  */
@@ -35,11 +35,13 @@ public:
   /**
    * Builds and uploads the atlas of the bricks `occupancy` marks visible, from `scalars`
    * (dims, one component) mapped to texture units by `valueToData` (data = texture value *
-   * [0] + [1]), unless the same inputs are resident. False (and `error`) when it does not fit.
+   * [0] + [1]), unless the same inputs are resident; `compact`: 4 bytes a texel for 8-bit
+   * data (gradients quantised per brick) instead of 8 (exact). False (and `error`) when it
+   * does not fit.
    */
   bool Update(vtkOpenGLRenderWindow* context, vtkDataArray* scalars, const int dims[3],
     const double valueToData[2], int brickSize, const std::vector<unsigned char>& occupancy,
-    std::string& error);
+    bool compact, std::string& error);
 
   vtkTextureObject* GetPages() const { return this->Pages; }
   vtkTextureObject* GetAtlas() const { return this->Atlas; }
@@ -64,6 +66,7 @@ private:
   vtkDataArray* Array = nullptr;
   vtkMTimeType ArrayMTime = 0;
   std::vector<unsigned char> Occupancy;
+  bool Compact = false;
   int NumberOfBuilds = 0;
 };
 

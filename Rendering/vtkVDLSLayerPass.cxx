@@ -268,7 +268,9 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     p->SetUniformi("u_pages", s.Pages->GetTextureUnit());
     p->SetUniformi("u_atlas", s.Atlas->GetTextureUnit());
     p->SetUniform3f("u_invAtlasDims", s.InvAtlasDims);
-    p->SetUniformf("u_atlasScale", s.AtlasScale);
+    p->SetUniformf("u_atlasValueScale", s.AtlasValueScale);
+    p->SetUniformf("u_atlasGradientZero", s.AtlasGradientZero);
+    p->SetUniform2f("u_atlasGrid", s.AtlasGrid);
   }
   if (s.Occupancy || s.Atlas)
   {

@@ -158,6 +158,11 @@ int vtkVDLSVolumeMapper::GetNumberOfVolumeUploads() const
   return this->Volume->GetNumberOfUploads();
 }
 
+int vtkVDLSVolumeMapper::GetNumberOfGradientAtlasBuilds() const
+{
+  return this->GradientAtlas->GetNumberOfBuilds();
+}
+
 double vtkVDLSVolumeMapper::GetVolumeTextureBytes() const
 {
   double occupancy = 0;
@@ -565,7 +570,8 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     return;
   }
   std::string error;
-  if (!this->Volume->Update(context, input, scalars, error))
+  // The value mapping and range now; the texture itself once it is known to be read.
+  if (!this->Volume->Update(context, input, scalars, error, false))
   {
     vtkErrorMacro("Cannot render: " << error << ".");
     return;
@@ -733,7 +739,6 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   s.EarlyRayTermination = this->EarlyRayTermination && !s.BackToFront &&
     (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE);
   s.TerminationAlpha = static_cast<float>(this->EarlyRayTerminationThreshold);
-  s.Volume = this->Volume->GetTexture();
   if (this->BrickSkipping && blend == vtkVDLSLayerPass::COMPOSITE)
   {
     int bdims[3];
@@ -766,14 +771,17 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         255);
     }
     std::string error;
-    if (this->GradientAtlas->Update(
-          context, scalars, adims, this->Volume->GetValueToData(), b, visible, error))
+    if (this->GradientAtlas->Update(context, scalars, adims, this->Volume->GetValueToData(), b,
+          visible, this->CompactGradients, error))
     {
       const vdls::GradientAtlas& layout = this->GradientAtlas->GetLayout();
       s.Pages = this->GradientAtlas->GetPages();
       s.Atlas = this->GradientAtlas->GetAtlas();
       s.Occupancy = nullptr; // the pages say which bricks are empty
-      s.AtlasScale = layout.Scale();
+      s.AtlasValueScale = layout.ValueScale();
+      s.AtlasGradientZero = layout.GradientZero();
+      s.AtlasGrid[0] = static_cast<float>(layout.Grid[0]);
+      s.AtlasGrid[1] = static_cast<float>(layout.Grid[1]);
       s.BrickSize = static_cast<float>(b);
       for (int a = 0; a < 3; ++a)
       {
@@ -786,6 +794,21 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       vtkWarningMacro("Gradients computed on the fly: " << error << ".");
     }
   }
+  // Each volume texture only while the passes read it.
+  if (s.Atlas)
+  {
+    this->Volume->ReleaseTexture();
+  }
+  else
+  {
+    this->GradientAtlas->ReleaseGraphicsResources(context);
+  }
+  if (!s.Atlas && !this->Volume->Update(context, input, scalars, error))
+  {
+    vtkErrorMacro("Cannot render: " << error << ".");
+    return;
+  }
+  s.Volume = this->Volume->GetTexture();
   s.ColorTable = this->ColorTable;
   s.GradientOpacityTable = this->GradientOpacityTable;
   const int filter = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION

@@ -223,6 +223,17 @@ public:
 
   ///@{
   /**
+   * With PrecomputedGradients, 8-bit data: 4 bytes per stored voxel, the gradient quantised
+   * per brick to 1/127 of the brick's largest component (default on), instead of 8 bytes,
+   * exact. See README's speed-against-accuracy section for what each costs.
+   */
+  vtkSetMacro(CompactGradients, bool);
+  vtkGetMacro(CompactGradients, bool);
+  vtkBooleanMacro(CompactGradients, bool);
+  ///@}
+
+  ///@{
+  /**
    * Dynamic screen quadtree (the paper's §4.2; default on): leaf tiles of QuadtreeLeafSize
    * pixels (default 64) keep their rays' largest sample count (LMSP); siblings whose LMSPs
    * differ by less than QuadtreeMergeThreshold layers (default 64) merge; each node is drawn
@@ -290,6 +301,8 @@ public:
    * redone when).
    */
   int GetNumberOfVolumeUploads() const;
+  /** Number of gradient atlas builds so far (data changes, visible-brick changes). */
+  int GetNumberOfGradientAtlasBuilds() const;
   vtkGetMacro(NumberOfTableBuilds, int);
 
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
@@ -341,6 +354,7 @@ protected:
   int NumberOfRegionScans = 0;
   bool BrickSkipping = true;
   bool PrecomputedGradients = true;
+  bool CompactGradients = true;
   int BrickSize = 8;
   bool EarlyRayTermination = true;
   double EarlyRayTerminationThreshold = 1.0 - 1.0 / 255.0;

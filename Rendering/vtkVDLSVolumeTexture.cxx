@@ -52,10 +52,10 @@ void Normalise(const T* p, size_t n, double lo, double scale, std::vector<float>
 }
 }
 
-bool vtkVDLSVolumeTexture::Update(
-  vtkOpenGLRenderWindow* context, vtkImageData* image, vtkDataArray* scalars, std::string& error)
+bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* image,
+  vtkDataArray* scalars, std::string& error, bool upload)
 {
-  if (this->Texture && this->UploadedArray == scalars &&
+  if ((this->Texture || !upload) && this->UploadedArray == scalars &&
     this->UploadedArrayMTime == scalars->GetMTime() && this->UploadedContext == context)
   {
     return true;
@@ -111,8 +111,9 @@ bool vtkVDLSVolumeTexture::Update(
       this->Texture->SetInternalFormat(GL_R8);
       this->Texture->SetFormat(GL_RED);
       this->Texture->SetDataType(GL_UNSIGNED_BYTE);
-      ok = this->Texture->Create3DFromRaw(
-        dims[0], dims[1], dims[2], 1, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(src));
+      ok = !upload ||
+        this->Texture->Create3DFromRaw(
+          dims[0], dims[1], dims[2], 1, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(src));
       this->ValueToData[0] = 255.0;
       this->ValueToData[1] = isSigned ? -128.0 : 0.0;
       this->TextureBytes = n;
@@ -135,8 +136,9 @@ bool vtkVDLSVolumeTexture::Update(
       this->Texture->SetInternalFormat(GL_R16);
       this->Texture->SetFormat(GL_RED);
       this->Texture->SetDataType(GL_UNSIGNED_SHORT);
-      ok = this->Texture->Create3DFromRaw(
-        dims[0], dims[1], dims[2], 1, VTK_UNSIGNED_SHORT, const_cast<unsigned short*>(src));
+      ok = !upload ||
+        this->Texture->Create3DFromRaw(
+          dims[0], dims[1], dims[2], 1, VTK_UNSIGNED_SHORT, const_cast<unsigned short*>(src));
       this->ValueToData[0] = 65535.0;
       this->ValueToData[1] = type == VTK_SHORT ? -32768.0 : 0.0;
       this->TextureBytes = 2 * n;
@@ -153,15 +155,19 @@ bool vtkVDLSVolumeTexture::Update(
           return false;
       }
       const double width = range[1] > range[0] ? range[1] - range[0] : 1.0;
-      switch (type)
+      if (upload)
       {
-        vtkTemplateMacro(
-          Normalise(static_cast<const VTK_TT*>(raw), n, range[0], 1.0 / width, floats));
+        switch (type)
+        {
+          vtkTemplateMacro(
+            Normalise(static_cast<const VTK_TT*>(raw), n, range[0], 1.0 / width, floats));
+        }
       }
       this->Texture->SetInternalFormat(GL_R32F);
       this->Texture->SetFormat(GL_RED);
       this->Texture->SetDataType(GL_FLOAT);
-      ok = this->Texture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_FLOAT, floats.data());
+      ok = !upload ||
+        this->Texture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_FLOAT, floats.data());
       this->ValueToData[0] = width;
       this->ValueToData[1] = range[0];
       this->DataRange[0] = range[0];
@@ -185,8 +191,25 @@ bool vtkVDLSVolumeTexture::Update(
   this->UploadedArray = scalars;
   this->UploadedArrayMTime = scalars->GetMTime();
   this->UploadedContext = context;
-  ++this->NumberOfUploads;
+  if (upload)
+  {
+    ++this->NumberOfUploads;
+  }
+  else
+  {
+    this->ReleaseTexture();
+  }
   return true;
+}
+
+void vtkVDLSVolumeTexture::ReleaseTexture()
+{
+  if (this->Texture)
+  {
+    this->Texture->ReleaseGraphicsResources(this->UploadedContext);
+    this->Texture = nullptr;
+  }
+  this->TextureBytes = 0;
 }
 
 void vtkVDLSVolumeTexture::ReleaseGraphicsResources(vtkWindow* window)

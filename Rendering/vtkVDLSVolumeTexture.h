@@ -34,10 +34,15 @@ public:
 
   /**
    * Uploads `scalars` (one component, point data of `image`) unless the same array, unmodified,
-   * is already resident in this context. On failure returns false and sets `error`.
+   * is already resident in this context. With `upload` false only the value mapping and the
+   * range are brought up to date (for passes that read the volume from elsewhere, such as
+   * the gradient atlas). On failure returns false and sets `error`.
    */
-  bool Update(
-    vtkOpenGLRenderWindow* context, vtkImageData* image, vtkDataArray* scalars, std::string& error);
+  bool Update(vtkOpenGLRenderWindow* context, vtkImageData* image, vtkDataArray* scalars,
+    std::string& error, bool upload = true);
+
+  /** Frees the texture, keeping the value mapping and range. */
+  void ReleaseTexture();
 
   vtkTextureObject* GetTexture() const { return this->Texture; }
 

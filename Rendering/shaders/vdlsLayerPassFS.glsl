@@ -43,10 +43,12 @@ uniform float u_isoValues[8];
 uniform int u_numberOfIsoValues;
 uniform float u_averageRange[2];
 #if VDLS_ATLAS
-uniform sampler3D u_pages; // per brick: atlas texel of its voxel 0; w < 0: empty
+uniform sampler3D u_pages; // per brick: atlas slot (< 0: empty), gradient scales
 uniform sampler3D u_atlas; // (value, gradient) per texel of the visible bricks
 uniform vec3 u_invAtlasDims;
-uniform float u_atlasScale; // texture units per atlas unit
+uniform vec2 u_atlasGrid;          // slots along x and y
+uniform float u_atlasValueScale;   // texture units per atlas value unit
+uniform float u_atlasGradientZero; // the encoded zero gradient
 #endif
 #if VDLS_BRICKS
 uniform sampler3D u_occupancy; // min-max bricks: 0 where every sample is transparent
@@ -192,7 +194,7 @@ void main()
     vec3 q = clamp(p, vec3(0.0), u_maxIndex);
     vec3 brick = floor(q / u_brickSize);
     vec4 page = texelFetch(u_pages, ivec3(brick), 0);
-    if (page.w < 0.0)
+    if (page.x < 0.0)
     {
 #if VDLS_BACK_TO_FRONT
       k -= int(stepsOutOfBrick(p, -dv.xyz, brick)) - 1;
@@ -201,9 +203,13 @@ void main()
 #endif
       continue;
     }
-    vec4 texel = u_atlasScale *
-      texture(u_atlas, (page.xyz + (q - brick * u_brickSize) + 0.5) * u_invAtlasDims);
-    float v = texel.r;
+    // Slot -> atlas cell (the +0.5 keeps exact integers exact under inexact division).
+    float row = floor((page.x + 0.5) / u_atlasGrid.x);
+    float layer = floor((page.x + 0.5) / (u_atlasGrid.x * u_atlasGrid.y));
+    vec3 cell = vec3(page.x - row * u_atlasGrid.x, row - layer * u_atlasGrid.y, layer);
+    vec4 texel = texture(
+      u_atlas, (cell * (u_brickSize + 1.0) + (q - brick * u_brickSize) + 0.5) * u_invAtlasDims);
+    float v = texel.r * u_atlasValueScale;
 #elif VDLS_BRICKS && VDLS_BLEND == 0
     // In-ray empty-space skipping: a sample in an empty brick is exactly transparent, and so
     // are the following ones up to the brick's faces.
@@ -266,7 +272,7 @@ void main()
     }
 #endif
 #if VDLS_ATLAS && VDLS_BLEND == 0
-    vec3 gIndex = texel.gba;
+    vec3 gIndex = (texel.gba - u_atlasGradientZero) * page.yzw;
 #elif VDLS_GRADIENT_OPACITY || VDLS_SHADE
     vec3 gIndex = gradientIndex(p);
 #endif

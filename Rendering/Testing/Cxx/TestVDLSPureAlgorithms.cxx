@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -83,8 +84,10 @@ double Trilinear(Get get, const int dims[3], const double p[3])
 
 // The atlas's value and gradient at p against the on-the-fly ones: central differences
 // (one index step) of the trilinear interpolant. Returns the largest difference.
+// Gradient errors are returned relative to the brick's largest component (Byte8).
 template <typename T>
-double AtlasError(const std::vector<T>& volume, const int dims[3], int brick, double unit)
+double AtlasError(
+  const std::vector<T>& volume, const int dims[3], int brick, double unit, bool compact)
 {
   const int bricks[3] = { (dims[0] + brick - 1) / brick, (dims[1] + brick - 1) / brick,
     (dims[2] + brick - 1) / brick };
@@ -94,7 +97,7 @@ double AtlasError(const std::vector<T>& volume, const int dims[3], int brick, do
     occupancy[c] = (c * 7) % 3 ? 255 : 0;
   }
   vdls::GradientAtlas atlas;
-  if (!atlas.Build(volume.data(), dims, brick, occupancy, 256))
+  if (!atlas.Build(volume.data(), dims, brick, occupancy, 256, compact))
   {
     return 1e30;
   }
@@ -114,29 +117,32 @@ double AtlasError(const std::vector<T>& volume, const int dims[3], int brick, do
     }
     const size_t c = (static_cast<size_t>(b[2]) * bricks[1] + b[1]) * bricks[0] + b[0];
     const float* page = &atlas.Pages[4 * c];
-    if ((page[3] < 0) != (occupancy[c] == 0))
+    if ((page[0] < 0) != (occupancy[c] == 0))
     {
       return 1e30;
     }
-    if (page[3] < 0)
+    if (page[0] < 0)
     {
       continue;
     }
     ++tested;
+    const std::array<int, 3> origin = atlas.SlotOrigin(static_cast<int>(page[0]));
     double local[3];
     for (int a = 0; a < 3; ++a)
     {
-      local[a] = page[a] + (p[a] - b[a] * brick);
+      local[a] = origin[a] + (p[a] - b[a] * brick);
     }
     for (int ch = 0; ch < 4; ++ch)
     {
       auto texel = [&](int i, int j, int k)
       {
-        return static_cast<double>(
-          atlas
-            .Texels[4 * ((static_cast<size_t>(k) * atlas.Dims[1] + j) * atlas.Dims[0] + i) + ch]);
+        const size_t at =
+          4 * ((static_cast<size_t>(k) * atlas.Dims[1] + j) * atlas.Dims[0] + i) + ch;
+        return compact ? atlas.Bytes[at] / 255.0 : static_cast<double>(atlas.Texels[at]);
       };
-      const double got = Trilinear(texel, atlas.Dims.data(), local) * atlas.Scale();
+      const double read = Trilinear(texel, atlas.Dims.data(), local);
+      const double got =
+        ch == 0 ? read * atlas.ValueScale() : (read - atlas.GradientZero()) * page[ch];
       double want = Trilinear(value, dims, p);
       if (ch > 0)
       {
@@ -145,7 +151,9 @@ double AtlasError(const std::vector<T>& volume, const int dims[3], int brick, do
         lo[ch - 1] -= 1;
         want = 0.5 * (Trilinear(value, dims, hi) - Trilinear(value, dims, lo));
       }
-      worst = std::max(worst, std::fabs(got - want * unit));
+      // Byte8: relative to the largest component, in texture units (127 x the page scale / 255).
+      const double relative = ch > 0 && compact ? 127.0 * page[ch] / 255.0 : 1.0;
+      worst = std::max(worst, std::fabs(got - want * unit) / (relative > 0 ? relative : 1.0));
     }
   }
   return tested > 100 ? worst : 1e30;
@@ -288,7 +296,7 @@ int TestVDLSPureAlgorithms(int, char*[])
   }
   // Gradient atlas: exact value and central-difference gradient, by trilinear reads, in
   // every visible brick (partial bricks at the far faces included), for floats in texture
-  // units and for bytes (byte units, read back times Scale()).
+  // units and for bytes (byte units as Half16; quantised per brick as Byte8).
   {
     const int dims[3] = { 13, 10, 9 };
     std::mt19937 rng(11);
@@ -299,10 +307,13 @@ int TestVDLSPureAlgorithms(int, char*[])
       f[i] = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
       bytes[i] = static_cast<unsigned char>(rng() % 256);
     }
-    const double ef = AtlasError(f, dims, 4, 1.0);
-    const double eb = AtlasError(bytes, dims, 4, 1.0 / 255.0);
-    std::cout << "gradient atlas: largest error " << ef << " (float), " << eb << " (bytes)\n";
-    if (!(ef < 1e-5) || !(eb < 1e-5))
+    const double ef = AtlasError(f, dims, 4, 1.0, false);
+    const double eb = AtlasError(bytes, dims, 4, 1.0 / 255.0, false);
+    const double ec = AtlasError(bytes, dims, 4, 1.0 / 255.0, true);
+    std::cout << "gradient atlas: largest error " << ef << " (Float32), " << eb << " (Half16), "
+              << ec << " of the brick's largest component (Byte8)\n";
+    // Byte8 rounds each texel to half a step of 1/127: 1/254 at most.
+    if (!(ef < 1e-5) || !(eb < 1e-5) || !(ec <= 1.0 / 254.0 + 1e-6) || !(ec > 0.0))
     {
       return Fail("gradient atlas against on-the-fly central differences");
     }

@@ -52,25 +52,31 @@ for name, stat, extra in checks:
     if saved <= 0:
         t.fail("%s saves nothing" % name)
 
-# Precomputed gradients read the same gradient with float filtering weights, where
-# llvmpipe filters the 8-bit volume with 8-bit weights: the images differ by more than
-# rounding (measured 47-48 dB on the CT phantom), so each is held against the float64
-# reference at the same sample distance, and the atlas must be at least as close.
+# Precomputed gradients. Exact (CompactGradients off) they are the on-the-fly gradient read
+# with float filtering weights, where llvmpipe filters the 8-bit volume with 8-bit weights,
+# so the images differ by more than rounding (47-48 dB on the CT phantom): each is held
+# against the float64 reference at the same sample distance, and the exact atlas must be
+# at least as close. Compact (the default: 4 bytes a stored voxel, gradients quantised per
+# brick) must stay within the 1 dB quality tolerance of gradients on the fly.
 _, on_m, win_on, vol_on = render()
 ren_on = win_on.GetRenderers().GetFirstRenderer()
 reference = np.round(R.render(ren_on, vol_on, on_m.GetSampleDistance(), placement="mapper"))
-on = t.to_numpy(t.capture(win_on))
+compact = t.to_numpy(t.capture(win_on))
+exact, em, win_exact, _ = render(CompactGradients=False)
 off, om, win_off, _ = render(PrecomputedGradients=False)
-p_on, p_off = R.psnr(on, reference), R.psnr(t.to_numpy(off), reference)
-print("PrecomputedGradients: %.2f dB against the reference, off %.2f dB; on/off %.1f dB; "
-      "volume textures %d vs %d bytes" % (p_on, p_off, t.psnr(full, off),
-                                          on_m.GetVolumeTextureBytes(),
-                                          om.GetVolumeTextureBytes()))
-if p_on < p_off - 0.1:
-    t.fail("precomputed gradients are less accurate than on the fly: %.2f < %.2f dB"
-           % (p_on, p_off))
-if not 0 < om.GetVolumeTextureBytes() < on_m.GetVolumeTextureBytes():
-    t.fail("without precomputed gradients no atlas should be held")
+p_compact, p_exact, p_off = (R.psnr(compact, reference), R.psnr(t.to_numpy(exact), reference),
+                             R.psnr(t.to_numpy(off), reference))
+print("PrecomputedGradients against the float64 reference: compact %.2f dB, exact %.2f dB, "
+      "on the fly %.2f dB; volume textures %d, %d, %d bytes" % (
+          p_compact, p_exact, p_off, on_m.GetVolumeTextureBytes(), em.GetVolumeTextureBytes(),
+          om.GetVolumeTextureBytes()))
+if p_exact < p_off - 0.1:
+    t.fail("exact precomputed gradients are less accurate than on the fly: %.2f < %.2f dB"
+           % (p_exact, p_off))
+if p_compact < p_off - 1.0:
+    t.fail("compact gradients lose over 1 dB: %.2f against %.2f dB" % (p_compact, p_off))
+if not 0 < om.GetVolumeTextureBytes() < on_m.GetVolumeTextureBytes() < em.GetVolumeTextureBytes():
+    t.fail("volume texture bytes: on the fly < compact < exact expected")
 
 # A transfer-function edit: new boxes, same region scan.
 img, mapper, win, vol = render()

@@ -1,6 +1,7 @@
 """Only what a scene needs is redone: an unchanged volume is not re-uploaded, a
-transfer-function edit rebuilds only the tables, a camera move redoes only the ray set-up;
-ReleaseGraphicsResources frees everything and the next render brings it back."""
+transfer-function edit rebuilds only the tables (and the gradient atlas only when the visible
+bricks change), a camera move redoes only the ray set-up; only the volume texture the passes
+read is held; ReleaseGraphicsResources frees everything and the next render brings it back."""
 
 import vtk
 
@@ -12,23 +13,43 @@ image = phantoms.ct_head((32, 32, 32))
 mapper = vdls.vtkVDLSVolumeMapper()
 win, ren, vol = scenes.make_scene(mapper, image, size=96)
 first = t.capture(win)
-if mapper.GetNumberOfVolumeUploads() != 1 or mapper.GetNumberOfTableBuilds() != 1:
-    t.fail("first render: %d uploads, %d table builds" % (mapper.GetNumberOfVolumeUploads(),
-                                                          mapper.GetNumberOfTableBuilds()))
+
+
+def counts():
+    return (mapper.GetNumberOfVolumeUploads(), mapper.GetNumberOfGradientAtlasBuilds(),
+            mapper.GetNumberOfTableBuilds())
+
+
+# Shaded composite reads value and gradient from the atlas: no plain volume upload.
+if counts() != (0, 1, 1):
+    t.fail("first render: %d uploads, %d atlas builds, %d table builds" % counts())
 ren.GetActiveCamera().Azimuth(20)
 moved = t.capture(win)
-if mapper.GetNumberOfVolumeUploads() != 1 or mapper.GetNumberOfTableBuilds() != 1:
+if counts() != (0, 1, 1):
     t.fail("a camera move re-uploaded the volume or rebuilt the tables")
 if t.psnr(moved, first) > 60:
     t.fail("the camera move did not change the picture")
+vol.GetProperty().GetRGBTransferFunction().AddRGBPoint(120, 0.2, 0.9, 0.2)
+t.capture(win)
+if counts() != (0, 1, 2):
+    t.fail("a colour edit re-uploaded the volume (%d, %d) or did not rebuild the tables (%d)"
+           % counts())
 vol.GetProperty().GetScalarOpacity().AddPoint(120, 0.8)
 t.capture(win)
-if mapper.GetNumberOfVolumeUploads() != 1 or mapper.GetNumberOfTableBuilds() != 2:
-    t.fail("a transfer-function edit re-uploaded the volume or did not rebuild the tables")
+if counts()[0] != 0 or counts()[2] != 3:
+    t.fail("an opacity edit uploaded the plain volume or did not rebuild the tables")
+print("atlas builds after the opacity edit: %d" % counts()[1])
+builds = counts()[1]
 image.GetPointData().GetScalars().Modified()
 t.capture(win)
-if mapper.GetNumberOfVolumeUploads() != 2:
-    t.fail("modified scalars were not re-uploaded")
+if counts()[1] != builds + 1:
+    t.fail("modified scalars did not rebuild the atlas (%d builds)" % counts()[1])
+with_atlas = mapper.GetVolumeTextureBytes()
+vol.GetProperty().ShadeOff()
+t.capture(win)
+if mapper.GetNumberOfVolumeUploads() != 1 or not mapper.GetVolumeTextureBytes() < with_atlas:
+    t.fail("unshaded: %d uploads, %d volume texture bytes (atlas %d): the atlas is still held"
+           % (mapper.GetNumberOfVolumeUploads(), mapper.GetVolumeTextureBytes(), with_atlas))
 bytes_before = mapper.GetTextureBytes()
 mapper.ReleaseGraphicsResources(win)
 if mapper.GetTextureBytes() != 0:
@@ -36,7 +57,7 @@ if mapper.GetTextureBytes() != 0:
 again = t.capture(win)
 if mapper.GetNumberOfSamplesLastRender() <= 0 or mapper.GetTextureBytes() != bytes_before:
     t.fail("render after ReleaseGraphicsResources")
-# 8-bit data with shading holds one byte per voxel of volume texture (no gradient volume).
-volume_bytes = 32 ** 3
-print("texture bytes: %d (volume %d)" % (mapper.GetTextureBytes(), volume_bytes))
+print("texture bytes: %d, of them volume %d (%.2f per voxel, unshaded)" % (
+    mapper.GetTextureBytes(), mapper.GetVolumeTextureBytes(),
+    mapper.GetVolumeTextureBytes() / 32 ** 3))
 print("TestVDLSState passed")
