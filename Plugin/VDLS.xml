@@ -115,7 +115,7 @@
         renders its piece and the view composites them in visibility order.
       </Documentation>
       <IntVectorProperty name="LayersPerPass" command="SetLayersPerPass"
-        number_of_elements="1" default_values="32" panel_visibility="advanced">
+        number_of_elements="1" default_values="128" panel_visibility="advanced">
         <IntRangeDomain name="range" min="1" max="4096"/>
         <Documentation>
           Layers of samples evaluated by one layer pass of vtkVDLSVolumeMapper (segmented

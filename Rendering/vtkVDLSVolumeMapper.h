@@ -113,8 +113,9 @@ public:
 
   ///@{
   /**
-   * Layers evaluated per layer pass (segmented ray traversal; default 32, chosen by the
-   * trade-off study: fewer passes cost less fixed work per ray).
+   * Layers evaluated per layer pass (segmented ray traversal; default 128, chosen by the
+   * trade-off study and the benchmark scenes: fewer passes cost less fixed work per ray,
+   * while rays stop inside their segment at the termination threshold).
    */
   vtkSetClampMacro(LayersPerPass, int, 1, 4096);
   vtkGetMacro(LayersPerPass, int);
@@ -342,7 +343,7 @@ protected:
   float FinalColorLevel = 0.5f;
   vtkTypeBool AutoAdjustSampleDistances = 1;
   double ImageSampleDistance = 1.0;
-  int LayersPerPass = 32;
+  int LayersPerPass = 128;
   int TraversalOrder = FRONT_TO_BACK;
   bool PlainMean = false;
   bool HalfFloatAccumulation = false;

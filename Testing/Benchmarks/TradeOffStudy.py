@@ -29,6 +29,12 @@ def progress(msg):
     sys.stderr.flush()
 
 
+def defaults_text(mapper, sweeps):
+    """The swept knobs' default values, as the mapper reports them."""
+    return ", ".join("%s %s" % (knob, getattr(mapper, "Get" + knob)())
+                     for knob, _ in sweeps if knob != "SampleDistance")
+
+
 def frame_time(window, frames):
     window.Render()  # warm-up: uploads, shaders, regions
     times = []
@@ -84,7 +90,10 @@ def main(argv=None):
 
     rows = []
     sweeps = [("SampleDistance", [0.125, 0.25, 0.5, 1.0, 2.0, 4.0]),
-              ("LayersPerPass", [1, 4, 8, 16, 32, 64]),
+              ("LayersPerPass", [1, 8, 32, 128, 512]),
+              ("BrickSize", [4, 8, 16, 32]),
+              ("PrecomputedGradients", [0, 1]),
+              ("CompactGradients", [0, 1]),
               ("QuadtreeLeafSize", [4, 8, 16, 32, 64]),
               ("QuadtreeMergeThreshold", [0, 4, 16, 64, 100000]),
               ("SpaceLeapingBoxBudget", [1, 8, 64, 512]),
@@ -118,11 +127,10 @@ def main(argv=None):
              "CT-like phantom %d^3, %dx%d, shaded composite; reference: CPU float64 at %.4g "
              "voxel (%.1f s; it differs from the reference at twice that distance by %.1f dB "
              "PSNR, i.e. converged). Each knob is varied alone from the defaults "
-             "(SampleDistance 0.5 voxel, LayersPerPass 16, QuadtreeLeafSize 16, "
-             "QuadtreeMergeThreshold 16, SpaceLeapingBoxBudget 64, 32-bit targets, "
-             "ImageSampleDistance 1). Time relative to that default VDLS frame (%.3f s here)."
+             "(SampleDistance 0.5 voxel, %s). Time relative to that default VDLS frame "
+             "(%.3f s here)."
              % (args.shape, args.size, args.size, args.reference_distance, ref_seconds,
-                ref_convergence, base[3]), "",
+                ref_convergence, defaults_text(vdls_mapper(), sweeps), base[3]), "",
              "| mapper | knob | value | time (rel.) | PSNR dB | max abs err R,G,B |",
              "|---|---|---|---|---|---|"]
     for m, knob, value, s, q, worst in rows:
@@ -138,6 +146,7 @@ def main(argv=None):
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(8, 5.5))
     markers = {"SampleDistance": "o", "LayersPerPass": "s", "QuadtreeLeafSize": "^",
+               "BrickSize": "h", "PrecomputedGradients": "p", "CompactGradients": "<",
                "QuadtreeMergeThreshold": "v", "SpaceLeapingBoxBudget": "D",
                "HalfFloatAccumulation": "P", "ImageSampleDistance": "X", "SpaceLeaping": "*"}
     for knob in markers:
