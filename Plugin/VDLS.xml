@@ -142,6 +142,23 @@
           rounding.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="PrecomputedGradients" command="SetPrecomputedGradients"
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>
+          Shaded composite: value and gradient of the visible bricks in one texture, one
+          read per sample instead of seven (same gradient). Off: gradients on the fly and
+          only the plain volume texture.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="CompactGradients" command="SetCompactGradients"
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>
+          8-bit data with precomputed gradients: 4 bytes per stored voxel, gradients
+          quantised per brick (on), or 8 bytes, exact (off).
+        </Documentation>
+      </IntVectorProperty>
       <!-- End of VDLSVolumeRepresentation -->
     </RepresentationProxy>
 
@@ -163,6 +180,8 @@
             <Property name="LayersPerPass"/>
             <Property name="ImageSampleDistance"/>
             <Property name="TraversalOrder"/>
+            <Property name="PrecomputedGradients"/>
+            <Property name="CompactGradients"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                 property="Representation" value="VDLS Volume"/>

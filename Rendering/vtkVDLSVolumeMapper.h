@@ -225,8 +225,9 @@ public:
   ///@{
   /**
    * With PrecomputedGradients, 8-bit data: 4 bytes per stored voxel, the gradient quantised
-   * per brick to 1/127 of the brick's largest component (default on), instead of 8 bytes,
-   * exact. See README's speed-against-accuracy section for what each costs.
+   * per brick to 1/127 of the brick's largest component, instead of 8 bytes, exact (default
+   * off: the benchmark measured compact up to 1 dB below VTK's PSNR against the fine
+   * reference on the MNI template, exact 0.1-1.9 dB above). See README's benchmark.
    */
   vtkSetMacro(CompactGradients, bool);
   vtkGetMacro(CompactGradients, bool);
@@ -355,7 +356,7 @@ protected:
   int NumberOfRegionScans = 0;
   bool BrickSkipping = true;
   bool PrecomputedGradients = true;
-  bool CompactGradients = true;
+  bool CompactGradients = false;
   int BrickSize = 8;
   bool EarlyRayTermination = true;
   double EarlyRayTerminationThreshold = 1.0 - 1.0 / 255.0;

@@ -87,6 +87,16 @@ void vtkVDLSVolumeRepresentation::SetTraversalOrder(int order)
   this->GetVDLSMapper()->SetTraversalOrder(order);
 }
 
+void vtkVDLSVolumeRepresentation::SetPrecomputedGradients(int on)
+{
+  this->GetVDLSMapper()->SetPrecomputedGradients(on != 0);
+}
+
+void vtkVDLSVolumeRepresentation::SetCompactGradients(int on)
+{
+  this->GetVDLSMapper()->SetCompactGradients(on != 0);
+}
+
 void vtkVDLSVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
