@@ -130,15 +130,27 @@ double SmallestNodeSpacing(vtkPiecewiseFunction* f, vtkColorTransferFunction* c)
   return best;
 }
 
+// Uploads an RGBA table, or only its first channel (`channel` 0..3) as a one-channel table
+// when the passes read nothing else (one filtered channel is cheaper to read).
 void UploadTable(vtkSmartPointer<vtkTextureObject>& tex, vtkOpenGLRenderWindow* context,
-  const std::vector<float>& rgba, bool linear)
+  const std::vector<float>& rgba, bool linear, int channel = -1)
 {
   if (tex)
   {
     tex->ReleaseGraphicsResources(context);
   }
-  tex = vdls::MakeFloatTexture(
-    context, static_cast<int>(rgba.size() / 4), 1, 4, false, linear, rgba.data());
+  const int n = static_cast<int>(rgba.size() / 4);
+  if (channel < 0)
+  {
+    tex = vdls::MakeFloatTexture(context, n, 1, 4, false, linear, rgba.data());
+    return;
+  }
+  std::vector<float> one(static_cast<size_t>(n));
+  for (int e = 0; e < n; ++e)
+  {
+    one[e] = rgba[4 * static_cast<size_t>(e) + channel];
+  }
+  tex = vdls::MakeFloatTexture(context, n, 1, 1, false, linear, one.data());
 }
 }
 
@@ -180,11 +192,12 @@ double vtkVDLSVolumeMapper::GetTextureBytes() const
   double tables = 0;
   if (this->ColorTable)
   {
-    tables += 16.0 * this->ColorTable->GetWidth();
+    tables += 4.0 * this->ColorTable->GetComponents() * this->ColorTable->GetWidth();
   }
   if (this->GradientOpacityTable)
   {
-    tables += 16.0 * this->GradientOpacityTable->GetWidth();
+    tables +=
+      4.0 * this->GradientOpacityTable->GetComponents() * this->GradientOpacityTable->GetWidth();
   }
   if (this->Depth)
   {
@@ -315,7 +328,10 @@ bool vtkVDLSVolumeMapper::UpdateTables(
     return false;
   }
   const bool linear = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION;
-  UploadTable(this->ColorTable, context, this->Table->GetTable(), linear);
+  // Average and additive blending read only the opacity.
+  const bool opacityOnly = this->BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND ||
+    this->BlendMode == vtkVolumeMapper::ADDITIVE_BLEND;
+  UploadTable(this->ColorTable, context, this->Table->GetTable(), linear, opacityOnly ? 3 : -1);
   if (gradient)
   {
     // VTK's gradient opacity table spans [0, a quarter of the scalar range].
@@ -325,7 +341,7 @@ bool vtkVDLSVolumeMapper::UpdateTables(
     {
       go[4 * e] = static_cast<float>(gradient->GetValue(this->GradientTableRange * e / 1023.0));
     }
-    UploadTable(this->GradientOpacityTable, context, go, linear);
+    UploadTable(this->GradientOpacityTable, context, go, linear, 0);
   }
   else if (this->GradientOpacityTable)
   {

@@ -91,6 +91,12 @@ vec4 classify(float v)
   return texture(u_colorTable, vec2(v * u_valueToTable.x + u_valueToTable.y, 0.5));
 }
 
+// Average and additive blending: the table holds only the opacity (one channel).
+float opacityOf(float v)
+{
+  return texture(u_colorTable, vec2(v * u_valueToTable.x + u_valueToTable.y, 0.5)).r;
+}
+
 #if VDLS_SHADE || VDLS_GRADIENT_OPACITY
 // Gradient in texture-value units per index step, by central differences. Data units are
 // u_valueToData.x times that: the scale is applied after lengths are taken, so that data of
@@ -316,7 +322,6 @@ void main()
   for (int k = u_firstLayer; k < end; ++k)
   {
     float v = sampleValue(entry + float(k) * dv.xyz);
-    evaluated += 1.0;
     if (!isnan(v))
     {
 #if VDLS_BLEND == 1
@@ -327,7 +332,7 @@ void main()
     }
   }
   gl_FragData[0] = vec4(extreme);
-  gl_FragData[1] = vec4(evaluated);
+  gl_FragData[1] = vec4(float(end - u_firstLayer)); // every layer of the segment is read
 
 #elif VDLS_BLEND == 3 || VDLS_BLEND == 4
   // Sums over the normalised value s (VTK's convention), blended additively across passes.
@@ -337,7 +342,6 @@ void main()
   for (int k = u_firstLayer; k < end; ++k)
   {
     float v = sampleValue(entry + float(k) * dv.xyz);
-    evaluated += 1.0;
     if (isnan(v))
     {
       continue;
@@ -350,14 +354,14 @@ void main()
 #if VDLS_PLAIN_MEAN
       sum += vec4(sn, 1.0, 0.0, 0.0);
 #else
-      sum += vec4(classify(v).a * sn, 1.0, 0.0, 0.0);
+      sum += vec4(opacityOf(v) * sn, 1.0, 0.0, 0.0);
 #endif
     }
 #else
-    sum += vec4(classify(v).a * sn, 1.0, 0.0, 0.0);
+    sum += vec4(opacityOf(v) * sn, 1.0, 0.0, 0.0);
 #endif
   }
   gl_FragData[0] = sum;
-  gl_FragData[1] = vec4(evaluated);
+  gl_FragData[1] = vec4(float(end - u_firstLayer)); // every layer of the segment is read
 #endif
 }
