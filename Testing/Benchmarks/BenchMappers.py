@@ -30,7 +30,8 @@ Scenes (all shaded composite, linear interpolation, 512x512 by default):
   BenchHomoRegions.py is reused; skipped with a message without network or ``--skip-mni``).
 
 Sweeps on the CT phantom (vdls and vtk-gpu only): fps against data size (64^3 .. 256^3),
-image size (128 .. 1024) and sample rate (0.25 .. 2 samples per voxel).
+image size (128 .. 1024) and sample rate (0.25 .. 2 samples per voxel), and every blend
+mode (unshaded composite, maximum, minimum, average, additive, iso-surface).
 
 Output: ``results.md`` (tables, notes), ``results.json`` (every number), PNG plots
 (``fps_vs_data_size.png``, ``fps_vs_image_size.png``, ``fps_vs_sample_rate.png``,
@@ -72,6 +73,8 @@ import vdls  # noqa: E402
 from vdls import phantoms, scenes  # noqa: E402
 
 MAPPERS = ("vdls-basic", "vdls", "vtk-gpu", "vtk-fixed")
+# The blend-mode sweep: every filter of the paper but the (shaded) composite of the scenes.
+BLENDS = ("composite", "maximum", "minimum", "average", "additive", "isosurface")
 LABELS = {
     "vdls-basic": "VDLS basic",
     "vdls": "VDLS enhanced",
@@ -557,11 +560,17 @@ def run_scene(step, steps, scene, image, args):
     return result
 
 
-def run_sweep_point(label, image, size, d_voxels, frames, step, steps):
-    """fps of vdls and vtk-gpu on one image, size and sample distance (interleaved)."""
+def run_sweep_point(label, image, size, d_voxels, frames, step, steps, blend=None):
+    """fps of vdls and vtk-gpu on one image, size and sample distance (interleaved); with
+    `blend` (a vdls.scenes blend name), that blend mode, unshaded, with the scene's transfer
+    functions for it, and the PSNR between the two mappers' last frames."""
     d_world = d_voxels * min(abs(s) for s in image.GetSpacing())
     kinds = ("vdls", "vtk-gpu")
     views = {k: View(k, image, ct_property, size, d_world) for k in kinds}
+    if blend is not None:
+        for v in views.values():
+            getattr(v.mapper, scenes.BLEND_SETTERS[blend])()
+            v.volume.SetProperty(scenes.make_property(image, blend, shade=False))
     base = base_camera(views["vdls"])
     for f in range(frames + 1):
         cam = frame_camera(base, f, frames)
@@ -581,6 +590,9 @@ def run_sweep_point(label, image, size, d_voxels, frames, step, steps):
             out[k]["msamples_s"] = sum(v.samples) / sum(v.times) / 1e6
             out[k]["texture_bytes"] = float(v.mapper.GetTextureBytes())
     out["speedup"] = out["vdls"]["fps"] / out["vtk-gpu"]["fps"]
+    if blend is not None:
+        out["psnr_vdls_vs_vtk_gpu"] = psnr_of([mse(views["vdls"].grab(),
+                                                   views["vtk-gpu"].grab())])
     for v in views.values():
         v.close()
     return out
@@ -778,6 +790,15 @@ def make_report(results, sweeps, skipped, args, wall_s, renderer="?"):
                          f"{p['speedup']:.2f}x | {p['vdls']['msamples_s']:.2f} | "
                          f"{fmt_bytes(p['vdls']['texture_bytes'])} |")
             L.append("")
+        if sweeps.get("blend"):
+            L.append(f"### The paper's filters: blend modes ({sweeps['fixed']['blend']})")
+            L.append("")
+            L.append("| blend mode | VDLS fps | vtk-gpu fps | speedup | PSNR VDLS vs vtk-gpu |")
+            L.append("|---|---:|---:|---:|---:|")
+            for p in sweeps["blend"]:
+                L.append(f"| {p['label']} | {p['vdls']['fps']:.3f} | {p['vtk-gpu']['fps']:.3f} | "
+                         f"{p['speedup']:.2f}x | {fmt_psnr(p['psnr_vdls_vs_vtk_gpu'])} |")
+            L.append("")
         L.append(f"Sweep points: {sweeps['frames']} timed frames each after one warm-up, the two "
                  "mappers interleaved frame by frame.")
         L.append("")
@@ -944,7 +965,7 @@ def main():
     renderer = gl_renderer_string()
     scene_defs = [] if args.skip_scenes else scene_list(args)
     data, sizes, rates, base_n, base_size = sweep_plan(args)
-    n_sweep = 0 if args.skip_sweeps else len(data) + len(sizes) + len(rates)
+    n_sweep = 0 if args.skip_sweeps else len(data) + len(sizes) + len(rates) + len(BLENDS)
     steps = len(scene_defs) + n_sweep
     step = 0
 
@@ -969,10 +990,12 @@ def main():
     sweeps = {}
     if not args.skip_sweeps:
         sf = args.sweep_frames
-        sweeps = dict(frames=sf, data=[], image=[], rate=[], fixed=dict(
+        sweeps = dict(frames=sf, data=[], image=[], rate=[], blend=[], fixed=dict(
             data=f"{base_size}x{base_size} image, {args.sample_distance:g} voxel sample distance",
             image=f"CT phantom {base_n}^3, {args.sample_distance:g} voxel sample distance",
-            rate=f"CT phantom {base_n}^3, {base_size}x{base_size} image"))
+            rate=f"CT phantom {base_n}^3, {base_size}x{base_size} image",
+            blend=f"CT phantom {base_n}^3, {base_size}x{base_size} image, "
+                  f"{args.sample_distance:g} voxel, unshaded; vdls.scenes transfer functions"))
         for n in data:
             step += 1
             img = phantoms.to_image(phantoms.ct_head_array((n, n, n)))
@@ -992,6 +1015,12 @@ def main():
                                 steps)
             p.update(x=rate, label=f"{rate:g}")
             sweeps["rate"].append(p)
+        for blend in BLENDS:
+            step += 1
+            p = run_sweep_point(f"blend {blend}", img, base_size, args.sample_distance, sf, step,
+                                steps, blend=blend)
+            p.update(label=blend)
+            sweeps["blend"].append(p)
 
     wall = time.perf_counter() - t_start
     report = make_report(results, sweeps, skipped, args, wall, renderer)
