@@ -91,22 +91,34 @@ struct GradientAtlas
    */
   template <typename T>
   bool Build(const T* values, const int dims[3], int brickSize,
-    const std::vector<unsigned char>& occupancy, int maxSize, bool compact = false);
+    const std::vector<unsigned char>& occupancy, int maxSize, bool compact = false)
+  {
+    return this->BuildFrom([values](size_t i) { return static_cast<float>(values[i]); },
+      sizeof(T) == 1, dims, brickSize, occupancy, maxSize, compact);
+  }
+
+  /**
+   * Build() with the values read through `value(i)` (voxel index i, x fastest, returning
+   * float texture units, or bytes when `bytes`), so that only visible bricks are read.
+   */
+  template <typename Get>
+  bool BuildFrom(Get value, bool bytes, const int dims[3], int brickSize,
+    const std::vector<unsigned char>& occupancy, int maxSize, bool compact);
 
 private:
   bool Layout(
     const int dims[3], int brickSize, const std::vector<unsigned char>& occupancy, int maxSize);
 };
 
-template <typename T>
-bool GradientAtlas::Build(const T* values, const int dims[3], int brickSize,
+template <typename Get>
+bool GradientAtlas::BuildFrom(Get value, bool bytes, const int dims[3], int brickSize,
   const std::vector<unsigned char>& occupancy, int maxSize, bool compact)
 {
   if (!this->Layout(dims, brickSize, occupancy, maxSize))
   {
     return false;
   }
-  this->Format = sizeof(T) != 1 ? Float32 : (compact ? Byte8 : Half16);
+  this->Format = !bytes ? Float32 : (compact ? Byte8 : Half16);
   const size_t texels = static_cast<size_t>(this->Dims[0]) * this->Dims[1] * this->Dims[2];
   this->Texels.assign(this->Format == Byte8 ? 0 : 4 * texels, 0.0f);
   this->Bytes.assign(this->Format == Byte8 ? 4 * texels : 0, 0);
@@ -140,13 +152,13 @@ bool GradientAtlas::Build(const T* values, const int dims[3], int brickSize,
           const int ijk[3] = { i, j, k };
           const size_t step[3] = { sx, sy, sz };
           const size_t at = i * sx + j * sy + k * sz;
-          brick[4 * t] = static_cast<float>(values[at]);
+          const float here = value(at);
+          brick[4 * t] = here;
           for (int a = 0; a < 3; ++a)
           {
-            const size_t up = ijk[a] + 1 < dims[a] ? at + step[a] : at;
-            const size_t down = ijk[a] > 0 ? at - step[a] : at;
-            const float g =
-              0.5f * (static_cast<float>(values[up]) - static_cast<float>(values[down]));
+            const float up = ijk[a] + 1 < dims[a] ? value(at + step[a]) : here;
+            const float down = ijk[a] > 0 ? value(at - step[a]) : here;
+            const float g = 0.5f * (up - down);
             brick[4 * t + 1 + a] = g;
             largest[a] = std::fabs(g) > largest[a] ? std::fabs(g) : largest[a]; // NaN: no
           }

@@ -16,29 +16,27 @@ vtkVDLSGradientAtlasTexture::~vtkVDLSGradientAtlasTexture() = default;
 
 namespace
 {
-// The plain volume texture's values: 8-bit data as its (shifted) bytes, everything else as
-// floats in texture units, non-finite as NaN.
+// The plain volume texture's values, read voxel by voxel: 8-bit data as its (shifted)
+// bytes, everything else as floats in texture units, non-finite as NaN.
 template <typename T>
-void TextureValues(const T* p, size_t n, const double valueToData[2],
-  std::vector<unsigned char>& bytes, std::vector<float>& floats)
+bool BuildFrom(vdls::GradientAtlas& atlas, const T* p, const double valueToData[2],
+  const int dims[3], int brickSize, const std::vector<unsigned char>& occupancy, int maxSize,
+  bool compact)
 {
+  const double offset = valueToData[1], scale = 1.0 / valueToData[0];
   if (sizeof(T) == 1)
   {
-    bytes.resize(n);
-    for (size_t i = 0; i < n; ++i)
+    return atlas.BuildFrom([=](size_t i) { return static_cast<float>(p[i] - offset); }, true, dims,
+      brickSize, occupancy, maxSize, compact);
+  }
+  return atlas.BuildFrom(
+    [=](size_t i)
     {
-      bytes[i] = static_cast<unsigned char>(static_cast<double>(p[i]) - valueToData[1]);
-    }
-    return;
-  }
-  floats.resize(n);
-  const double scale = 1.0 / valueToData[0];
-  for (size_t i = 0; i < n; ++i)
-  {
-    const double v = static_cast<double>(p[i]);
-    floats[i] = std::isfinite(v) ? static_cast<float>((v - valueToData[1]) * scale)
-                                 : std::numeric_limits<float>::quiet_NaN();
-  }
+      const double v = static_cast<double>(p[i]);
+      return std::isfinite(v) ? static_cast<float>((v - offset) * scale)
+                              : std::numeric_limits<float>::quiet_NaN();
+    },
+    false, dims, brickSize, occupancy, maxSize, compact);
 }
 
 vtkSmartPointer<vtkTextureObject> Make3D(vtkOpenGLRenderWindow* context, const int dims[3],
@@ -72,21 +70,17 @@ bool vtkVDLSGradientAtlasTexture::Update(vtkOpenGLRenderWindow* context, vtkData
     return true;
   }
   this->ReleaseGraphicsResources(this->Context);
-  const size_t n = static_cast<size_t>(dims[0]) * dims[1] * dims[2];
-  std::vector<unsigned char> bytes;
-  std::vector<float> floats;
+  const int maxSize = std::max(1, vtkTextureObject::GetMaximumTextureSize3D(context));
+  bool built = false;
   switch (scalars->GetDataType())
   {
-    vtkTemplateMacro(TextureValues(
-      static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), n, valueToData, bytes, floats));
+    vtkTemplateMacro(
+      built = BuildFrom(this->Layout, static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)),
+        valueToData, dims, brickSize, occupancy, maxSize, compact));
     default:
       error = "unsupported scalar type";
       return false;
   }
-  const int maxSize = std::max(1, vtkTextureObject::GetMaximumTextureSize3D(context));
-  const bool built = bytes.empty()
-    ? this->Layout.Build(floats.data(), dims, brickSize, occupancy, maxSize)
-    : this->Layout.Build(bytes.data(), dims, brickSize, occupancy, maxSize, compact);
   if (!built)
   {
     error = "the visible bricks do not fit one 3D texture";
