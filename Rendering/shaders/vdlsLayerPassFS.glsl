@@ -75,6 +75,16 @@ float stepsOutOfBrick(vec3 p, vec3 dir, vec3 brick)
   }
   return max(1.0, ceil(min(min(t.x, t.y), t.z)));
 }
+// What to add to the layer index (before the loop's own step) to leave `brick` in the
+// traversal's direction.
+int layersToLeave(vec3 p, vec3 dv, vec3 brick)
+{
+#if VDLS_BACK_TO_FRONT
+  return 1 - int(stepsOutOfBrick(p, -dv, brick));
+#else
+  return int(stepsOutOfBrick(p, dv, brick)) - 1;
+#endif
+}
 #endif
 #if VDLS_TERMINATION
 uniform sampler2D u_opacitySoFar; // accumulated opacity as of the last check
@@ -202,11 +212,7 @@ void main()
     vec4 page = texelFetch(u_pages, ivec3(brick), 0);
     if (page.x < 0.0)
     {
-#if VDLS_BACK_TO_FRONT
-      k -= int(stepsOutOfBrick(p, -dv.xyz, brick)) - 1;
-#else
-      k += int(stepsOutOfBrick(p, dv.xyz, brick)) - 1;
-#endif
+      k += layersToLeave(p, dv.xyz, brick);
       continue;
     }
     // Slot -> atlas cell (the +0.5 keeps exact integers exact under inexact division).
@@ -222,11 +228,7 @@ void main()
     vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
     if (brick != occupiedBrick && texelFetch(u_occupancy, ivec3(brick), 0).r < 0.5)
     {
-#if VDLS_BACK_TO_FRONT
-      k -= int(stepsOutOfBrick(p, -dv.xyz, brick)) - 1;
-#else
-      k += int(stepsOutOfBrick(p, dv.xyz, brick)) - 1;
-#endif
+      k += layersToLeave(p, dv.xyz, brick);
       continue;
     }
     occupiedBrick = brick; // looked up once per brick the ray enters
