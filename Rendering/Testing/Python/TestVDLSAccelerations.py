@@ -78,6 +78,16 @@ if p_compact < p_off - 1.0:
 if not 0 < om.GetVolumeTextureBytes() < on_m.GetVolumeTextureBytes() < em.GetVolumeTextureBytes():
     t.fail("volume texture bytes: on the fly < compact < exact expected")
 
+# Back-to-front traversal ("over" blending, bricks and atlas skipped backwards) draws the
+# same picture, with the atlas and with bricks over the plain volume.
+for extra in ({}, {"PrecomputedGradients": False}):
+    front, _, _, _ = render(**extra)
+    back, _, _, _ = render(TraversalOrder=1, **extra)
+    q = t.psnr(front, back)
+    print("back to front %s: %.1f dB from front to back" % (extra or "(defaults)", q))
+    if q < TOLERANCE_DB:
+        t.fail("back-to-front traversal changes the image: %.1f dB" % q)
+
 # A transfer-function edit: new boxes, same region scan.
 img, mapper, win, vol = render()
 boxes_before = mapper.GetNumberOfProxyBoxesLastRender()
