@@ -25,9 +25,10 @@ bool GradientAtlas::Layout(
     m += o ? 1 : 0;
   }
   this->NumberOfStoredBricks = m;
-  // Slots in a near-cubic grid: wasted slots stay under one row and one layer.
+  // Slots in a near-cubic grid, with room for m / 16 + 8 more bricks, so that a transfer-
+  // function edit that shows a few more bricks refreshes in place (RefreshFrom).
   const int most = std::max(1, maxSize / e);
-  const int want = std::max(1, m);
+  const int want = m + m / 16 + 8;
   this->Grid[0] = std::min(most, static_cast<int>(std::ceil(std::cbrt(double(want)))));
   this->Grid[1] =
     std::min(most, static_cast<int>(std::ceil(std::sqrt(double(want) / this->Grid[0]))));
@@ -41,15 +42,41 @@ bool GradientAtlas::Layout(
     this->Dims[a] = this->Grid[a] * e;
   }
   this->Pages.assign(4 * n, -1.0f);
+  this->Slots.assign(n, -1);
   int slot = 0;
   for (size_t c = 0; c < n; ++c)
   {
     if (occupancy[c])
     {
+      this->Slots[c] = slot;
       this->Pages[4 * c] = static_cast<float>(slot++);
     }
   }
   return true;
+}
+
+void GradientAtlas::Place(int slot, const float* texels, const unsigned char* bytes)
+{
+  const int e = this->BrickSize + 1;
+  const std::array<int, 3> origin = this->SlotOrigin(slot);
+  size_t t = 0;
+  for (int z = 0; z < e; ++z)
+  {
+    for (int y = 0; y < e; ++y, t += e)
+    {
+      const size_t out =
+        (static_cast<size_t>(origin[2] + z) * this->Dims[1] + (origin[1] + y)) * this->Dims[0] +
+        origin[0];
+      if (this->Format == Byte8)
+      {
+        std::copy(bytes + 4 * t, bytes + 4 * (t + e), &this->Bytes[4 * out]);
+      }
+      else
+      {
+        std::copy(texels + 4 * t, texels + 4 * (t + e), &this->Texels[4 * out]);
+      }
+    }
+  }
 }
 
 } // namespace vdls

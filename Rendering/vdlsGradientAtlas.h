@@ -19,6 +19,7 @@
  *   gradients -127.5..127.5 in halves), RGBA16F, 8 bytes a texel, exact.
  * - Byte8 (8-bit data): RGBA8, 4 bytes a texel: the value byte exact, each gradient
  *   component quantised per brick to 1/127 of the brick's largest |component| (zero exact).
+ * The atlas has room for m / 16 + 8 bricks beyond the m visible ones, for later edits.
  * Decoded: value = texel.r * ValueScale(), gradient = (texel.gba - GradientZero()) * page
  * scales, in texture units.
  *
@@ -59,6 +60,16 @@ struct GradientAtlas
   std::vector<float> Pages;
   std::vector<float> Texels;        ///< Float32 and Half16: four per texel, x fastest
   std::vector<unsigned char> Bytes; ///< Byte8: four per texel, x fastest
+  std::vector<int> Slots;           ///< per brick: its slot, or -1 when it is not stored
+
+  /**
+   * The bricks a Refresh() wrote: slot and (BrickSize + 1)^3 texels each, x fastest, four
+   * values a texel (in BlockTexels or BlockBytes, one block after the other), to be copied
+   * into the atlas at SlotOrigin(slot).
+   */
+  std::vector<int> BlockSlots;
+  std::vector<float> BlockTexels;
+  std::vector<unsigned char> BlockBytes;
 
   float ValueScale() const { return this->Format == Half16 ? 1.0f / 255.0f : 1.0f; }
   float GradientZero() const { return this->Format == Byte8 ? 127.0f / 255.0f : 0.0f; }
@@ -105,10 +116,86 @@ struct GradientAtlas
   bool BuildFrom(Get value, bool bytes, const int dims[3], int brickSize,
     const std::vector<unsigned char>& occupancy, int maxSize, bool compact);
 
+  /**
+   * After a transfer-function edit: the same volume and brick size, a new `occupancy`.
+   * Bricks that stay stored keep their slot (a brick that is no longer visible keeps its
+   * texels, its page says empty), newly visible ones take free slots and are encoded into
+   * the Block* arrays (and into Texels or Bytes when those are still held). False when the
+   * free slots do not suffice or stored invisible bricks would outnumber half the visible
+   * ones: then Build again.
+   */
+  template <typename Get>
+  bool RefreshFrom(Get value, const int dims[3], const std::vector<unsigned char>& occupancy);
+
 private:
   bool Layout(
     const int dims[3], int brickSize, const std::vector<unsigned char>& occupancy, int maxSize);
+  template <typename Get>
+  void Encode(Get value, const int dims[3], size_t brick, float* texels, unsigned char* bytes);
+  void Place(int slot, const float* texels, const unsigned char* bytes);
 };
+
+template <typename Get>
+void GradientAtlas::Encode(
+  Get value, const int dims[3], size_t c, float* texels, unsigned char* bytes)
+{
+  const int b = this->BrickSize, e = b + 1;
+  const size_t sx = 1, sy = static_cast<size_t>(dims[0]), sz = sy * dims[1];
+  const size_t step[3] = { sx, sy, sz };
+  const int bi = static_cast<int>(c % this->Bricks[0]);
+  const int bj = static_cast<int>((c / this->Bricks[0]) % this->Bricks[1]);
+  const int bk = static_cast<int>(c / (static_cast<size_t>(this->Bricks[0]) * this->Bricks[1]));
+  // The brick's texels, clamped to the volume, and its largest gradient components.
+  std::vector<float> brick(4 * static_cast<size_t>(e) * e * e);
+  float largest[3] = { 0.0f, 0.0f, 0.0f };
+  size_t t = 0;
+  for (int z = 0; z < e; ++z)
+  {
+    const int k = std::min(bk * b + z, dims[2] - 1);
+    for (int y = 0; y < e; ++y)
+    {
+      const int j = std::min(bj * b + y, dims[1] - 1);
+      for (int x = 0; x < e; ++x, ++t)
+      {
+        const int i = std::min(bi * b + x, dims[0] - 1);
+        const int ijk[3] = { i, j, k };
+        const size_t at = i * sx + j * sy + k * sz;
+        const float here = value(at);
+        brick[4 * t] = here;
+        for (int a = 0; a < 3; ++a)
+        {
+          const float up = ijk[a] + 1 < dims[a] ? value(at + step[a]) : here;
+          const float down = ijk[a] > 0 ? value(at - step[a]) : here;
+          const float g = 0.5f * (up - down);
+          brick[4 * t + 1 + a] = g;
+          largest[a] = std::fabs(g) > largest[a] ? std::fabs(g) : largest[a]; // NaN: no
+        }
+      }
+    }
+  }
+  const float unit = this->Format == Float32 ? 1.0f : 1.0f / 255.0f; // texture units per unit
+  float* page = &this->Pages[4 * c];
+  for (int a = 0; a < 3; ++a)
+  {
+    page[1 + a] = this->Format == Byte8 ? largest[a] / 127.0f : unit;
+  }
+  if (this->Format != Byte8)
+  {
+    std::copy(brick.begin(), brick.end(), texels);
+    return;
+  }
+  for (size_t u = 0; u < brick.size() / 4; ++u)
+  {
+    unsigned char* o = bytes + 4 * u;
+    o[0] = static_cast<unsigned char>(brick[4 * u]);
+    for (int a = 0; a < 3; ++a)
+    {
+      const float q =
+        largest[a] > 0.0f ? 127.0f + 127.0f * brick[4 * u + 1 + a] / largest[a] : 127.0f;
+      o[1 + a] = static_cast<unsigned char>(std::min(254.0f, std::max(0.0f, q + 0.5f)));
+    }
+  }
+}
 
 template <typename Get>
 bool GradientAtlas::BuildFrom(Get value, bool bytes, const int dims[3], int brickSize,
@@ -122,81 +209,82 @@ bool GradientAtlas::BuildFrom(Get value, bool bytes, const int dims[3], int bric
   const size_t texels = static_cast<size_t>(this->Dims[0]) * this->Dims[1] * this->Dims[2];
   this->Texels.assign(this->Format == Byte8 ? 0 : 4 * texels, 0.0f);
   this->Bytes.assign(this->Format == Byte8 ? 4 * texels : 0, 0);
-  const float unit = this->Format == Float32 ? 1.0f : 1.0f / 255.0f; // texture units per texel unit
-  const int b = this->BrickSize, e = b + 1;
-  const size_t sx = 1, sy = static_cast<size_t>(dims[0]), sz = sy * dims[1];
-  std::vector<float> brick(4 * static_cast<size_t>(e) * e * e);
+  const int e = this->BrickSize + 1;
+  std::vector<float> blockTexels(this->Format == Byte8 ? 0 : 4 * static_cast<size_t>(e) * e * e);
+  std::vector<unsigned char> blockBytes(
+    this->Format == Byte8 ? 4 * static_cast<size_t>(e) * e * e : 0);
+  for (size_t c = 0; c < occupancy.size(); ++c)
+  {
+    if (this->Slots[c] >= 0)
+    {
+      this->Encode(value, dims, c, blockTexels.data(), blockBytes.data());
+      this->Place(this->Slots[c], blockTexels.data(), blockBytes.data());
+    }
+  }
+  this->BlockSlots.clear();
+  this->BlockTexels.clear();
+  this->BlockBytes.clear();
+  return true;
+}
+
+template <typename Get>
+bool GradientAtlas::RefreshFrom(
+  Get value, const int dims[3], const std::vector<unsigned char>& occupancy)
+{
+  if (occupancy.size() != this->Slots.size())
+  {
+    return false;
+  }
+  std::vector<char> used(static_cast<size_t>(this->Grid[0]) * this->Grid[1] * this->Grid[2], 0);
+  int visible = 0, stored = 0, needed = 0;
+  for (size_t c = 0; c < occupancy.size(); ++c)
+  {
+    visible += occupancy[c] ? 1 : 0;
+    if (this->Slots[c] >= 0)
+    {
+      used[this->Slots[c]] = 1;
+      ++stored;
+    }
+    else if (occupancy[c])
+    {
+      ++needed;
+    }
+  }
+  if (stored + needed > static_cast<int>(used.size()) ||
+    2 * (stored + needed - visible) > visible + 16)
+  {
+    return false;
+  }
+  const size_t block =
+    4 * static_cast<size_t>(this->BrickSize + 1) * (this->BrickSize + 1) * (this->BrickSize + 1);
+  this->BlockSlots.clear();
+  this->BlockTexels.assign(this->Format == Byte8 ? 0 : block * needed, 0.0f);
+  this->BlockBytes.assign(this->Format == Byte8 ? block * needed : 0, 0);
+  int free = 0;
   for (size_t c = 0; c < occupancy.size(); ++c)
   {
     float* page = &this->Pages[4 * c];
-    if (page[0] < 0.0f)
+    if (occupancy[c] && this->Slots[c] < 0)
     {
-      continue;
-    }
-    const std::array<int, 3> origin = this->SlotOrigin(static_cast<int>(page[0]));
-    const int bi = static_cast<int>(c % this->Bricks[0]);
-    const int bj = static_cast<int>((c / this->Bricks[0]) % this->Bricks[1]);
-    const int bk = static_cast<int>(c / (static_cast<size_t>(this->Bricks[0]) * this->Bricks[1]));
-    // The brick's texels, clamped to the volume, and its largest gradient components.
-    float largest[3] = { 0.0f, 0.0f, 0.0f };
-    size_t t = 0;
-    for (int z = 0; z < e; ++z)
-    {
-      const int k = std::min(bk * b + z, dims[2] - 1);
-      for (int y = 0; y < e; ++y)
+      while (used[free])
       {
-        const int j = std::min(bj * b + y, dims[1] - 1);
-        for (int x = 0; x < e; ++x, ++t)
-        {
-          const int i = std::min(bi * b + x, dims[0] - 1);
-          const int ijk[3] = { i, j, k };
-          const size_t step[3] = { sx, sy, sz };
-          const size_t at = i * sx + j * sy + k * sz;
-          const float here = value(at);
-          brick[4 * t] = here;
-          for (int a = 0; a < 3; ++a)
-          {
-            const float up = ijk[a] + 1 < dims[a] ? value(at + step[a]) : here;
-            const float down = ijk[a] > 0 ? value(at - step[a]) : here;
-            const float g = 0.5f * (up - down);
-            brick[4 * t + 1 + a] = g;
-            largest[a] = std::fabs(g) > largest[a] ? std::fabs(g) : largest[a]; // NaN: no
-          }
-        }
+        ++free;
+      }
+      used[free] = 1;
+      this->Slots[c] = free;
+      const size_t at = block * this->BlockSlots.size();
+      this->BlockSlots.push_back(free);
+      float* t = this->Format == Byte8 ? nullptr : &this->BlockTexels[at];
+      unsigned char* b = this->Format == Byte8 ? &this->BlockBytes[at] : nullptr;
+      this->Encode(value, dims, c, t, b);
+      if (!this->Texels.empty() || !this->Bytes.empty())
+      {
+        this->Place(free, t, b);
       }
     }
-    for (int a = 0; a < 3; ++a)
-    {
-      page[1 + a] = this->Format == Byte8 ? largest[a] / 127.0f : unit;
-    }
-    t = 0;
-    for (int z = 0; z < e; ++z)
-    {
-      for (int y = 0; y < e; ++y)
-      {
-        const size_t out =
-          (static_cast<size_t>(origin[2] + z) * this->Dims[1] + (origin[1] + y)) * this->Dims[0] +
-          origin[0];
-        if (this->Format != Byte8)
-        {
-          std::copy(&brick[4 * t], &brick[4 * (t + e)], &this->Texels[4 * out]);
-          t += e;
-          continue;
-        }
-        for (int x = 0; x < e; ++x, ++t)
-        {
-          unsigned char* o = &this->Bytes[4 * (out + x)];
-          o[0] = static_cast<unsigned char>(brick[4 * t]);
-          for (int a = 0; a < 3; ++a)
-          {
-            const float q =
-              largest[a] > 0.0f ? 127.0f + 127.0f * brick[4 * t + 1 + a] / largest[a] : 127.0f;
-            o[1 + a] = static_cast<unsigned char>(std::min(254.0f, std::max(0.0f, q + 0.5f)));
-          }
-        }
-      }
-    }
+    page[0] = occupancy[c] ? static_cast<float>(this->Slots[c]) : -1.0f;
   }
+  this->NumberOfStoredBricks = stored + needed;
   return true;
 }
 

@@ -16,27 +16,24 @@ vtkVDLSGradientAtlasTexture::~vtkVDLSGradientAtlasTexture() = default;
 
 namespace
 {
-// The plain volume texture's values, read voxel by voxel: 8-bit data as its (shifted)
-// bytes, everything else as floats in texture units, non-finite as NaN.
-template <typename T>
-bool BuildFrom(vdls::GradientAtlas& atlas, const T* p, const double valueToData[2],
-  const int dims[3], int brickSize, const std::vector<unsigned char>& occupancy, int maxSize,
-  bool compact)
+// Calls f(value, bytes) with the plain volume texture's values read voxel by voxel: 8-bit
+// data as its (shifted) bytes, everything else as floats in texture units, non-finite NaN.
+template <typename T, typename F>
+bool WithTextureValues(const T* p, const double valueToData[2], F&& f)
 {
   const double offset = valueToData[1], scale = 1.0 / valueToData[0];
   if (sizeof(T) == 1)
   {
-    return atlas.BuildFrom([=](size_t i) { return static_cast<float>(p[i] - offset); }, true, dims,
-      brickSize, occupancy, maxSize, compact);
+    return f([=](size_t i) { return static_cast<float>(p[i] - offset); }, true);
   }
-  return atlas.BuildFrom(
+  return f(
     [=](size_t i)
     {
       const double v = static_cast<double>(p[i]);
       return std::isfinite(v) ? static_cast<float>((v - offset) * scale)
                               : std::numeric_limits<float>::quiet_NaN();
     },
-    false, dims, brickSize, occupancy, maxSize, compact);
+    false);
 }
 
 vtkSmartPointer<vtkTextureObject> Make3D(vtkOpenGLRenderWindow* context, const int dims[3],
@@ -63,9 +60,14 @@ bool vtkVDLSGradientAtlasTexture::Update(vtkOpenGLRenderWindow* context, vtkData
   const int dims[3], const double valueToData[2], int brickSize,
   const std::vector<unsigned char>& occupancy, bool compact, std::string& error)
 {
-  if (this->Atlas && this->Context == context && this->Array == scalars &&
+  const bool same = this->Atlas && this->Context == context && this->Array == scalars &&
     this->ArrayMTime == scalars->GetMTime() && this->Layout.BrickSize == brickSize &&
-    this->Occupancy == occupancy && this->Compact == compact)
+    this->Compact == compact;
+  if (same && this->Occupancy == occupancy)
+  {
+    return true;
+  }
+  if (same && this->Refresh(scalars, dims, valueToData, occupancy))
   {
     return true;
   }
@@ -75,8 +77,10 @@ bool vtkVDLSGradientAtlasTexture::Update(vtkOpenGLRenderWindow* context, vtkData
   switch (scalars->GetDataType())
   {
     vtkTemplateMacro(
-      built = BuildFrom(this->Layout, static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)),
-        valueToData, dims, brickSize, occupancy, maxSize, compact));
+      built = WithTextureValues(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), valueToData,
+        [&](auto value, bool bytes) {
+          return this->Layout.BuildFrom(value, bytes, dims, brickSize, occupancy, maxSize, compact);
+        }));
     default:
       error = "unsupported scalar type";
       return false;
@@ -111,6 +115,51 @@ bool vtkVDLSGradientAtlasTexture::Update(vtkOpenGLRenderWindow* context, vtkData
   this->Occupancy = occupancy;
   this->Compact = compact;
   ++this->NumberOfBuilds;
+  return true;
+}
+
+bool vtkVDLSGradientAtlasTexture::Refresh(vtkDataArray* scalars, const int dims[3],
+  const double valueToData[2], const std::vector<unsigned char>& occupancy)
+{
+  bool ok = false;
+  switch (scalars->GetDataType())
+  {
+    vtkTemplateMacro(
+      ok = WithTextureValues(static_cast<const VTK_TT*>(scalars->GetVoidPointer(0)), valueToData,
+        [&](auto value, bool) { return this->Layout.RefreshFrom(value, dims, occupancy); }));
+  }
+  if (!ok)
+  {
+    return false;
+  }
+  // The newly visible bricks into their slots, and all pages again (a few kilobytes).
+  const int e = this->Layout.BrickSize + 1;
+  const size_t block = 4 * static_cast<size_t>(e) * e * e;
+  const bool bytes = this->Layout.Format == vdls::GradientAtlas::Byte8;
+  this->Atlas->Bind();
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (size_t n = 0; n < this->Layout.BlockSlots.size(); ++n)
+  {
+    const std::array<int, 3> o = this->Layout.SlotOrigin(this->Layout.BlockSlots[n]);
+    glTexSubImage3D(GL_TEXTURE_3D, 0, o[0], o[1], o[2], e, e, e, GL_RGBA,
+      bytes ? GL_UNSIGNED_BYTE : GL_FLOAT,
+      bytes ? static_cast<const void*>(&this->Layout.BlockBytes[block * n])
+            : static_cast<const void*>(&this->Layout.BlockTexels[block * n]));
+  }
+  this->Atlas->Deactivate();
+  std::vector<float>().swap(this->Layout.BlockTexels);
+  std::vector<unsigned char>().swap(this->Layout.BlockBytes);
+  const auto& b = this->Layout.Bricks;
+  const int pageDims[3] = { b[0], b[1], b[2] };
+  this->Pages->ReleaseGraphicsResources(this->Context);
+  this->Pages =
+    Make3D(this->Context, pageDims, GL_RGBA32F, false, VTK_FLOAT, this->Layout.Pages.data());
+  if (!this->Pages)
+  {
+    return false;
+  }
+  this->Occupancy = occupancy;
+  ++this->NumberOfRefreshes;
   return true;
 }
 

@@ -7,7 +7,10 @@
  * Two textures: the pages (one RGBA32F texel per brick: atlas slot or empty, gradient
  * scales) and the atlas (for 8-bit data RGBA16F, or RGBA8 when compact; RGBA32F otherwise). Rebuilt when the data,
  * the brick size or the visible bricks change, i.e. on transfer-function edits that change
- * which bricks show; the voxels are read again only inside visible bricks.
+ * which bricks show; the voxels are read again only inside visible bricks. A change of the
+ * visible bricks alone refreshes in place when the free slots allow: newly visible bricks
+ * are written into free slots, bricks no longer visible keep theirs (their pages say
+ * empty), so that transfer-function edits upload only what appears.
  */
 #ifndef vtkVDLSGradientAtlasTexture_h
 #define vtkVDLSGradientAtlasTexture_h
@@ -48,6 +51,7 @@ public:
   const vdls::GradientAtlas& GetLayout() const { return this->Layout; }
   size_t GetTextureBytes() const { return this->Atlas ? this->Layout.TextureBytes() : 0; }
   int GetNumberOfBuilds() const { return this->NumberOfBuilds; }
+  int GetNumberOfRefreshes() const { return this->NumberOfRefreshes; }
 
   void ReleaseGraphicsResources(vtkWindow* window);
 
@@ -68,6 +72,10 @@ private:
   std::vector<unsigned char> Occupancy;
   bool Compact = false;
   int NumberOfBuilds = 0;
+  int NumberOfRefreshes = 0;
+
+  bool Refresh(vtkDataArray* scalars, const int dims[3], const double valueToData[2],
+    const std::vector<unsigned char>& occupancy);
 };
 
 #endif

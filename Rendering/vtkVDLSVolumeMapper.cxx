@@ -175,6 +175,11 @@ int vtkVDLSVolumeMapper::GetNumberOfGradientAtlasBuilds() const
   return this->GradientAtlas->GetNumberOfBuilds();
 }
 
+int vtkVDLSVolumeMapper::GetNumberOfGradientAtlasRefreshes() const
+{
+  return this->GradientAtlas->GetNumberOfRefreshes();
+}
+
 double vtkVDLSVolumeMapper::GetVolumeTextureBytes() const
 {
   double occupancy = 0;

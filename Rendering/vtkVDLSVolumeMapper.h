@@ -303,8 +303,13 @@ public:
    * redone when).
    */
   int GetNumberOfVolumeUploads() const;
-  /** Number of gradient atlas builds so far (data changes, visible-brick changes). */
+  /**
+   * Number of gradient atlas builds so far (data changes, and visible-brick changes that do
+   * not fit the atlas's free slots), and of in-place refreshes (the other visible-brick
+   * changes: only newly visible bricks are uploaded).
+   */
   int GetNumberOfGradientAtlasBuilds() const;
+  int GetNumberOfGradientAtlasRefreshes() const;
   vtkGetMacro(NumberOfTableBuilds, int);
 
   void Render(vtkRenderer* ren, vtkVolume* vol) override;

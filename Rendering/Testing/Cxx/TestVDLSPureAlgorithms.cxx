@@ -85,9 +85,11 @@ double Trilinear(Get get, const int dims[3], const double p[3])
 // The atlas's value and gradient at p against the on-the-fly ones: central differences
 // (one index step) of the trilinear interpolant. Returns the largest difference.
 // Gradient errors are returned relative to the brick's largest component (Byte8).
+// With `refresh`, the atlas is built for one set of visible bricks and refreshed (as after a
+// transfer-function edit) for another: some bricks dropped, one new in a free slot.
 template <typename T>
-double AtlasError(
-  const std::vector<T>& volume, const int dims[3], int brick, double unit, bool compact)
+double AtlasError(const std::vector<T>& volume, const int dims[3], int brick, double unit,
+  bool compact, bool refresh = false)
 {
   const int bricks[3] = { (dims[0] + brick - 1) / brick, (dims[1] + brick - 1) / brick,
     (dims[2] + brick - 1) / brick };
@@ -100,6 +102,32 @@ double AtlasError(
   if (!atlas.Build(volume.data(), dims, brick, occupancy, 256, compact))
   {
     return 1e30;
+  }
+  if (refresh)
+  {
+    // Drop the first two visible bricks, show the first hidden one.
+    int dropped = 0;
+    bool shown = false;
+    for (size_t c = 0; c < occupancy.size(); ++c)
+    {
+      if (occupancy[c] && dropped < 2)
+      {
+        occupancy[c] = 0;
+        ++dropped;
+      }
+      else if (!occupancy[c] && !shown && atlas.Slots[c] < 0)
+      {
+        occupancy[c] = 255;
+        shown = true;
+      }
+    }
+    const int stored = atlas.NumberOfStoredBricks;
+    auto get = [&](size_t i) { return static_cast<float>(volume[i]); };
+    if (!atlas.RefreshFrom(get, dims, occupancy) || atlas.BlockSlots.size() != 1 ||
+      atlas.NumberOfStoredBricks != stored + 1)
+    {
+      return 1e30;
+    }
   }
   auto value = [&](int i, int j, int k)
   { return static_cast<double>(volume[(static_cast<size_t>(k) * dims[1] + j) * dims[0] + i]); };
@@ -310,6 +338,13 @@ int TestVDLSPureAlgorithms(int, char*[])
     const double ef = AtlasError(f, dims, 4, 1.0, false);
     const double eb = AtlasError(bytes, dims, 4, 1.0 / 255.0, false);
     const double ec = AtlasError(bytes, dims, 4, 1.0 / 255.0, true);
+    const double er = std::max(AtlasError(f, dims, 4, 1.0, false, true),
+      AtlasError(bytes, dims, 4, 1.0 / 255.0, true, true) * 1e-3);
+    std::cout << "gradient atlas refreshed after a visibility change: largest error " << er << "\n";
+    if (!(er < 1e-5))
+    {
+      return Fail("gradient atlas refresh");
+    }
     std::cout << "gradient atlas: largest error " << ef << " (Float32), " << eb << " (Half16), "
               << ec << " of the brick's largest component (Byte8)\n";
     // Byte8 rounds each texel to half a step of 1/127: 1/254 at most.

@@ -50,6 +50,57 @@ t.capture(win)
 if mapper.GetNumberOfVolumeUploads() != 1 or not mapper.GetVolumeTextureBytes() < with_atlas:
     t.fail("unshaded: %d uploads, %d volume texture bytes (atlas %d): the atlas is still held"
            % (mapper.GetNumberOfVolumeUploads(), mapper.GetVolumeTextureBytes(), with_atlas))
+# The gradient atlas refreshed in place: a 16^3 volume of 8 bricks with a value per brick
+# (215, 185, ..., 5, falling with the brick index, so that the one-voxel overlap with the
+# upper neighbours adds only lower values); an opacity step shows the bricks above it. Raising the step
+# hides bricks (pages only), lowering it again shows bricks that were never stored (their
+# texels go into free slots): both must draw what a fresh mapper draws.
+blocks = vtk.vtkImageData()
+blocks.SetDimensions(16, 16, 16)
+values = vtk.vtkUnsignedCharArray()
+values.SetNumberOfTuples(16 ** 3)
+for k in range(16):
+    for j in range(16):
+        for i in range(16):
+            values.SetValue((k * 16 + j) * 16 + i, 215 - 30 * (i // 8 + 2 * (j // 8) + 4 * (k // 8)))
+blocks.GetPointData().SetScalars(values)
+bm = vdls.vtkVDLSVolumeMapper()
+bwin, bren, bvol = scenes.make_scene(bm, blocks, size=64)
+
+
+def step_at(v):
+    op = bvol.GetProperty().GetScalarOpacity()
+    op.RemoveAllPoints()
+    op.AddPoint(0, 0)
+    op.AddPoint(v, 0)
+    op.AddPoint(v + 1, 0.8)
+    op.AddPoint(255, 0.8)
+
+
+def against_fresh(what):
+    img = t.capture(bwin)
+    fresh = vdls.vtkVDLSVolumeMapper()
+    fresh.SetInputData(blocks)
+    bvol.SetMapper(fresh)
+    ref = t.capture(bwin)
+    bvol.SetMapper(bm)
+    q = t.psnr(img, ref)
+    print("%s: atlas builds %d, refreshes %d, %.1f dB from a fresh mapper" % (
+        what, bm.GetNumberOfGradientAtlasBuilds(), bm.GetNumberOfGradientAtlasRefreshes(), q))
+    if q < 50:
+        t.fail("%s: the refreshed atlas draws another picture (%.1f dB)" % (what, q))
+
+
+step_at(150)
+against_fresh("step at 150")
+step_at(200)
+against_fresh("step at 200 (fewer bricks)")
+step_at(20)
+against_fresh("step at 20 (bricks never stored before)")
+if bm.GetNumberOfGradientAtlasBuilds() != 1 or bm.GetNumberOfGradientAtlasRefreshes() != 2:
+    t.fail("the edits rebuilt the atlas (%d builds, %d refreshes; 1 and 2 expected)" % (
+        bm.GetNumberOfGradientAtlasBuilds(), bm.GetNumberOfGradientAtlasRefreshes()))
+
 bytes_before = mapper.GetTextureBytes()
 mapper.ReleaseGraphicsResources(win)
 if mapper.GetTextureBytes() != 0:
