@@ -36,6 +36,25 @@ def capture(window):
     return out
 
 
+def psnr_against_fresh(window, volume, make_mapper):
+    """PSNR between what `volume`'s mapper draws now and what a new mapper from
+    `make_mapper()`, on the same input, draws from scratch in its place (state left by
+    earlier renders must not change the picture)."""
+    mapper = volume.GetMapper()
+    now = capture(window)
+    fresh = make_mapper()
+    if mapper.GetNumberOfInputConnections(0):
+        fresh.SetInputConnection(mapper.GetInputConnection(0, 0))
+    else:
+        fresh.SetInputData(mapper.GetInput())
+    volume.SetMapper(fresh)
+    try:
+        scratch = capture(window)
+    finally:
+        volume.SetMapper(mapper)
+    return psnr(now, scratch)
+
+
 def to_numpy(image):
     """An image's scalars as a float array [rows, cols, components], row 0 at the bottom."""
     dims = image.GetDimensions()

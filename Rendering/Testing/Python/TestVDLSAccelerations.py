@@ -106,30 +106,20 @@ if mapper.GetNumberOfRegionScans() != 1:
     t.fail("a transfer-function edit rescanned the voxels")
 # Fewer visible bricks: the gradient atlas is refreshed in place (pages only), not rebuilt,
 # and draws what a new mapper draws from scratch with the same transfer function.
-edited = t.capture(win)
-fresh = vdls.vtkVDLSVolumeMapper()
-fresh.SetInputData(image)
-vol.SetMapper(fresh)
-from_scratch = t.capture(win)
-vol.SetMapper(mapper)
-q = t.psnr(edited, from_scratch)
+q = t.psnr_against_fresh(win, vol, vdls.vtkVDLSVolumeMapper)
 print("atlas after the edit: %d builds, %d refreshes; %.1f dB from a fresh mapper" % (
     mapper.GetNumberOfGradientAtlasBuilds(), mapper.GetNumberOfGradientAtlasRefreshes(), q))
 if mapper.GetNumberOfGradientAtlasBuilds() != 1 or mapper.GetNumberOfGradientAtlasRefreshes() < 1:
     t.fail("the edit rebuilt the atlas instead of refreshing it")
 if q < TOLERANCE_DB:
     t.fail("the refreshed atlas draws another picture: %.1f dB" % q)
-# More visible bricks again (beyond the free slots): a rebuild, the same picture as fresh.
+# More visible bricks again: refreshed or rebuilt, as the free slots allow; the same picture.
 opacity.RemoveAllPoints()
 opacity.AddPoint(0, 0)
 opacity.AddPoint(40, 0)
 opacity.AddPoint(60, 0.05)
 opacity.AddPoint(255, 0.6)
-grown = t.capture(win)
-vol.SetMapper(fresh)
-grown_fresh = t.capture(win)
-vol.SetMapper(mapper)
-q = t.psnr(grown, grown_fresh)
+q = t.psnr_against_fresh(win, vol, vdls.vtkVDLSVolumeMapper)
 print("after widening: %d builds, %d refreshes; %.1f dB from a fresh mapper" % (
     mapper.GetNumberOfGradientAtlasBuilds(), mapper.GetNumberOfGradientAtlasRefreshes(), q))
 if q < TOLERANCE_DB:

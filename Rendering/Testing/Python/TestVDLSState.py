@@ -78,13 +78,7 @@ def step_at(v):
 
 
 def against_fresh(what):
-    img = t.capture(bwin)
-    fresh = vdls.vtkVDLSVolumeMapper()
-    fresh.SetInputData(blocks)
-    bvol.SetMapper(fresh)
-    ref = t.capture(bwin)
-    bvol.SetMapper(bm)
-    q = t.psnr(img, ref)
+    q = t.psnr_against_fresh(bwin, bvol, vdls.vtkVDLSVolumeMapper)
     print("%s: atlas builds %d, refreshes %d, %.1f dB from a fresh mapper" % (
         what, bm.GetNumberOfGradientAtlasBuilds(), bm.GetNumberOfGradientAtlasRefreshes(), q))
     if q < 50:
