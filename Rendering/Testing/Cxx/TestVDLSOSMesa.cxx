@@ -23,14 +23,12 @@
 
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
-#include "vtkColorTransferFunction.h"
 #include "vtkGenericOpenGLRenderWindow.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkOutputWindow.h"
 #include "vtkPNGReader.h"
 #include "vtkPNGWriter.h"
-#include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
@@ -38,7 +36,6 @@
 #include "vtkUnsignedCharArray.h"
 #include "vtkVDLSVolumeMapper.h"
 #include "vtkVolume.h"
-#include "vtkVolumeProperty.h"
 #include "vtkWindowToImageFilter.h"
 
 // Types and constants only: nothing from libOSMesa is linked (see above).
@@ -88,28 +85,8 @@ struct Scene
     this->Mapper->SetAutoAdjustSampleDistances(0);
     this->Mapper->SetSampleDistance(0.5);
 
-    vtkNew<vtkColorTransferFunction> color;
-    color->AddRGBPoint(0, 0, 0, 0);
-    color->AddRGBPoint(70, 0.8, 0.4, 0.3);
-    color->AddRGBPoint(160, 1.0, 0.9, 0.2);
-    color->AddRGBPoint(220, 1.0, 1.0, 1.0);
-    vtkNew<vtkPiecewiseFunction> opacity;
-    opacity->AddPoint(0, 0.0);
-    opacity->AddPoint(50, 0.0);
-    opacity->AddPoint(70, 0.02);
-    opacity->AddPoint(150, 0.3);
-    opacity->AddPoint(220, 0.6);
-    vtkNew<vtkVolumeProperty> property;
-    property->SetColor(color);
-    property->SetScalarOpacity(opacity);
-    property->SetInterpolationTypeToLinear();
-    property->ShadeOn();
-    property->SetAmbient(0.3);
-    property->SetDiffuse(0.7);
-    property->SetSpecular(0.2);
-
     this->Volume->SetMapper(this->Mapper);
-    this->Volume->SetProperty(property);
+    this->Volume->SetProperty(vdlsMakeTestPhantomProperty());
     this->Renderer->AddVolume(this->Volume);
     this->Renderer->SetBackground(0.1, 0.1, 0.15);
 

@@ -3,15 +3,12 @@
 #include "vdlsTestPhantom.h"
 
 #include "vtkCamera.h"
-#include "vtkColorTransferFunction.h"
 #include "vtkGPUVolumeRayCastMapper.h"
-#include "vtkPiecewiseFunction.h"
 #include "vtkRegressionTestImage.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderWindowInteractor.h"
 #include "vtkRenderer.h"
 #include "vtkVolume.h"
-#include "vtkVolumeProperty.h"
 
 int TestVTKVolumeBaseline(int argc, char* argv[])
 {
@@ -22,30 +19,9 @@ int TestVTKVolumeBaseline(int argc, char* argv[])
   mapper->SetAutoAdjustSampleDistances(0);
   mapper->SetSampleDistance(0.5);
 
-  vtkNew<vtkColorTransferFunction> color;
-  color->AddRGBPoint(0, 0, 0, 0);
-  color->AddRGBPoint(70, 0.8, 0.4, 0.3);
-  color->AddRGBPoint(160, 1.0, 0.9, 0.2);
-  color->AddRGBPoint(220, 1.0, 1.0, 1.0);
-  vtkNew<vtkPiecewiseFunction> opacity;
-  opacity->AddPoint(0, 0.0);
-  opacity->AddPoint(50, 0.0);
-  opacity->AddPoint(70, 0.02);
-  opacity->AddPoint(150, 0.3);
-  opacity->AddPoint(220, 0.6);
-
-  vtkNew<vtkVolumeProperty> property;
-  property->SetColor(color);
-  property->SetScalarOpacity(opacity);
-  property->SetInterpolationTypeToLinear();
-  property->ShadeOn();
-  property->SetAmbient(0.3);
-  property->SetDiffuse(0.7);
-  property->SetSpecular(0.2);
-
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
-  volume->SetProperty(property);
+  volume->SetProperty(vdlsMakeTestPhantomProperty());
 
   vtkNew<vtkRenderer> renderer;
   renderer->AddVolume(volume);

@@ -1,11 +1,15 @@
 // A small CT-like phantom for the C++ tests: an ellipsoidal "skull" shell around soft tissue
-// with two dense inclusions, as unsigned char. Generated, so tests need no data files.
+// with two dense inclusions, as unsigned char. Generated, so tests need no data files. And
+// the shaded transfer functions the tests show it with.
 #ifndef vdlsTestPhantom_h
 #define vdlsTestPhantom_h
 
+#include "vtkColorTransferFunction.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
 #include "vtkSmartPointer.h"
+#include "vtkVolumeProperty.h"
 
 #include <cmath>
 
@@ -41,6 +45,32 @@ inline vtkSmartPointer<vtkImageData> vdlsMakeTestPhantom(int n, double spacing =
     }
   }
   return image;
+}
+
+// Linear interpolation, shading (ambient 0.3, diffuse 0.7, specular 0.2), a warm colour ramp
+// and the opacity of soft tissue, inclusions and shell.
+inline vtkSmartPointer<vtkVolumeProperty> vdlsMakeTestPhantomProperty()
+{
+  vtkNew<vtkColorTransferFunction> color;
+  color->AddRGBPoint(0, 0, 0, 0);
+  color->AddRGBPoint(70, 0.8, 0.4, 0.3);
+  color->AddRGBPoint(160, 1.0, 0.9, 0.2);
+  color->AddRGBPoint(220, 1.0, 1.0, 1.0);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0, 0.0);
+  opacity->AddPoint(50, 0.0);
+  opacity->AddPoint(70, 0.02);
+  opacity->AddPoint(150, 0.3);
+  opacity->AddPoint(220, 0.6);
+  auto property = vtkSmartPointer<vtkVolumeProperty>::New();
+  property->SetColor(color);
+  property->SetScalarOpacity(opacity);
+  property->SetInterpolationTypeToLinear();
+  property->ShadeOn();
+  property->SetAmbient(0.3);
+  property->SetDiffuse(0.7);
+  property->SetSpecular(0.2);
+  return property;
 }
 
 #endif
