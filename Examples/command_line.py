@@ -11,40 +11,16 @@ import shlex
 import sys
 import tempfile
 
-import numpy as np
 import vtk
 from vtkmodules.util import numpy_support
 
-from vdls import phantoms, render
+from vdls import phantoms, pictures, render
 
 COMMANDS = [
     "head.nii.gz --zoom 1.4",
     "head.nii.gz --blend average --window 0 150",
     "head.nii.gz --iso 130 --zoom 1.4",
 ]
-
-
-def to_array(image):
-    dims = image.GetDimensions()
-    rgb = numpy_support.vtk_to_numpy(image.GetPointData().GetScalars())
-    return rgb.reshape(dims[1], dims[0], -1)[:, :, :3].astype(np.float64)
-
-
-def label(panel, text):
-    """`panel` (RGB array, row 0 at the bottom) with `text` written in its lower left."""
-    prop = vtk.vtkTextProperty()
-    prop.SetFontSize(max(8, panel.shape[1] // 28))
-    prop.SetFontFamilyToCourier()
-    prop.SetColor(1, 1, 1)
-    glyphs = vtk.vtkImageData()
-    vtk.vtkTextRenderer.GetInstance().RenderString(prop, text, glyphs, [0, 0], 72)
-    w, h = glyphs.GetDimensions()[:2]
-    rgba = numpy_support.vtk_to_numpy(glyphs.GetPointData().GetScalars()).reshape(h, w, 4)
-    h, w = min(h, panel.shape[0] - 4), min(w, panel.shape[1] - 4)
-    alpha = rgba[:h, :w, 3:4] / 255.0
-    out = panel.copy()
-    out[4:4 + h, 4:4 + w] = (1 - alpha) * out[4:4 + h, 4:4 + w] + alpha * rgba[:h, :w, :3]
-    return out
 
 
 def main(argv=None):
@@ -71,18 +47,13 @@ def main(argv=None):
             reader = vtk.vtkPNGReader()
             reader.SetFileName(out)
             reader.Update()
+            dims = reader.GetOutput().GetDimensions()
+            rgb = numpy_support.vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())
             text = "vdls-render %s\n    %s" % (words[0], " ".join(words[1:]))
-            panels.append(label(to_array(reader.GetOutput()), text))
+            panels.append(pictures.label(
+                rgb.reshape(dims[1], dims[0], -1)[:, :, :3].astype(float), text))
 
-    montage = np.concatenate(panels, axis=1).astype(np.uint8)
-    image = vtk.vtkImageData()
-    image.SetDimensions(montage.shape[1], montage.shape[0], 1)
-    image.GetPointData().SetScalars(numpy_support.numpy_to_vtk(montage.reshape(-1, 3),
-                                                               deep=True))
-    png = vtk.vtkPNGWriter()
-    png.SetFileName(args.output)
-    png.SetInputData(image)
-    png.Write()
+    pictures.save_montage(panels, args.output)
     print("wrote", args.output)
     return 0
 

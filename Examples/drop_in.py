@@ -12,10 +12,9 @@ import time
 
 import numpy as np
 import vtk
-from vtkmodules.util import numpy_support
 
 import vdls
-from vdls import phantoms
+from vdls import phantoms, pictures
 
 
 def render(mapper_class, image, size):
@@ -63,31 +62,7 @@ def render(mapper_class, image, size):
     t0 = time.perf_counter()
     window.Render()
     seconds = time.perf_counter() - t0
-    grab = vtk.vtkWindowToImageFilter()
-    grab.SetInput(window)
-    grab.SetInputBufferTypeToRGB()
-    grab.ReadFrontBufferOff()
-    grab.Update()
-    out = grab.GetOutput()
-    rgb = numpy_support.vtk_to_numpy(out.GetPointData().GetScalars())
-    return rgb.reshape(size, size, 3).astype(np.float64), seconds
-
-
-def label(panel, text):
-    """`panel` (RGB array, row 0 at the bottom) with `text` written in its lower left."""
-    prop = vtk.vtkTextProperty()
-    prop.SetFontSize(max(10, panel.shape[1] // 22))
-    prop.SetColor(1, 1, 1)
-    glyphs = vtk.vtkImageData()
-    dims = [0, 0]
-    vtk.vtkTextRenderer.GetInstance().RenderString(prop, text, glyphs, dims, 72)
-    w, h = glyphs.GetDimensions()[:2]
-    rgba = numpy_support.vtk_to_numpy(glyphs.GetPointData().GetScalars()).reshape(h, w, 4)
-    h, w = min(h, panel.shape[0] - 6), min(w, panel.shape[1] - 6)
-    alpha = rgba[:h, :w, 3:4] / 255.0
-    out = panel.copy()
-    out[6:6 + h, 6:6 + w] = (1 - alpha) * out[6:6 + h, 6:6 + w] + alpha * rgba[:h, :w, :3]
-    return out
+    return pictures.grab(window), seconds
 
 
 def main(argv=None):
@@ -100,23 +75,18 @@ def main(argv=None):
     image = phantoms.ct_head((args.shape,) * 3)
     vtk_rgb, vtk_s = render(vtk.vtkGPUVolumeRayCastMapper, image, args.size)
     vdls_rgb, vdls_s = render(vdls.vtkVDLSVolumeMapper, image, args.size)
-    mse = np.mean((vtk_rgb - vdls_rgb) ** 2)
-    psnr = float("inf") if mse == 0 else 10 * np.log10(255.0 ** 2 / mse)
+    psnr = pictures.psnr(vtk_rgb, vdls_rgb)
     print("vtkGPUVolumeRayCastMapper %.3f s/frame, vtkVDLSVolumeMapper %.3f s/frame; "
           "PSNR %.2f dB" % (vtk_s, vdls_s, psnr))
 
     diff = np.clip(8.0 * np.abs(vtk_rgb - vdls_rgb), 0, 255)
+    def label(panel, text):
+        return pictures.label(panel, text, size=max(10, args.size // 22), margin=6, font=None)
+
     panels = [label(vtk_rgb, "vtk.vtkGPUVolumeRayCastMapper"),
               label(vdls_rgb, "vdls.vtkVDLSVolumeMapper"),
               label(diff, "difference x8 (PSNR %.1f dB)" % psnr)]
-    montage = np.concatenate(panels, axis=1).astype(np.uint8)
-    out = vtk.vtkImageData()
-    out.SetDimensions(montage.shape[1], montage.shape[0], 1)
-    out.GetPointData().SetScalars(numpy_support.numpy_to_vtk(montage.reshape(-1, 3), deep=True))
-    writer = vtk.vtkPNGWriter()
-    writer.SetFileName(args.output)
-    writer.SetInputData(out)
-    writer.Write()
+    pictures.save_montage(panels, args.output)
     print("wrote", args.output)
     return 0
 

@@ -12,12 +12,11 @@ scene.
 import argparse
 import sys
 
-import numpy as np
 import vtk
-from vtkmodules.util import numpy_support
 
 import vdls
-from vdls import phantoms
+from vdls import phantoms, pictures
+from vdls import render as render_module
 
 
 def transfer_functions():
@@ -116,13 +115,7 @@ def render(mapper, image, size):
     camera.Zoom(1.25)
     renderer.ResetCameraClippingRange()
     window.Render()
-    grab = vtk.vtkWindowToImageFilter()
-    grab.SetInput(window)
-    grab.SetInputBufferTypeToRGB()
-    grab.ReadFrontBufferOff()
-    grab.Update()
-    out = vtk.vtkImageData()
-    out.DeepCopy(grab.GetOutput())
+    out = render_module.grab(window)
     return out
 
 
@@ -143,15 +136,9 @@ def main(argv=None):
     if not args.no_compare:
         other = "gpu" if args.mapper == "vdls" else "vdls"
         reference = render(classes[other](), image, args.size)
-        a, b = (numpy_support.vtk_to_numpy(x.GetPointData().GetScalars()).astype(float)
-                for x in (picture, reference))
-        mse = np.mean((a - b) ** 2)
-        psnr = float("inf") if mse == 0 else 10 * np.log10(255.0 ** 2 / mse)
-        print("PSNR %s against %s: %.2f dB" % (args.mapper, other, psnr))
-    writer = vtk.vtkPNGWriter()
-    writer.SetFileName(args.output)
-    writer.SetInputData(picture)
-    writer.Write()
+        print("PSNR %s against %s: %.2f dB" % (args.mapper, other,
+                                                pictures.psnr(picture, reference)))
+    render_module.write_image(picture, args.output)
     print("wrote", args.output)
     return 0
 

@@ -14,7 +14,7 @@ import sys
 import vtk
 
 import vdls
-from vdls import phantoms, scenes
+from vdls import phantoms, render, scenes
 
 
 def band(lo, hi, eps=1.0):
@@ -105,14 +105,7 @@ def main(argv=None):
         renderer.ResetCameraClippingRange()
     window.Render()
 
-    grab = vtk.vtkWindowToImageFilter()
-    grab.SetInput(window)
-    grab.SetInputBufferTypeToRGB()
-    grab.ReadFrontBufferOff()
-    writer = vtk.vtkPNGWriter()
-    writer.SetFileName(args.output)
-    writer.SetInputConnection(grab.GetOutputPort())
-    writer.Write()
+    render.write_image(render.grab(window), args.output)
     print("wrote", args.output)
     return 0
 

@@ -3,6 +3,7 @@ set(vdls_python_files
   __init__.py
   demo.py
   phantoms.py
+  pictures.py
   render.py
   scenes.py)
 
