@@ -17,11 +17,16 @@
  *   vtkVDLSVolumeTexture), RGBA32F, 16 bytes a texel, exact.
  * - Half16 (8-bit data): byte units, which half floats hold exactly (values 0..255,
  *   gradients -127.5..127.5 in halves), RGBA16F, 8 bytes a texel, exact.
- * - Byte8 (8-bit data): RGBA8, 4 bytes a texel: the value byte exact, each gradient
- *   component quantised per brick to 1/127 of the brick's largest |component| (zero exact).
+ * - Byte8 (8-bit data): RGBA8, 4 bytes a texel: the value byte exact; each gradient
+ *   component d = f(i + 1) - f(i - 1) (an integer in -255..255) as a byte on a per-brick
+ *   scale spanning the brick's range of d, with zero on a byte (so that flat regions keep
+ *   no normal): d = (byte - z) * k / 255, z and k per brick and component (k about the
+ *   range). The full byte range per brick matters on llvmpipe, which interpolates 8-bit
+ *   textures to whole bytes: integer steps of d measured 48.6 dB against the float64
+ *   reference where this scale gives 52+ (on-the-fly 52.7, exact 57.8).
  * The atlas has room for m / 16 + 8 bricks beyond the m visible ones, for later edits.
- * Decoded: value = texel.r * ValueScale(), gradient = (texel.gba - GradientZero()) * page
- * scales, in texture units.
+ * Decoded in texture units: value = texel.r * ValueScale(), gradient component
+ * = texel * a + b with (a, b) = GradientDecode(page channel).
  *
  * The gradient per index step is 0.5 * (f(i + 1) - f(i - 1)), neighbours clamped to the
  * volume, NaN where a neighbour is NaN: what the layer pass computes on the fly.
@@ -72,7 +77,20 @@ struct GradientAtlas
   std::vector<unsigned char> BlockBytes;
 
   float ValueScale() const { return this->Format == Half16 ? 1.0f / 255.0f : 1.0f; }
-  float GradientZero() const { return this->Format == Byte8 ? 127.0f / 255.0f : 0.0f; }
+  /**
+   * (a, b) of a page's gradient channel: component = texel * a + b, texel as read (in
+   * [0, 1] for Byte8). Byte8 packs the zero byte z and the scale k as z + 256 k.
+   */
+  std::array<float, 2> GradientDecode(float channel) const
+  {
+    if (this->Format != Byte8)
+    {
+      return { { channel, 0.0f } };
+    }
+    const float k = std::floor(channel / 256.0f);
+    const float z = channel - 256.0f * k;
+    return { { k / 510.0f, -z * k / (255.0f * 510.0f) } };
+  }
   int BytesPerTexel() const
   {
     return this->Format == Float32 ? 16 : (this->Format == Half16 ? 8 : 4);
@@ -145,9 +163,9 @@ void GradientAtlas::Encode(
   const int bi = static_cast<int>(c % this->Bricks[0]);
   const int bj = static_cast<int>((c / this->Bricks[0]) % this->Bricks[1]);
   const int bk = static_cast<int>(c / (static_cast<size_t>(this->Bricks[0]) * this->Bricks[1]));
-  // The brick's texels, clamped to the volume, and its largest gradient components.
+  // The brick's texels, clamped to the volume, and the range of each gradient component.
   std::vector<float> brick(4 * static_cast<size_t>(e) * e * e);
-  float largest[3] = { 0.0f, 0.0f, 0.0f };
+  float lo[3] = { 1e30f, 1e30f, 1e30f }, hi[3] = { -1e30f, -1e30f, -1e30f };
   size_t t = 0;
   for (int z = 0; z < e; ++z)
   {
@@ -168,21 +186,43 @@ void GradientAtlas::Encode(
           const float down = ijk[a] > 0 ? value(at - step[a]) : here;
           const float g = 0.5f * (up - down);
           brick[4 * t + 1 + a] = g;
-          largest[a] = std::fabs(g) > largest[a] ? std::fabs(g) : largest[a]; // NaN: no
+          lo[a] = g < lo[a] ? g : lo[a]; // NaN: neither
+          hi[a] = g > hi[a] ? g : hi[a];
         }
       }
     }
   }
   const float unit = this->Format == Float32 ? 1.0f : 1.0f / 255.0f; // texture units per unit
   float* page = &this->Pages[4 * c];
-  for (int a = 0; a < 3; ++a)
-  {
-    page[1 + a] = this->Format == Byte8 ? largest[a] / 127.0f : unit;
-  }
   if (this->Format != Byte8)
   {
+    for (int a = 0; a < 3; ++a)
+    {
+      page[1 + a] = unit;
+    }
     std::copy(brick.begin(), brick.end(), texels);
     return;
+  }
+  // Byte8: d = 2 g (integers for 8-bit data) on the brick's own scale, zero on a byte.
+  float zero[3], scale[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const float dmin = hi[a] >= lo[a] ? 2.0f * lo[a] : 0.0f;
+    const float dmax = hi[a] >= lo[a] ? 2.0f * hi[a] : 0.0f;
+    zero[a] = dmin >= 0.0f
+      ? 0.0f
+      : (dmax <= 0.0f ? 255.0f : std::floor(255.0f * -dmin / (dmax - dmin) + 0.5f));
+    float k = 1.0f;
+    if (zero[a] > 0.0f)
+    {
+      k = std::max(k, std::ceil(255.0f * -dmin / zero[a]));
+    }
+    if (zero[a] < 255.0f)
+    {
+      k = std::max(k, std::ceil(255.0f * dmax / (255.0f - zero[a])));
+    }
+    scale[a] = k;
+    page[1 + a] = zero[a] + 256.0f * k;
   }
   for (size_t u = 0; u < brick.size() / 4; ++u)
   {
@@ -190,9 +230,8 @@ void GradientAtlas::Encode(
     o[0] = static_cast<unsigned char>(brick[4 * u]);
     for (int a = 0; a < 3; ++a)
     {
-      const float q =
-        largest[a] > 0.0f ? 127.0f + 127.0f * brick[4 * u + 1 + a] / largest[a] : 127.0f;
-      o[1 + a] = static_cast<unsigned char>(std::min(254.0f, std::max(0.0f, q + 0.5f)));
+      const float q = std::floor(zero[a] + 2.0f * brick[4 * u + 1 + a] * 255.0f / scale[a] + 0.5f);
+      o[1 + a] = static_cast<unsigned char>(std::min(255.0f, std::max(0.0f, q)));
     }
   }
 }

@@ -45,6 +45,7 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_COUNT 1\n"
     << "#define VDLS_BRICKS " << (s.Occupancy ? 1 : 0) << "\n"
     << "#define VDLS_ATLAS " << (s.Atlas ? 1 : 0) << "\n"
+    << "#define VDLS_ATLAS_PACKED " << (s.AtlasPacked ? 1 : 0) << "\n"
     << "#define VDLS_LIGHTS " << s.NumberOfLights << "\n"
     << "#define VDLS_HEADLIGHTS " << s.HeadlightMask << "\n"
     << "#define VDLS_SPECULAR " << (s.Specular ? 1 : 0) << "\n"
@@ -269,7 +270,6 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     p->SetUniformi("u_atlas", s.Atlas->GetTextureUnit());
     p->SetUniform3f("u_invAtlasDims", s.InvAtlasDims);
     p->SetUniformf("u_atlasValueScale", s.AtlasValueScale);
-    p->SetUniformf("u_atlasGradientZero", s.AtlasGradientZero);
     p->SetUniform2f("u_atlasGrid", s.AtlasGrid);
   }
   if (s.Occupancy || s.Atlas)

@@ -62,9 +62,9 @@ public:
     vtkTextureObject* Pages = nullptr;     ///< gradient atlas pages (shaded composite), or null
     vtkTextureObject* Atlas = nullptr;     ///< gradient atlas texels, with Pages
     float InvAtlasDims[3] = { 1, 1, 1 };
-    float AtlasValueScale = 1.0f;   ///< texture units per atlas value unit
-    float AtlasGradientZero = 0.0f; ///< the atlas's encoded zero gradient
-    float AtlasGrid[2] = { 1, 1 };  ///< atlas slots along x and y
+    float AtlasValueScale = 1.0f;  ///< texture units per atlas value unit
+    bool AtlasPacked = false;      ///< byte gradients with per-brick offset and step
+    float AtlasGrid[2] = { 1, 1 }; ///< atlas slots along x and y
     float BrickSize = 8.0f;
     float MaxIndex[3] = { 0, 0, 0 };
     vtkTextureObject* Volume = nullptr;

@@ -800,7 +800,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       s.Atlas = this->GradientAtlas->GetAtlas();
       s.Occupancy = nullptr; // the pages say which bricks are empty
       s.AtlasValueScale = layout.ValueScale();
-      s.AtlasGradientZero = layout.GradientZero();
+      s.AtlasPacked = layout.Format == vdls::GradientAtlas::Byte8;
       s.AtlasGrid[0] = static_cast<float>(layout.Grid[0]);
       s.AtlasGrid[1] = static_cast<float>(layout.Grid[1]);
       s.BrickSize = static_cast<float>(b);

@@ -14,6 +14,7 @@
 // VDLS_BRICKS: composite rays skip the empty min-max bricks they cross.
 // VDLS_ATLAS: composite rays read value and gradient of the visible bricks from one atlas
 // (vdlsGradientAtlas.h), through a page per brick; empty pages are skipped as VDLS_BRICKS.
+// VDLS_ATLAS_PACKED: its gradients are bytes on a per-brick scale (Byte8).
 
 in vec2 texCoord;
 uniform sampler2D u_entry;
@@ -48,7 +49,6 @@ uniform sampler3D u_atlas; // (value, gradient) per texel of the visible bricks
 uniform vec3 u_invAtlasDims;
 uniform vec2 u_atlasGrid;          // slots along x and y
 uniform float u_atlasValueScale;   // texture units per atlas value unit
-uniform float u_atlasGradientZero; // the encoded zero gradient
 #endif
 #if VDLS_BRICKS
 uniform sampler3D u_occupancy; // min-max bricks: 0 where every sample is transparent
@@ -280,7 +280,17 @@ void main()
     }
 #endif
 #if VDLS_ATLAS && VDLS_BLEND == 0
-    vec3 gIndex = (texel.gba - u_atlasGradientZero) * page.yzw;
+#if VDLS_ATLAS_PACKED
+    // Bytes on the brick's scale: d = 2 g = (byte - z) k / 255, page = z + 256 k.
+    vec3 scaleK = floor(page.yzw / 256.0);
+    vec3 zeroByte = page.yzw - 256.0 * scaleK;
+    vec3 gIndex = (texel.gba * scaleK - zeroByte * scaleK / 255.0) / 510.0;
+    // A zero decodes to float rounding noise (~1e-9); the smallest true value an
+    // interpolated byte gives is 1/256 of a byte, over 7.7e-6: keep zero a zero (no normal).
+    gIndex *= step(vec3(1e-6), abs(gIndex));
+#else
+    vec3 gIndex = texel.gba * page.yzw;
+#endif
 #elif VDLS_GRADIENT_OPACITY || VDLS_SHADE
     vec3 gIndex = gradientIndex(p);
 #endif

@@ -84,7 +84,6 @@ double Trilinear(Get get, const int dims[3], const double p[3])
 
 // The atlas's value and gradient at p against the on-the-fly ones: central differences
 // (one index step) of the trilinear interpolant. Returns the largest difference.
-// Gradient errors are returned relative to the brick's largest component (Byte8).
 // With `refresh`, the atlas is built for one set of visible bricks and refreshed (as after a
 // transfer-function edit) for another: some bricks dropped, one new in a free slot.
 template <typename T>
@@ -169,8 +168,8 @@ double AtlasError(const std::vector<T>& volume, const int dims[3], int brick, do
         return compact ? atlas.Bytes[at] / 255.0 : static_cast<double>(atlas.Texels[at]);
       };
       const double read = Trilinear(texel, atlas.Dims.data(), local);
-      const double got =
-        ch == 0 ? read * atlas.ValueScale() : (read - atlas.GradientZero()) * page[ch];
+      const std::array<float, 2> ab = atlas.GradientDecode(page[ch]);
+      const double got = ch == 0 ? read * atlas.ValueScale() : read * ab[0] + ab[1];
       double want = Trilinear(value, dims, p);
       if (ch > 0)
       {
@@ -179,9 +178,7 @@ double AtlasError(const std::vector<T>& volume, const int dims[3], int brick, do
         lo[ch - 1] -= 1;
         want = 0.5 * (Trilinear(value, dims, hi) - Trilinear(value, dims, lo));
       }
-      // Byte8: relative to the largest component, in texture units (127 x the page scale / 255).
-      const double relative = ch > 0 && compact ? 127.0 * page[ch] / 255.0 : 1.0;
-      worst = std::max(worst, std::fabs(got - want * unit) / (relative > 0 ? relative : 1.0));
+      worst = std::max(worst, std::fabs(got - want * unit));
     }
   }
   return tested > 100 ? worst : 1e30;
@@ -338,17 +335,28 @@ int TestVDLSPureAlgorithms(int, char*[])
     const double ef = AtlasError(f, dims, 4, 1.0, false);
     const double eb = AtlasError(bytes, dims, 4, 1.0 / 255.0, false);
     const double ec = AtlasError(bytes, dims, 4, 1.0 / 255.0, true);
-    const double er = std::max(AtlasError(f, dims, 4, 1.0, false, true),
-      AtlasError(bytes, dims, 4, 1.0 / 255.0, true, true) * 1e-3);
-    std::cout << "gradient atlas refreshed after a visibility change: largest error " << er << "\n";
-    if (!(er < 1e-5))
+    // Smooth bytes (small ranges of differences per brick): finer Byte8 scales.
+    std::vector<unsigned char> smooth(bytes.size());
+    for (size_t i = 0; i < smooth.size(); ++i)
+    {
+      smooth[i] = static_cast<unsigned char>(100 + bytes[i] / 5);
+    }
+    const double es = AtlasError(smooth, dims, 4, 1.0 / 255.0, true);
+    const double er = AtlasError(f, dims, 4, 1.0, false, true);
+    const double erc = AtlasError(smooth, dims, 4, 1.0 / 255.0, true, true);
+    std::cout << "gradient atlas refreshed after a visibility change: largest error " << er
+              << " (Float32), " << erc << " (Byte8, smooth bytes)\n";
+    if (!(er < 1e-5) || !(erc < 0.22 / 510.0))
     {
       return Fail("gradient atlas refresh");
     }
     std::cout << "gradient atlas: largest error " << ef << " (Float32), " << eb << " (Half16), "
-              << ec << " of the brick's largest component (Byte8)\n";
-    // Byte8 rounds each texel to half a step of 1/127: 1/254 at most.
-    if (!(ef < 1e-5) || !(eb < 1e-5) || !(ec <= 1.0 / 254.0 + 1e-6) || !(ec > 0.0))
+              << ec << " (Byte8, random bytes), " << es << " (Byte8, smooth bytes)\n";
+    // Byte8: half a byte of the brick's scale k / 255 of d = 2 g off at most, k about the
+    // range of d: up to 511 for random bytes (1.0 / 510 in texture units), under 110 for
+    // the smooth ones (0.22 / 510).
+    if (!(ef < 1e-5) || !(eb < 1e-5) || !(ec <= 1.01 / 510.0) || !(ec > 1e-4) ||
+      !(es < 0.22 / 510.0))
     {
       return Fail("gradient atlas against on-the-fly central differences");
     }
