@@ -152,11 +152,11 @@
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="CompactGradients" command="SetCompactGradients"
-        number_of_elements="1" default_values="0" panel_visibility="advanced">
+        number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
         <Documentation>
-          8-bit data with precomputed gradients: 4 bytes per stored voxel, gradients
-          quantised per brick (on), or 8 bytes, exact (off).
+          8-bit data with precomputed gradients: 4 bytes per stored voxel, gradients as
+          bytes on a per-brick scale (on), or 8 bytes, exact (off).
         </Documentation>
       </IntVectorProperty>
       <!-- End of VDLSVolumeRepresentation -->

@@ -224,10 +224,11 @@ public:
 
   ///@{
   /**
-   * With PrecomputedGradients, 8-bit data: 4 bytes per stored voxel, the gradient quantised
-   * per brick to 1/127 of the brick's largest component, instead of 8 bytes, exact (default
-   * off: the benchmark measured compact up to 1 dB below VTK's PSNR against the fine
-   * reference on the MNI template, exact 0.1-1.9 dB above). See README's benchmark.
+   * With PrecomputedGradients, 8-bit data: 4 bytes per stored voxel, the gradient as bytes
+   * on a per-brick scale (default on: as accurate as VTK's own mapper against a float64
+   * reference, 1.8 bytes per voxel of volume texture on the benchmark's large 8-bit
+   * volumes), or off: 8 bytes, exact (0.3-0.9 dB closer to the fine reference than VTK on
+   * llvmpipe, where 8-bit textures are filtered to whole bytes). See README's benchmark.
    */
   vtkSetMacro(CompactGradients, bool);
   vtkGetMacro(CompactGradients, bool);
@@ -361,7 +362,7 @@ protected:
   int NumberOfRegionScans = 0;
   bool BrickSkipping = true;
   bool PrecomputedGradients = true;
-  bool CompactGradients = false;
+  bool CompactGradients = true;
   int BrickSize = 8;
   bool EarlyRayTermination = true;
   double EarlyRayTerminationThreshold = 1.0 - 1.0 / 255.0;

@@ -56,13 +56,13 @@ for name, stat, extra in checks:
 # with float filtering weights, where llvmpipe filters the 8-bit volume with 8-bit weights,
 # so the images differ by more than rounding (47-48 dB on the CT phantom): each is held
 # against the float64 reference at the same sample distance, and the exact atlas must be
-# at least as close. Compact (4 bytes a stored voxel, gradients quantised per brick) must
-# stay within the 1 dB quality tolerance of gradients on the fly.
-_, on_m, win_on, vol_on = render(CompactGradients=True)
+# at least as close. Compact (the default: 4 bytes a stored voxel, gradients as bytes on a
+# per-brick scale) must stay within the 1 dB quality tolerance of gradients on the fly.
+_, on_m, win_on, vol_on = render()
 ren_on = win_on.GetRenderers().GetFirstRenderer()
 reference = np.round(R.render(ren_on, vol_on, on_m.GetSampleDistance(), placement="mapper"))
 compact = t.to_numpy(t.capture(win_on))
-exact, em, win_exact, _ = render()
+exact, em, win_exact, _ = render(CompactGradients=False)
 off, om, win_off, _ = render(PrecomputedGradients=False)
 p_compact, p_exact, p_off = (R.psnr(compact, reference), R.psnr(t.to_numpy(exact), reference),
                              R.psnr(t.to_numpy(off), reference))
