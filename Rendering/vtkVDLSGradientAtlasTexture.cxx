@@ -4,10 +4,8 @@
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkTextureObject.h"
+#include "vtkVDLSVolumeTexture.h"
 #include "vtk_glew.h"
-
-#include <cmath>
-#include <limits>
 
 vtkStandardNewMacro(vtkVDLSGradientAtlasTexture);
 
@@ -17,7 +15,7 @@ vtkVDLSGradientAtlasTexture::~vtkVDLSGradientAtlasTexture() = default;
 namespace
 {
 // Calls f(value, bytes) with the plain volume texture's values read voxel by voxel: 8-bit
-// data as its (shifted) bytes, everything else as floats in texture units, non-finite NaN.
+// data as its (shifted) bytes, everything else as floats in texture units.
 template <typename T, typename F>
 bool WithTextureValues(const T* p, const double valueToData[2], F&& f)
 {
@@ -26,13 +24,8 @@ bool WithTextureValues(const T* p, const double valueToData[2], F&& f)
   {
     return f([=](size_t i) { return static_cast<float>(p[i] - offset); }, true);
   }
-  return f(
-    [=](size_t i)
-    {
-      const double v = static_cast<double>(p[i]);
-      return std::isfinite(v) ? static_cast<float>((v - offset) * scale)
-                              : std::numeric_limits<float>::quiet_NaN();
-    },
+  return f([=](size_t i)
+    { return vtkVDLSVolumeTexture::ToTextureUnits(static_cast<double>(p[i]), offset, scale); },
     false);
 }
 

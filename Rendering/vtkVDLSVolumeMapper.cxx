@@ -823,11 +823,11 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   else
   {
     this->GradientAtlas->ReleaseGraphicsResources(context);
-  }
-  if (!s.Atlas && !this->Volume->Update(context, input, scalars, error))
-  {
-    vtkErrorMacro("Cannot render: " << error << ".");
-    return;
+    if (!this->Volume->Update(context, input, scalars, error))
+    {
+      vtkErrorMacro("Cannot render: " << error << ".");
+      return;
+    }
   }
   s.Volume = this->Volume->GetTexture();
   s.ColorTable = this->ColorTable;

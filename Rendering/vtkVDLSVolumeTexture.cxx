@@ -45,9 +45,7 @@ void Normalise(const T* p, size_t n, double lo, double scale, std::vector<float>
   out.resize(n);
   for (size_t i = 0; i < n; ++i)
   {
-    const double v = static_cast<double>(p[i]);
-    out[i] = std::isfinite(v) ? static_cast<float>((v - lo) * scale)
-                              : std::numeric_limits<float>::quiet_NaN();
+    out[i] = vtkVDLSVolumeTexture::ToTextureUnits(static_cast<double>(p[i]), lo, scale);
   }
 }
 }
@@ -98,7 +96,7 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
       const bool isSigned =
         type == VTK_SIGNED_CHAR || (type == VTK_CHAR && VTK_TYPE_CHAR_IS_SIGNED);
       const unsigned char* src = static_cast<const unsigned char*>(raw);
-      if (isSigned)
+      if (isSigned && upload)
       {
         bytes.resize(n);
         const signed char* s = static_cast<const signed char*>(raw);

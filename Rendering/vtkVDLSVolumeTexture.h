@@ -17,6 +17,8 @@
 #include "vtkSmartPointer.h" // For the texture
 #include "vtkTimeStamp.h"    // For upload time
 
+#include <cmath>  // For isfinite
+#include <limits> // For NaN
 #include <string> // For the error text
 
 class vtkDataArray;
@@ -51,6 +53,17 @@ public:
 
   /** Finite scalar range of the data. */
   const double* GetDataRange() const { return this->DataRange; }
+
+  /**
+   * A float texel of data value `v`: (v - lo) * inverseWidth over the finite range [lo, lo +
+   * 1 / inverseWidth], non-finite as NaN. Other textures that hold the volume in the same
+   * units (the gradient atlas) convert with it.
+   */
+  static float ToTextureUnits(double v, double lo, double inverseWidth)
+  {
+    return std::isfinite(v) ? static_cast<float>((v - lo) * inverseWidth)
+                            : std::numeric_limits<float>::quiet_NaN();
+  }
 
   /** Bytes of texture memory held. */
   size_t GetTextureBytes() const { return this->TextureBytes; }
