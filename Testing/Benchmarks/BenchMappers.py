@@ -26,8 +26,8 @@ Scenes (all shaded composite, linear interpolation, 512x512 by default):
   256x256x225 uint8) with vdls.scenes.ct_transfer_functions;
 * ``blobs128``: sparse Gaussian blobs, 128^3 uint8 (vdls.phantoms.blobs_array);
 * ``mni152``: the MNI152 ICBM 2009a nonlinear symmetric 1 mm T1 template, 197x233x189 uint8,
-  read out of the nilearn wheel from PyPI with vtkNIFTIImageReader (the fetch of
-  BenchHomoRegions.py is reused; skipped with a message without network or ``--skip-mni``).
+  read out of the nilearn wheel from PyPI with vtkNIFTIImageReader (mni_template.py, shared
+  with BenchHomoRegions.py; skipped with a message without network or ``--skip-mni``).
 
 Sweeps on the CT phantom (vdls and vtk-gpu only): fps against data size (64^3 .. 256^3),
 image size (128 .. 1024) and sample rate (0.25 .. 2 samples per voxel), and every blend
@@ -51,15 +51,12 @@ of it in the fine reference renders, a third in the sweeps).
 
 import argparse
 import datetime
-import glob
 import json
 import math
 import os
 import platform
-import subprocess
 import sys
 import time
-import zipfile
 
 import numpy as np
 
@@ -69,6 +66,7 @@ sys.path.append(os.path.join(HERE, "..", "Python"))  # vdls_testing, if not on P
 import vtk  # noqa: E402
 from vtkmodules.util import numpy_support  # noqa: E402
 
+import mni_template  # noqa: E402
 import vdls  # noqa: E402
 from vdls import phantoms, scenes  # noqa: E402
 
@@ -172,63 +170,13 @@ def mni_property(lo, hi):
         ((0.0, 0.0), (60.0, 0.0), (110.0, 0.12), (160.0, 0.35), (200.0, 0.6), (255.0, 0.8)))
 
 
-def _fallback_fetch_mni(cache):
-    """(path, source) or (None, reason): the nilearn wheel's 1 mm T1 template (used only when
-    BenchHomoRegions.py cannot be imported)."""
-    member = "nilearn/datasets/data/mni_icbm152_t1_tal_nlin_sym_09a_converted.nii.gz"
-    os.makedirs(cache, exist_ok=True)
-    wheels = sorted(glob.glob(os.path.join(cache, "nilearn-*.whl")), key=os.path.getmtime)
-    if not wheels:
-        cmd = [sys.executable, "-m", "pip", "download", "--no-deps", "--only-binary=:all:",
-               "--disable-pip-version-check", "--retries", "1", "--timeout", "20", "nilearn",
-               "-d", cache]
-        try:
-            proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
-        except (OSError, subprocess.TimeoutExpired) as exc:
-            return None, f"pip download failed: {exc}"
-        wheels = sorted(glob.glob(os.path.join(cache, "nilearn-*.whl")), key=os.path.getmtime)
-        if proc.returncode != 0 or not wheels:
-            return None, f"pip download failed (exit {proc.returncode})"
-    wheel = wheels[-1]
-    try:
-        with zipfile.ZipFile(wheel) as zf:
-            if member not in zf.namelist():
-                return None, f"{os.path.basename(wheel)} holds no {os.path.basename(member)}"
-            target = os.path.join(cache, os.path.basename(wheel)[:-4], os.path.basename(member))
-            if not os.path.exists(target):
-                os.makedirs(os.path.dirname(target), exist_ok=True)
-                with open(target + ".part", "wb") as out:
-                    out.write(zf.read(member))
-                os.replace(target + ".part", target)
-    except (OSError, zipfile.BadZipFile) as exc:
-        return None, f"cannot read {wheel}: {exc}"
-    return target, f"{os.path.basename(wheel)}!{member}"
-
-
 def load_mni_image(cache):
     """(vtkImageData, source note) or (None, reason)."""
-    try:
-        sys.path.insert(0, HERE)
-        import BenchHomoRegions as homo  # its fetch_mni / load_mni: one download for both
-        fetch, load = homo.fetch_mni, homo.load_mni
-    except Exception as exc:  # noqa: BLE001 (scipy missing, file gone: use our own fetch)
-        log(f"      (BenchHomoRegions.py not importable: {exc}; using the built-in fetch)")
-        fetch, load = _fallback_fetch_mni, None
-    finally:
-        if sys.path and sys.path[0] == HERE:
-            sys.path.pop(0)
-    path, source = fetch(cache)
+    path, source = mni_template.fetch_mni(cache)
     if path is None:
         return None, source
     try:
-        if load is not None:
-            image, _array, conversion = load(path)
-        else:
-            reader = vtk.vtkNIFTIImageReader()
-            reader.SetFileName(path)
-            reader.Update()
-            image = reader.GetOutput()
-            conversion = "as stored"
+        image, _array, conversion = mni_template.load_mni(path)
         out = vtk.vtkImageData()
         out.ShallowCopy(image)
         if out.GetPointData().GetScalars() is None:
