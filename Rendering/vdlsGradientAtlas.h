@@ -60,7 +60,7 @@ struct GradientAtlas
   /**
    * Four floats per brick (x fastest): its atlas slot (slot s sits at texel
    * (BrickSize + 1) * (s % Grid[0], s / Grid[0] % Grid[1], s / (Grid[0] Grid[1]))), -1 for
-   * an empty brick, and the scale of each gradient component.
+   * an empty brick, and for Byte8 the scale of each gradient component (GradientDecode).
    */
   std::vector<float> Pages;
   std::vector<float> Texels;        ///< Float32 and Half16: four per texel, x fastest
@@ -76,16 +76,18 @@ struct GradientAtlas
   std::vector<float> BlockTexels;
   std::vector<unsigned char> BlockBytes;
 
+  /** Texture units per texel unit of the value (and, but for Byte8, of the gradient). */
   float ValueScale() const { return this->Format == Half16 ? 1.0f / 255.0f : 1.0f; }
   /**
    * (a, b) of a page's gradient channel: component = texel * a + b, texel as read (in
-   * [0, 1] for Byte8). Byte8 packs the zero byte z and the scale k as z + 256 k.
+   * [0, 1] for Byte8). Byte8 packs the zero byte z and the scale k as z + 256 k; the other
+   * encodings scale every brick alike (ValueScale()).
    */
   std::array<float, 2> GradientDecode(float channel) const
   {
     if (this->Format != Byte8)
     {
-      return { { channel, 0.0f } };
+      return { { this->ValueScale(), 0.0f } };
     }
     const float k = std::floor(channel / 256.0f);
     const float z = channel - 256.0f * k;
@@ -192,14 +194,9 @@ void GradientAtlas::Encode(
       }
     }
   }
-  const float unit = this->Format == Float32 ? 1.0f : 1.0f / 255.0f; // texture units per unit
   float* page = &this->Pages[4 * c];
   if (this->Format != Byte8)
   {
-    for (int a = 0; a < 3; ++a)
-    {
-      page[1 + a] = unit;
-    }
     std::copy(brick.begin(), brick.end(), texels);
     return;
   }

@@ -44,11 +44,11 @@ uniform float u_isoValues[8];
 uniform int u_numberOfIsoValues;
 uniform float u_averageRange[2];
 #if VDLS_ATLAS
-uniform sampler3D u_pages; // per brick: atlas slot (< 0: empty), gradient scales
+uniform sampler3D u_pages; // per brick: atlas slot (< 0: empty), packed gradient scales
 uniform sampler3D u_atlas; // (value, gradient) per texel of the visible bricks
 uniform vec3 u_invAtlasDims;
 uniform vec2 u_atlasGrid;          // slots along x and y
-uniform float u_atlasValueScale;   // texture units per atlas value unit
+uniform float u_atlasValueScale;   // texture units per atlas unit (gradients too, unpacked)
 #endif
 #if VDLS_BRICKS
 uniform sampler3D u_occupancy; // min-max bricks: 0 where every sample is transparent
@@ -289,7 +289,7 @@ void main()
     // interpolated byte gives is 1/256 of a byte, over 7.7e-6: keep zero a zero (no normal).
     gIndex *= step(vec3(1e-6), abs(gIndex));
 #else
-    vec3 gIndex = texel.gba * page.yzw;
+    vec3 gIndex = texel.gba * u_atlasValueScale;
 #endif
 #elif VDLS_GRADIENT_OPACITY || VDLS_SHADE
     vec3 gIndex = gradientIndex(p);
