@@ -83,9 +83,7 @@ bool vtkVDLSGradientAtlasTexture::Update(vtkOpenGLRenderWindow* context, vtkData
     error = "the visible bricks do not fit one 3D texture";
     return false;
   }
-  const auto& b = this->Layout.Bricks;
-  const int pageDims[3] = { b[0], b[1], b[2] };
-  this->Pages = Make3D(context, pageDims, GL_RGBA32F, false, VTK_FLOAT, this->Layout.Pages.data());
+  this->UploadPages(context);
   const auto format = this->Layout.Format;
   this->Atlas = format == vdls::GradientAtlas::Byte8
     ? Make3D(context, this->Layout.Dims.data(), GL_RGBA8, true, VTK_UNSIGNED_CHAR,
@@ -142,18 +140,25 @@ bool vtkVDLSGradientAtlasTexture::Refresh(vtkDataArray* scalars, const int dims[
   this->Atlas->Deactivate();
   std::vector<float>().swap(this->Layout.BlockTexels);
   std::vector<unsigned char>().swap(this->Layout.BlockBytes);
-  const auto& b = this->Layout.Bricks;
-  const int pageDims[3] = { b[0], b[1], b[2] };
-  this->Pages->ReleaseGraphicsResources(this->Context);
-  this->Pages =
-    Make3D(this->Context, pageDims, GL_RGBA32F, false, VTK_FLOAT, this->Layout.Pages.data());
-  if (!this->Pages)
+  if (!this->UploadPages(this->Context))
   {
     return false;
   }
   this->Occupancy = occupancy;
   ++this->NumberOfRefreshes;
   return true;
+}
+
+bool vtkVDLSGradientAtlasTexture::UploadPages(vtkOpenGLRenderWindow* context)
+{
+  if (this->Pages)
+  {
+    this->Pages->ReleaseGraphicsResources(context);
+  }
+  const auto& b = this->Layout.Bricks;
+  const int pageDims[3] = { b[0], b[1], b[2] };
+  this->Pages = Make3D(context, pageDims, GL_RGBA32F, false, VTK_FLOAT, this->Layout.Pages.data());
+  return this->Pages != nullptr;
 }
 
 void vtkVDLSGradientAtlasTexture::ReleaseGraphicsResources(vtkWindow* window)

@@ -76,6 +76,7 @@ private:
 
   bool Refresh(vtkDataArray* scalars, const int dims[3], const double valueToData[2],
     const std::vector<unsigned char>& occupancy);
+  bool UploadPages(vtkOpenGLRenderWindow* context);
 };
 
 #endif
