@@ -5,6 +5,7 @@ set(classes
 # GL helpers of the mapper: not wrapped, not installed.
 set(private_classes
   vdlsFloatTexture
+  vtkVDLSObjectFactory
   vtkVDLSGradientAtlasTexture
   vtkVDLSLayerPass
   vtkVDLSRaySetupPass
@@ -15,7 +16,8 @@ set(nowrap_classes
   vdlsBrickMap
   vdlsGradientAtlas
   vdlsRayFrame
-  vdlsScreenQuadtree)
+  vdlsScreenQuadtree
+  vdlsVolumeClip)
 
 set(shader_files
   shaders/vdlsHullFS.glsl

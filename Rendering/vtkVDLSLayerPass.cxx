@@ -47,6 +47,9 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_ATLAS " << (s.Atlas ? 1 : 0) << "\n"
     << "#define VDLS_ATLAS_PACKED " << (s.AtlasPacked ? 1 : 0) << "\n"
     << "#define VDLS_LIGHTS " << s.NumberOfLights << "\n"
+    << "#define VDLS_LIGHT_SLOTS " << std::max(1, s.NumberOfLights) << "\n"
+    << "#define VDLS_ISO_SLOTS " << std::max(1, s.NumberOfIsoValues) << "\n"
+    << "#define VDLS_REGION_TEST " << (s.RegionTest ? 1 : 0) << "\n"
     << "#define VDLS_HEADLIGHTS " << s.HeadlightMask << "\n"
     << "#define VDLS_SPECULAR " << (s.Specular ? 1 : 0) << "\n"
     << "#define VDLS_TWO_SIDED " << (s.TwoSided ? 1 : 0) << "\n";
@@ -247,14 +250,22 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
   p->SetUniformf("u_specularPower", s.SpecularPower);
   if (s.NumberOfLights > 0)
   {
-    p->SetUniform3fv("u_lightDirection", s.NumberOfLights, s.LightDirection);
-    p->SetUniform3fv("u_lightDiffuse", s.NumberOfLights, s.LightDiffuse);
-    p->SetUniform3fv("u_lightSpecular", s.NumberOfLights, s.LightSpecular);
+    p->SetUniform3fv("u_lightDirection", s.NumberOfLights, s.LightDirection.data());
+    p->SetUniform3fv("u_lightDiffuse", s.NumberOfLights, s.LightDiffuse.data());
+    p->SetUniform3fv("u_lightSpecular", s.NumberOfLights, s.LightSpecular.data());
   }
   p->SetUniformi("u_numberOfIsoValues", s.NumberOfIsoValues);
   if (s.NumberOfIsoValues > 0)
   {
-    p->SetUniform1fv("u_isoValues", s.NumberOfIsoValues, s.IsoValues);
+    p->SetUniform1fv("u_isoValues", s.NumberOfIsoValues, s.IsoValues.data());
+  }
+  if (s.RegionTest)
+  {
+    const float lo[3] = { s.RegionPlanes[0], s.RegionPlanes[2], s.RegionPlanes[4] };
+    const float hi[3] = { s.RegionPlanes[1], s.RegionPlanes[3], s.RegionPlanes[5] };
+    p->SetUniform3f("u_regionLo", lo);
+    p->SetUniform3f("u_regionHi", hi);
+    p->SetUniformi("u_regionFlags", s.RegionFlags);
   }
   p->SetUniform1fv("u_averageRange", 2, s.AverageRange);
   if (s.Occupancy)

@@ -83,12 +83,19 @@ public:
     int NumberOfLights = 0;
     int HeadlightMask = 0; ///< bit l: light l is a headlight (shines along the ray)
     bool Specular = false; ///< some light adds a specular term (Ks and its colour nonzero)
-    float LightDirection[18] = {};
-    float LightDiffuse[18] = {};
-    float LightSpecular[18] = {};
+    std::vector<float> LightDirection; ///< 3 per light
+    std::vector<float> LightDiffuse;
+    std::vector<float> LightSpecular;
     int TwoSided = 1;
     int NumberOfIsoValues = 0;
-    float IsoValues[8] = {};
+    std::vector<float> IsoValues;
+    /**
+     * Cropping that is not a box (vdls::VolumeClip::NeedsRegionTest): samples outside the
+     * kept regions of the index-space planes {x0, x1, y0, y1, z0, z1} are skipped.
+     */
+    bool RegionTest = false;
+    float RegionPlanes[6] = { 0, 0, 0, 0, 0, 0 };
+    int RegionFlags = 0;
     float AverageRange[2] = { -1e30f, 1e30f };
     float FinalColor[2] = { 1.0f, 0.5f }; // window, level
   };

@@ -62,8 +62,10 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
   }
 
   std::string fs = vdlsRaySetupFS;
-  vtkShaderProgram::Substitute(fs, "//VDLS::Defines",
-    this->MultisampleDepth ? "#define VDLS_DEPTH_MS 1" : "#define VDLS_DEPTH_MS 0");
+  const std::string defines = std::string("#define VDLS_DEPTH_MS ") +
+    (this->MultisampleDepth ? "1" : "0") + "\n#define VDLS_CLIP_PLANES " +
+    std::to_string(this->ClipPlanes.size()) + "\n";
+  vtkShaderProgram::Substitute(fs, "//VDLS::Defines", defines);
   vtkShaderProgram* program =
     context->GetShaderCache()->ReadyShaderProgram(vdlsProxyVS, fs.c_str(), "");
   if (!program)
@@ -115,6 +117,16 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
   program->SetUniformi("u_maxSamples", maxSamples);
   program->SetUniformf("u_nearNdc", static_cast<float>(nearNdc));
   program->SetUniformi("u_jitter", this->Jittering ? 1 : 0);
+  if (!this->ClipPlanes.empty())
+  {
+    std::vector<float> planes;
+    for (const glm::dvec4& q : this->ClipPlanes)
+    {
+      planes.insert(planes.end(), { float(q.x), float(q.y), float(q.z), float(q.w) });
+    }
+    program->SetUniform4fv(
+      "u_clipPlanes", static_cast<int>(this->ClipPlanes.size()), planes.data());
+  }
   program->SetUniformi("u_useDepth", depth || this->MultisampleDepth ? 1 : 0);
   if (depth)
   {

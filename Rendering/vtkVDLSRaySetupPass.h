@@ -48,6 +48,13 @@ public:
   /** The index-to-world map mirrors (negative determinant): front and back faces swap. */
   void SetMirrored(bool on) { this->Mirrored = on; }
 
+  /**
+   * Clipping planes and box-shaped cropping (vdls::VolumeClip::Planes): index-space
+   * half-spaces dot(xyz, p) + w >= 0 that cut every ray of the next Render() on its own
+   * sample lattice.
+   */
+  void SetClipPlanes(const std::vector<glm::dvec4>& planes) { this->ClipPlanes = planes; }
+
   /** Jittered first samples (VTK's UseJittering). */
   void SetJittering(bool on) { this->Jittering = on; }
 
@@ -114,6 +121,7 @@ private:
   vtkSmartPointer<vtkOpenGLFramebufferObject> HullFramebuffer;
   vtkSmartPointer<vtkTextureObject> HullEntry;
   vtkSmartPointer<vtkTextureObject> HullExit;
+  std::vector<glm::dvec4> ClipPlanes;
   unsigned int MultisampleDepth = 0;
   bool Jittering = false;
   bool Mirrored = false;

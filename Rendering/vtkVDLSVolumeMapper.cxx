@@ -5,14 +5,17 @@
 #include "vdlsHomoRegions.h"
 #include "vdlsRayFrame.h"
 #include "vdlsScreenQuadtree.h"
+#include "vdlsVolumeClip.h"
 #include "vtkVDLSGradientAtlasTexture.h"
 #include "vtkVDLSLayerPass.h"
+#include "vtkVDLSObjectFactory.h"
 #include "vtkVDLSRaySetupPass.h"
 #include "vtkVDLSTransferFunctionTable.h"
 #include "vtkVDLSVolumeTexture.h"
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
 #include "vtkHomoRegionFilter.h"
@@ -21,10 +24,13 @@
 #include "vtkLightCollection.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
+#include "vtkMultiVolume.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLState.h"
 #include "vtkPiecewiseFunction.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
 #include "vtkPropCollection.h"
@@ -48,6 +54,11 @@ vtkStandardNewMacro(vtkVDLSVolumeMapper);
 
 namespace
 {
+// Limits of one frame's shader arrays (uniforms), well inside OpenGL 3.2's guaranteed 1024
+// fragment uniform components; VTK's own mapper takes 8 planes and 6 lights.
+constexpr int MaximumClippingPlanes = 128;
+constexpr int MaximumLights = 31; // headlight bits of one int
+
 // Whether the near plane's rectangle (the four corners of NDC z = -1, in index space) meets
 // `b`, padded by `pad`: the eye is then inside, or at the face of, the box.
 bool NearPlaneMeetsBox(const vdls::Box& b, const glm::dmat4& clipToIndex, double pad = 0.0)
@@ -165,6 +176,23 @@ vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
 
 vtkVDLSVolumeMapper::~vtkVDLSVolumeMapper() = default;
 
+void vtkVDLSVolumeMapper::OverrideGPUVolumeRayCastMapper(bool on)
+{
+  if (on)
+  {
+    vtkVDLSObjectFactory::Install();
+  }
+  else
+  {
+    vtkVDLSObjectFactory::Uninstall();
+  }
+}
+
+bool vtkVDLSVolumeMapper::GetGPUVolumeRayCastMapperOverridden()
+{
+  return vtkVDLSObjectFactory::IsInstalled();
+}
+
 int vtkVDLSVolumeMapper::GetNumberOfVolumeUploads() const
 {
   return this->Volume->GetNumberOfUploads();
@@ -213,7 +241,7 @@ double vtkVDLSVolumeMapper::GetTextureBytes() const
     static_cast<double>(this->RaySetup->GetTargetBytes() + this->Layers->GetTargetBytes());
 }
 
-vtkDataArray* vtkVDLSVolumeMapper::ValidateInput(vtkImageData* input)
+vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input)
 {
   if (!input)
   {
@@ -281,6 +309,158 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateInput(vtkImageData* input)
   return scalars;
 }
 
+void vtkVDLSVolumeMapper::WarnOnce(const std::string& setting, const std::string& message)
+{
+  if (this->Warned.insert(setting).second)
+  {
+    vtkWarningMacro(<< message);
+  }
+}
+
+bool vtkVDLSVolumeMapper::CheckSettings(vtkRenderer* ren, vtkVolume* vol)
+{
+  // Errors: drawing anyway would show a different thing than asked for.
+  if (this->GetInputCount() > 1 || vtkMultiVolume::SafeDownCast(vol))
+  {
+    vtkErrorMacro("Several inputs (vtkMultiVolume) are not supported; nothing is drawn.");
+    return false;
+  }
+  // Warnings: what is drawn instead is said, once per setting.
+  vtkVolumeProperty* prop = vol->GetProperty();
+  if (this->RenderToImage)
+  {
+    this->WarnOnce("RenderToImage",
+      "RenderToImage is not supported: the volume is drawn into the render window, and "
+      "GetColorImage/GetDepthImage return nothing.");
+  }
+  if (this->UseDepthPass)
+  {
+    this->WarnOnce("UseDepthPass",
+      "UseDepthPass is not supported: the volume is drawn without the depth pass (its depth "
+      "pass contour values are not used).");
+  }
+  if (this->MaskInput)
+  {
+    this->WarnOnce("MaskInput",
+      "MaskInput is not supported (masks and label maps: MaskType, MaskBlendFactor and the "
+      "property's label functions): the volume is drawn unmasked.");
+  }
+  if (this->Transfer2DYAxisArray && this->Transfer2DYAxisArray[0])
+  {
+    this->WarnOnce("Transfer2DYAxisArray",
+      "Transfer2DYAxisArray is not supported: the 2D transfer function is not drawn.");
+  }
+  if (prop->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D)
+  {
+    this->WarnOnce("TransferFunctionMode",
+      "TransferFunctionMode 2D is not supported: the volume is drawn with the 1D colour and "
+      "scalar opacity functions.");
+  }
+  if (this->ColorRangeType != SCALAR || this->ScalarOpacityRangeType != SCALAR ||
+    this->GradientOpacityRangeType != SCALAR)
+  {
+    this->WarnOnce("RangeType",
+      "ColorRangeType/ScalarOpacityRangeType/GradientOpacityRangeType NATIVE is not "
+      "supported: the transfer functions are tabulated over the scalar range (SCALAR).");
+  }
+  if (this->MinimumImageSampleDistance != 1.0f || this->MaximumImageSampleDistance != 10.0f)
+  {
+    this->WarnOnce("Min/MaximumImageSampleDistance",
+      "MinimumImageSampleDistance/MaximumImageSampleDistance are not supported: the image is "
+      "sampled at ImageSampleDistance, also during interaction.");
+  }
+  if (this->GlobalIlluminationReach != 0.0f || this->VolumetricScatteringBlending != 0.0f ||
+    prop->GetScatteringAnisotropy() != 0.0f)
+  {
+    this->WarnOnce("GlobalIllumination",
+      "GlobalIlluminationReach/VolumetricScatteringBlending/ScatteringAnisotropy are not "
+      "supported: the volume is shaded by local gradients only.");
+  }
+  if (this->ComputeNormalFromOpacity)
+  {
+    this->WarnOnce("ComputeNormalFromOpacity",
+      "ComputeNormalFromOpacity is not supported: normals are the gradients of the scalars.");
+  }
+  if (prop->GetUseClippedVoxelIntensity() && this->ClippingPlanes &&
+    this->ClippingPlanes->GetNumberOfItems() > 0)
+  {
+    this->WarnOnce("UseClippedVoxelIntensity",
+      "UseClippedVoxelIntensity is not supported: gradients next to clipping planes use the "
+      "voxels' own values.");
+  }
+  if (prop->GetColorChannels(0) == 1)
+  {
+    this->WarnOnce("GrayTransferFunction",
+      "A gray transfer function is not supported: colours come from GetRGBTransferFunction(0) "
+      "(as vtkGPUVolumeRayCastMapper).");
+  }
+  if (prop->GetInterpolationType() != VTK_NEAREST_INTERPOLATION &&
+    prop->GetInterpolationType() != VTK_LINEAR_INTERPOLATION)
+  {
+    this->WarnOnce("InterpolationType",
+      "InterpolationType " + std::string(prop->GetInterpolationTypeAsString()) +
+        " is not supported: linear interpolation is used.");
+  }
+  if (ren->GetUseDepthPeeling() && ren->GetUseDepthPeelingForVolumes())
+  {
+    this->WarnOnce("UseDepthPeelingForVolumes",
+      "UseDepthPeelingForVolumes is not supported: the volume is not peeled with translucent "
+      "geometry; it is drawn after it (as with the setting off).");
+  }
+  vtkCollectionSimpleIterator lit;
+  ren->GetLights()->InitTraversal(lit);
+  while (vtkLight* light = ren->GetLights()->GetNextLight(lit))
+  {
+    if (light->GetSwitch() && light->GetPositional())
+    {
+      this->WarnOnce("Positional",
+        "Positional and spot lights (vtkLight::Positional) are not supported: they shine as "
+        "directional lights from their position towards their focal point.");
+    }
+    const double* ac = light->GetAmbientColor();
+    if (light->GetSwitch() && (ac[0] != 0.0 || ac[1] != 0.0 || ac[2] != 0.0))
+    {
+      this->WarnOnce("AmbientColor",
+        "A light's ambient colour (vtkLight::AmbientColor) is not supported: the ambient term "
+        "is Ambient x the sample's colour.");
+    }
+  }
+  return true;
+}
+
+int vtkVDLSVolumeMapper::IsRenderSupported(
+  vtkRenderWindow* window, vtkVolumeProperty* vtkNotUsed(property))
+{
+  auto* context = vtkOpenGLRenderWindow::SafeDownCast(window);
+  if (!context)
+  {
+    return 0;
+  }
+  // The Debian VTK builds are core-profile only (OpenGL 3.2 or later): float targets and
+  // 3D textures are then guaranteed.
+  context->MakeCurrent();
+  int major = 0, minor = 0;
+  context->GetOpenGLVersion(major, minor);
+  return major > 3 || (major == 3 && minor >= 2) ? 1 : 0;
+}
+
+void vtkVDLSVolumeMapper::GetReductionRatio(double ratio[3])
+{
+  ratio[0] = ratio[1] = ratio[2] = 1.0;
+}
+
+void vtkVDLSVolumeMapper::GetDepthImage(vtkImageData*)
+{
+  this->WarnOnce(
+    "GetDepthImage", "GetDepthImage: RenderToImage is not supported; the image is left untouched.");
+}
+
+void vtkVDLSVolumeMapper::GetColorImage(vtkImageData*)
+{
+  this->WarnOnce(
+    "GetColorImage", "GetColorImage: RenderToImage is not supported; the image is left untouched.");
+}
+
 bool vtkVDLSVolumeMapper::UpdateTables(
   vtkOpenGLRenderWindow* context, vtkVolume* vol, double sampleDistance)
 {
@@ -299,10 +479,15 @@ bool vtkVDLSVolumeMapper::UpdateTables(
   mtime = std::max(mtime, color ? color->GetMTime() : 0);
   mtime = std::max(mtime, opacity ? opacity->GetMTime() : 0);
   mtime = std::max(mtime, gradient ? gradient->GetMTime() : 0);
-  const double key[6] = { sampleDistance, double(this->BlendMode), lo, hi,
-    double(prop->GetInterpolationType()), double(gradientOpacity) };
+  TableKey key;
+  key.SampleDistance = sampleDistance;
+  key.BlendMode = this->BlendMode;
+  key.Range[0] = lo;
+  key.Range[1] = hi;
+  key.Interpolation = prop->GetInterpolationType();
+  key.GradientOpacity = gradientOpacity;
   if (this->ColorTable && this->ColorTable->GetContext() == context &&
-    mtime <= this->TableBuildTime && std::equal(key, key + 6, this->TableKey))
+    mtime <= this->TableBuildTime && key == this->TablesBuiltFor)
   {
     return true;
   }
@@ -354,7 +539,7 @@ bool vtkVDLSVolumeMapper::UpdateTables(
     this->GradientOpacityTable = nullptr;
   }
   this->TableBuildTime = mtime;
-  std::copy(key, key + 6, this->TableKey);
+  this->TablesBuiltFor = key;
   ++this->NumberOfTableBuilds;
   return true;
 }
@@ -384,8 +569,11 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
   vtkPiecewiseFunction* opacity = vol->GetProperty()->GetScalarOpacity(0);
   const vtkMTimeType mtime =
     std::max(this->Regions->GetOutput()->GetMTime(), opacity ? opacity->GetMTime() : 0);
-  const double key[3] = { double(this->SpaceLeapingBoxBudget), valueScale[0], valueScale[1] };
-  if (mtime <= this->BoxesTime && std::equal(key, key + 3, this->BoxesKey))
+  BoxesKey key;
+  key.Budget = this->SpaceLeapingBoxBudget;
+  key.ValueScale[0] = valueScale[0];
+  key.ValueScale[1] = valueScale[1];
+  if (mtime <= this->BoxesTime && key == this->VisibleBoxesKey)
   {
     return true;
   }
@@ -410,7 +598,7 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
     this->VisibleBoxes.push_back(box);
   }
   this->BoxesTime = mtime;
-  std::copy(key, key + 3, this->BoxesKey);
+  this->VisibleBoxesKey = key;
   return true;
 }
 
@@ -431,11 +619,12 @@ vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(vtkOpenGLRenderWindow* co
     }
     this->BricksArray = scalars;
     this->BricksTime = scalars->GetMTime();
-    this->OccupancyKey[0] = -1;
+    this->OccupancyBuiltFor = OccupancyKey();
   }
-  const int key[2] = { this->NumberOfTableBuilds, this->BrickSize };
-  if (this->Occupancy && this->Occupancy->GetContext() == context &&
-    std::equal(key, key + 2, this->OccupancyKey))
+  OccupancyKey key;
+  key.TableBuild = this->NumberOfTableBuilds;
+  key.BrickSize = this->BrickSize;
+  if (this->Occupancy && this->Occupancy->GetContext() == context && key == this->OccupancyBuiltFor)
   {
     return this->Occupancy;
   }
@@ -482,7 +671,7 @@ vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(vtkOpenGLRenderWindow* co
   {
     return nullptr;
   }
-  std::copy(key, key + 2, this->OccupancyKey);
+  this->OccupancyBuiltFor = key;
   this->OccupancyBytes = occupancy;
   this->OccupiedBrickFraction = occupancy.empty()
     ? 1.0
@@ -530,12 +719,9 @@ vtkTextureObject* vtkVDLSVolumeMapper::CaptureDepth(
     }
     if (samples > 0)
     {
-      if (!this->WarnedMultisampledDepth)
-      {
-        vtkWarningMacro("This multisampled window's depth cannot be read: opaque geometry "
-                        "does not stop the rays; set MultiSamples to 0 for exact occlusion.");
-        this->WarnedMultisampledDepth = true;
-      }
+      this->WarnOnce("MultiSamples",
+        "This multisampled window's depth cannot be read: opaque geometry does not stop the "
+        "rays; set MultiSamples to 0 for exact occlusion.");
       return nullptr;
     }
   }
@@ -555,8 +741,57 @@ vtkTextureObject* vtkVDLSVolumeMapper::CaptureDepth(
   return this->Depth;
 }
 
+struct vtkVDLSVolumeMapper::Frame
+{
+  vtkImageData* Input = nullptr;
+  vtkDataArray* Scalars = nullptr;
+  vtkOpenGLRenderWindow* Context = nullptr;
+  vtkVolumeProperty* Property = nullptr;
+  int Blend = vtkVDLSLayerPass::COMPOSITE;
+  int Viewport[4] = { 0, 0, 0, 0 };
+  int Extent[6] = { 0, 0, 0, 0, 0, 0 };
+  int Dims[3] = { 0, 0, 0 };
+  glm::dmat4 VolumeMatrix{ 1.0 };
+  glm::dmat4 IndexToPhysical{ 1.0 }; ///< the image's own index -> physical (no extent shift)
+  glm::dmat4 IndexToWorld{ 1.0 };    ///< index space (extent start at 0) -> world
+  glm::dmat4 WorldToView{ 1.0 };
+  glm::dmat4 ViewToClip{ 1.0 };
+  vdls::Box Box{ { 0, 0, 0, 0, 0, 0 } };
+  vdls::RayFrame Rays;
+  double SampleDistance = 1.0;
+  double ValueScale[2] = { 1.0, 0.0 }; ///< VTK's integer normalisation, when asked
+  int Width = 1;
+  int Height = 1;
+  std::array<int, 4> Rect{ { 0, 0, 0, 0 } };
+  int MaxSamples = 1;
+  vdls::VolumeClip Clip;
+  std::vector<vdls::Box> Hull;
+  bool EyeInside = false;
+  std::vector<float> Counts; ///< per ray of Rect, row by row
+  int Layers = 0;
+  vtkVDLSLayerPass::Settings Settings;
+};
+
+bool vtkVDLSVolumeMapper::TableKey::operator==(const TableKey& o) const
+{
+  return SampleDistance == o.SampleDistance && BlendMode == o.BlendMode && Range[0] == o.Range[0] &&
+    Range[1] == o.Range[1] && Interpolation == o.Interpolation &&
+    GradientOpacity == o.GradientOpacity;
+}
+
+bool vtkVDLSVolumeMapper::BoxesKey::operator==(const BoxesKey& o) const
+{
+  return Budget == o.Budget && ValueScale[0] == o.ValueScale[0] && ValueScale[1] == o.ValueScale[1];
+}
+
+bool vtkVDLSVolumeMapper::OccupancyKey::operator==(const OccupancyKey& o) const
+{
+  return TableBuild == o.TableBuild && BrickSize == o.BrickSize;
+}
+
 void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderStartEvent, nullptr);
   const auto start = std::chrono::steady_clock::now();
   this->NumberOfSamplesLastRender = 0;
   this->NumberOfPassesLastRender = 0;
@@ -566,63 +801,26 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->NumberOfQuadtreeNodesLastRender = 0;
   this->TimeToDraw = 0;
 
-  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
-  vtkDataArray* scalars = this->ValidateInput(input);
-  if (!scalars)
+  // VTK's order of a GPU render: input and settings, sample distance and tables, the cuts
+  // (clipping planes, cropping), space leaping, the rays, the accelerations, shading, the
+  // layer passes.
+  Frame f;
+  if (this->SetUpFrame(ren, vol, f) && this->SetUpClipping(vol, f) && this->SetUpHull(vol, f) &&
+    this->SetUpRays(ren, f) && this->SetUpAccelerations(f))
   {
-    return;
+    this->SetUpShading(ren, vol, f);
+    this->DrawLayerPasses(f);
   }
-  const int blend = ToLayerBlend(this->BlendMode);
-  if (blend < 0)
-  {
-    vtkErrorMacro("Blend mode " << this->BlendMode << " is not supported.");
-    return;
-  }
-  auto* context = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
-  if (!context || !vol->GetProperty())
-  {
-    vtkErrorMacro("vtkVDLSVolumeMapper needs an OpenGL render window and a volume property.");
-    return;
-  }
-  int viewport[4];
-  ren->GetTiledSizeAndOrigin(&viewport[2], &viewport[3], &viewport[0], &viewport[1]);
-  if (viewport[2] < 1 || viewport[3] < 1)
-  {
-    return;
-  }
-  std::string error;
-  // The value mapping and range now; the texture itself once it is known to be read.
-  if (!this->Volume->Update(context, input, scalars, error, false))
-  {
-    vtkErrorMacro("Cannot render: " << error << ".");
-    return;
-  }
+  this->TimeToDraw =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
+}
 
-  // Geometry, in double: index space (voxel (0,0,0) of the extent at 0) -> world -> clip.
+double vtkVDLSVolumeMapper::ComputeSampleDistance(vtkImageData* input, vtkVolume* vol)
+{
+  double d = this->SampleDistance;
   int extent[6];
   input->GetExtent(extent);
-  const int zeroExtent[6] = { 0, extent[1] - extent[0], 0, extent[3] - extent[2], 0,
-    extent[5] - extent[4] };
-  const glm::dmat4 volumeMatrix = vdls::FromRowMajor(&vol->GetMatrix()->Element[0][0]);
-  const glm::dmat4 indexToPhysical =
-    vdls::FromRowMajor(&input->GetIndexToPhysicalMatrix()->Element[0][0]);
-  const glm::dmat4 indexToWorld = volumeMatrix * indexToPhysical *
-    glm::translate(glm::dmat4(1.0), glm::dvec3(extent[0], extent[2], extent[4]));
-  vtkCamera* camera = ren->GetActiveCamera();
-  const double aspect = ren->GetTiledAspectRatio();
-  const glm::dmat4 worldToView =
-    vdls::FromRowMajor(&camera->GetModelViewTransformMatrix()->Element[0][0]);
-  const glm::dmat4 viewToClip =
-    vdls::FromRowMajor(&camera->GetProjectionTransformMatrix(aspect, -1, 1)->Element[0][0]);
-  const vdls::Box box = vdls::PaddedIndexBox(zeroExtent);
-  vdls::RayFrame frame;
-  if (!frame.Set(indexToWorld, worldToView, viewToClip, box))
-  {
-    vtkErrorMacro("The volume's index-to-world matrix is singular (zero spacing?).");
-    return;
-  }
-
-  double d = this->SampleDistance;
   if (!this->AutoAdjustSampleDistances && this->LockSampleDistanceToInputSpacing)
   {
     double spacing[3];
@@ -632,6 +830,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   else if (this->AutoAdjustSampleDistances)
   {
     // As VTK: the smallest world spacing of the volume.
+    const glm::dmat4 volumeMatrix = vdls::FromRowMajor(&vol->GetMatrix()->Element[0][0]);
     const double* spacing = input->GetSpacing();
     d = VTK_DOUBLE_MAX;
     for (int a = 0; a < 3; ++a)
@@ -643,112 +842,249 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (!(d > 0.0) || !std::isfinite(d))
   {
     vtkErrorMacro("The sample distance " << d << " is not positive and finite.");
-    return;
+    return 0.0;
   }
-  this->SampleDistanceLastRender = d;
-  if (!this->UpdateTables(context, vol, d))
+  return d;
+}
+
+bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
+{
+  if (!ren || !vol)
   {
-    return;
+    vtkErrorMacro("Render needs a renderer and a volume.");
+    return false;
+  }
+  if (this->GetNumberOfInputConnections(0) > 0)
+  {
+    this->GetInputAlgorithm(0, 0)->Update();
+  }
+  f.Input = vtkImageData::SafeDownCast(this->GetInput());
+  f.Scalars = this->ValidateScalars(f.Input);
+  if (!f.Scalars)
+  {
+    return false;
+  }
+  f.Blend = ToLayerBlend(this->BlendMode);
+  if (f.Blend < 0)
+  {
+    vtkErrorMacro("Blend mode " << this->BlendMode
+                                << " is not supported (the slice blend mode is not); nothing "
+                                   "is drawn.");
+    return false;
+  }
+  f.Context = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+  if (!f.Context || !vol->GetProperty())
+  {
+    vtkErrorMacro("vtkVDLSVolumeMapper needs an OpenGL render window and a volume property.");
+    return false;
+  }
+  f.Property = vol->GetProperty();
+  if (!this->CheckSettings(ren, vol))
+  {
+    return false;
+  }
+  int* vp = f.Viewport;
+  ren->GetTiledSizeAndOrigin(&vp[2], &vp[3], &vp[0], &vp[1]);
+  if (vp[2] < 1 || vp[3] < 1)
+  {
+    return false;
+  }
+  std::string error;
+  // The value mapping and range now; the texture itself once it is known to be read.
+  if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error, false))
+  {
+    vtkErrorMacro("Cannot render: " << error << ".");
+    return false;
   }
 
-  const int width = std::max(1, static_cast<int>(viewport[2] / this->ImageSampleDistance + 0.5));
-  const int height = std::max(1, static_cast<int>(viewport[3] / this->ImageSampleDistance + 0.5));
-  const std::array<int, 4> rect = frame.ProjectBox(box, width, height);
-  if (rect[2] <= rect[0] || rect[3] <= rect[1])
+  // Geometry, in double: index space (voxel (0,0,0) of the extent at 0) -> world -> clip.
+  f.Input->GetExtent(f.Extent);
+  f.Input->GetDimensions(f.Dims);
+  const int* e = f.Extent;
+  const int zeroExtent[6] = { 0, e[1] - e[0], 0, e[3] - e[2], 0, e[5] - e[4] };
+  f.VolumeMatrix = vdls::FromRowMajor(&vol->GetMatrix()->Element[0][0]);
+  f.IndexToPhysical = vdls::FromRowMajor(&f.Input->GetIndexToPhysicalMatrix()->Element[0][0]);
+  f.IndexToWorld = f.VolumeMatrix * f.IndexToPhysical *
+    glm::translate(glm::dmat4(1.0), glm::dvec3(e[0], e[2], e[4]));
+  vtkCamera* camera = ren->GetActiveCamera();
+  const double aspect = ren->GetTiledAspectRatio();
+  f.WorldToView = vdls::FromRowMajor(&camera->GetModelViewTransformMatrix()->Element[0][0]);
+  f.ViewToClip =
+    vdls::FromRowMajor(&camera->GetProjectionTransformMatrix(aspect, -1, 1)->Element[0][0]);
+  f.Box = vdls::PaddedIndexBox(zeroExtent);
+  if (!f.Rays.Set(f.IndexToWorld, f.WorldToView, f.ViewToClip, f.Box))
   {
-    return; // off screen
+    vtkErrorMacro("The volume's index-to-world matrix is singular (zero spacing?).");
+    return false;
   }
-  const int maxSamples = frame.MaximumSamples(box, d, 1 << 22);
+
+  f.SampleDistance = this->ComputeSampleDistance(f.Input, vol);
+  if (!(f.SampleDistance > 0.0))
+  {
+    return false;
+  }
+  this->SampleDistanceLastRender = f.SampleDistance;
+  if (!this->UpdateTables(f.Context, vol, f.SampleDistance))
+  {
+    return false;
+  }
+
+  const double isd = this->ImageSampleDistance > 0.0f ? this->ImageSampleDistance : 1.0;
+  f.Width = std::max(1, static_cast<int>(vp[2] / isd + 0.5));
+  f.Height = std::max(1, static_cast<int>(vp[3] / isd + 0.5));
+  f.Rect = f.Rays.ProjectBox(f.Box, f.Width, f.Height);
+  if (f.Rect[2] <= f.Rect[0] || f.Rect[3] <= f.Rect[1])
+  {
+    return false; // off screen
+  }
+  f.MaxSamples = f.Rays.MaximumSamples(f.Box, f.SampleDistance, 1 << 22);
 
   // Value scaling of the classification (VTK's integer normalisation when asked).
-  const int type = scalars->GetDataType();
-  double valueScale[2] = { 1.0, 0.0 };
+  const int type = f.Scalars->GetDataType();
   if (this->VTKCompatibleIntegerScaling)
   {
     if (type == VTK_UNSIGNED_CHAR || (type == VTK_CHAR && !VTK_TYPE_CHAR_IS_SIGNED))
     {
-      valueScale[0] = 256.0 / 255.0;
+      f.ValueScale[0] = 256.0 / 255.0;
     }
     else if (type == VTK_SIGNED_CHAR || type == VTK_CHAR)
     {
-      valueScale[0] = 128.0 / 127.0;
+      f.ValueScale[0] = 128.0 / 127.0;
     }
     else if (type == VTK_UNSIGNED_SHORT)
     {
-      valueScale[0] = 65536.0 / 65535.0;
+      f.ValueScale[0] = 65536.0 / 65535.0;
     }
     else if (type == VTK_SHORT)
     {
-      valueScale[0] = 32768.0 / 32767.0;
+      f.ValueScale[0] = 32768.0 / 32767.0;
     }
   }
-  std::vector<vdls::Box> hull;
-  bool eyeInside = false;
+  return true;
+}
+
+bool vtkVDLSVolumeMapper::SetUpClipping(vtkVolume* vtkNotUsed(vol), Frame& f)
+{
+  f.Clip = vdls::VolumeClip();
+  if (this->ClippingPlanes)
+  {
+    std::vector<vdls::WorldPlane> planes;
+    vtkCollectionSimpleIterator it;
+    this->ClippingPlanes->InitTraversal(it);
+    while (vtkPlane* plane = this->ClippingPlanes->GetNextPlane(it))
+    {
+      vdls::WorldPlane w;
+      plane->GetOrigin(&w.Origin[0]);
+      plane->GetNormal(&w.Normal[0]);
+      planes.push_back(w);
+    }
+    if (static_cast<int>(planes.size()) > MaximumClippingPlanes)
+    {
+      vtkErrorMacro("ClippingPlanes: " << planes.size() << " planes; at most "
+                                       << MaximumClippingPlanes
+                                       << " are supported. Nothing is drawn.");
+      return false;
+    }
+    f.Clip.AddWorldPlanes(planes, f.IndexToWorld);
+    if (f.Clip.DegeneratePlanes > 0)
+    {
+      this->WarnOnce("ClippingPlanes/zero normal",
+        "ClippingPlanes: a plane with a zero (or non-finite) normal or origin clips nothing; "
+        "it is left out.");
+    }
+  }
+  if (this->Cropping)
+  {
+    const glm::dmat4 dataToIndex = glm::inverse(f.IndexToPhysical *
+      glm::translate(glm::dmat4(1.0), glm::dvec3(f.Extent[0], f.Extent[2], f.Extent[4])));
+    f.Clip.AddCropping(
+      this->CroppingRegionPlanes, f.Input->GetBounds(), dataToIndex, this->CroppingRegionFlags);
+  }
+  if (f.Clip.Empty)
+  {
+    return false; // as VTK: invalid cropping planes, or no region kept, draw nothing
+  }
+  this->RaySetup->SetClipPlanes(f.Clip.Planes);
+  return true;
+}
+
+bool vtkVDLSVolumeMapper::SetUpHull(vtkVolume* vol, Frame& f)
+{
+  f.Hull.clear();
+  f.EyeInside = false;
   // (The regions are of the image's active point scalars: another rendered array skips
   // space leaping.)
   // Composite only: in the other modes every ray through the volume shows, even an empty
   // one (additive and average paint it opaque black; maximum classifies its largest value).
-  if (this->SpaceLeaping && scalars == input->GetPointData()->GetScalars() &&
-    blend == vtkVDLSLayerPass::COMPOSITE)
+  if (!this->SpaceLeaping || f.Scalars != f.Input->GetPointData()->GetScalars() ||
+    f.Blend != vtkVDLSLayerPass::COMPOSITE)
   {
-    if (!this->UpdateVisibleBoxes(input, vol, valueScale))
+    return true;
+  }
+  if (!this->UpdateVisibleBoxes(f.Input, vol, f.ValueScale))
+  {
+    return false;
+  }
+  if (this->VisibleBoxes.empty())
+  {
+    return false; // the transfer function leaves nothing visible
+  }
+  f.Hull.assign(this->VisibleBoxes.begin(), this->VisibleBoxes.end());
+  // The near plane inside a box: rays start there.
+  for (const auto& b : f.Hull)
+  {
+    if (NearPlaneMeetsBox(b, f.Rays.ClipToIndex, 1.0))
     {
-      return;
-    }
-    if (this->VisibleBoxes.empty())
-    {
-      return; // the transfer function leaves nothing visible
-    }
-    hull.assign(this->VisibleBoxes.begin(), this->VisibleBoxes.end());
-    // The near plane inside a box: rays start there.
-    for (const auto& b : hull)
-    {
-      if (NearPlaneMeetsBox(b, frame.ClipToIndex, 1.0))
-      {
-        eyeInside = true;
-        break;
-      }
+      f.EyeInside = true;
+      break;
     }
   }
-  this->RaySetup->SetHullBoxes(hull, eyeInside);
-  this->NumberOfProxyBoxesLastRender = static_cast<int>(hull.size());
-  vtkTextureObject* depth = this->CaptureDepth(ren, context, viewport);
+  return true;
+}
+
+bool vtkVDLSVolumeMapper::SetUpRays(vtkRenderer* ren, Frame& f)
+{
+  this->RaySetup->SetHullBoxes(f.Hull, f.EyeInside);
+  this->NumberOfProxyBoxesLastRender = static_cast<int>(f.Hull.size());
+  vtkTextureObject* depth = this->CaptureDepth(ren, f.Context, f.Viewport);
   // Rays of an eye inside the volume start where VTK's start: on the near plane pushed
   // inward by a thousandth of the clipping range (relative, so scale does not matter).
   double range[2];
-  camera->GetClippingRange(range);
+  ren->GetActiveCamera()->GetClippingRange(range);
   double nearNdc = -1.0;
-  if (NearPlaneMeetsBox(box, frame.ClipToIndex))
+  if (NearPlaneMeetsBox(f.Box, f.Rays.ClipToIndex))
   {
     const glm::dvec4 nearPoint =
-      viewToClip * glm::dvec4(0.0, 0.0, -(range[0] + 0.001 * (range[1] - range[0])), 1.0);
+      f.ViewToClip * glm::dvec4(0.0, 0.0, -(range[0] + 0.001 * (range[1] - range[0])), 1.0);
     nearNdc = std::min(1.0, std::max(-1.0, nearPoint.z / nearPoint.w));
   }
   this->RaySetup->SetJittering(this->UseJittering != 0);
   // A mirroring index-to-world map (negative spacing or determinant) swaps front and back
   // faces.
-  this->RaySetup->SetMirrored(glm::determinant(frame.IndexToWorldLinear) < 0.0);
-  if (!this->RaySetup->Render(context, frame, width, height, d, maxSamples, depth, nearNdc))
+  this->RaySetup->SetMirrored(glm::determinant(f.Rays.IndexToWorldLinear) < 0.0);
+  if (!this->RaySetup->Render(
+        f.Context, f.Rays, f.Width, f.Height, f.SampleDistance, f.MaxSamples, depth, nearNdc))
   {
     vtkErrorMacro("The ray set-up pass failed: this context lacks float render targets or "
                   "could not compile the VDLS shaders.");
-    return;
+    return false;
   }
-  std::vector<float> counts;
-  this->RaySetup->CountSamples(rect.data(), &counts);
+  this->RaySetup->CountSamples(f.Rect.data(), &f.Counts);
   float layers = 0;
-  for (float c : counts)
+  for (float c : f.Counts)
   {
     layers = std::max(layers, c);
   }
-  this->NumberOfLayersLastRender = static_cast<int>(layers);
-  if (layers <= 0)
-  {
-    return;
-  }
+  f.Layers = static_cast<int>(layers);
+  this->NumberOfLayersLastRender = f.Layers;
+  return f.Layers > 0;
+}
 
-  vtkVolumeProperty* prop = vol->GetProperty();
-  vtkVDLSLayerPass::Settings s;
+bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
+{
+  vtkVolumeProperty* prop = f.Property;
+  vtkVDLSLayerPass::Settings& s = f.Settings;
+  const int blend = f.Blend;
   s.BlendMode = blend;
   s.BackToFront = this->TraversalOrder == BACK_TO_FRONT;
   s.Shade = prop->GetShade(0) &&
@@ -760,11 +1096,15 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   s.EarlyRayTermination = this->EarlyRayTermination && !s.BackToFront &&
     (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE);
   s.TerminationAlpha = static_cast<float>(this->EarlyRayTerminationThreshold);
+  s.RegionTest = f.Clip.NeedsRegionTest;
+  for (int i = 0; i < 6; ++i)
+  {
+    s.RegionPlanes[i] = static_cast<float>(f.Clip.RegionPlanes[i]);
+  }
+  s.RegionFlags = f.Clip.RegionFlags;
   if (this->BrickSkipping && blend == vtkVDLSLayerPass::COMPOSITE)
   {
-    int bdims[3];
-    input->GetDimensions(bdims);
-    s.Occupancy = this->UpdateOccupancy(context, scalars, bdims, valueScale);
+    s.Occupancy = this->UpdateOccupancy(f.Context, f.Scalars, f.Dims, f.ValueScale);
     // Adaptive: with (nearly) every brick visible there is nothing to skip, only lookups.
     if (this->OccupiedBrickFraction > 0.9)
     {
@@ -773,7 +1113,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     s.BrickSize = static_cast<float>(this->BrickSize);
     for (int a = 0; a < 3; ++a)
     {
-      s.MaxIndex[a] = static_cast<float>(bdims[a] - 1);
+      s.MaxIndex[a] = static_cast<float>(f.Dims[a] - 1);
     }
   }
   if (this->PrecomputedGradients && blend == vtkVDLSLayerPass::COMPOSITE &&
@@ -781,18 +1121,16 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     // Value and gradient of the visible bricks in one atlas; every brick when brick
     // skipping is off.
-    int adims[3];
-    input->GetDimensions(adims);
     const int b = this->BrickSize;
+    const int* d = f.Dims;
     std::vector<unsigned char> visible = this->OccupancyBytes;
     if (!this->BrickSkipping || visible.empty())
     {
-      visible.assign(static_cast<size_t>((adims[0] + b - 1) / b) * ((adims[1] + b - 1) / b) *
-          ((adims[2] + b - 1) / b),
-        255);
+      visible.assign(
+        static_cast<size_t>((d[0] + b - 1) / b) * ((d[1] + b - 1) / b) * ((d[2] + b - 1) / b), 255);
     }
     std::string error;
-    if (this->GradientAtlas->Update(context, scalars, adims, this->Volume->GetValueToData(), b,
+    if (this->GradientAtlas->Update(f.Context, f.Scalars, d, this->Volume->GetValueToData(), b,
           visible, this->CompactGradients, error))
     {
       const vdls::GradientAtlas& layout = this->GradientAtlas->GetLayout();
@@ -807,12 +1145,12 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       for (int a = 0; a < 3; ++a)
       {
         s.InvAtlasDims[a] = 1.0f / static_cast<float>(layout.Dims[a]);
-        s.MaxIndex[a] = static_cast<float>(adims[a] - 1);
+        s.MaxIndex[a] = static_cast<float>(d[a] - 1);
       }
     }
     else
     {
-      vtkWarningMacro("Gradients computed on the fly: " << error << ".");
+      this->WarnOnce("PrecomputedGradients", "Gradients computed on the fly: " + error + ".");
     }
   }
   // Each volume texture only while the passes read it.
@@ -822,11 +1160,12 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   else
   {
-    this->GradientAtlas->ReleaseGraphicsResources(context);
-    if (!this->Volume->Update(context, input, scalars, error))
+    this->GradientAtlas->ReleaseGraphicsResources(f.Context);
+    std::string error;
+    if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error))
     {
       vtkErrorMacro("Cannot render: " << error << ".");
-      return;
+      return false;
     }
   }
   s.Volume = this->Volume->GetTexture();
@@ -843,31 +1182,36 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       t->SetMagnificationFilter(filter);
     }
   }
-  int dims[3];
-  input->GetDimensions(dims);
   for (int a = 0; a < 3; ++a)
   {
-    s.InvDims[a] = static_cast<float>(1.0 / dims[a]);
+    s.InvDims[a] = static_cast<float>(1.0 / f.Dims[a]);
   }
   // Texture value -> data value -> table coordinate (the normalised value, as VTK).
   const double* vd = this->Volume->GetValueToData();
-  const double v0 = vd[0] * valueScale[0], v1 = vd[1] * valueScale[0] + valueScale[1];
+  const double v0 = vd[0] * f.ValueScale[0], v1 = vd[1] * f.ValueScale[0] + f.ValueScale[1];
   const double lo = this->Table->GetRange()[0], hi = this->Table->GetRange()[1];
   s.ValueToData[0] = static_cast<float>(v0);
   s.ValueToData[1] = static_cast<float>(v1);
   s.ValueToTable[0] = static_cast<float>(v0 / (hi - lo));
   s.ValueToTable[1] = static_cast<float>((v1 - lo) / (hi - lo));
-  const double* spacing = input->GetSpacing();
+  return true;
+}
+
+void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, vtkVolume* vtkNotUsed(vol), Frame& f)
+{
+  vtkVolumeProperty* prop = f.Property;
+  vtkVDLSLayerPass::Settings& s = f.Settings;
+  const double* spacing = f.Input->GetSpacing();
   const double meanSpacing =
     (std::abs(spacing[0]) + std::abs(spacing[1]) + std::abs(spacing[2])) / 3.0;
   // Gradient opacity is measured in the image's own physical space (VTK's convention).
-  const glm::dmat3 physical(indexToPhysical);
+  const glm::dmat3 physical(f.IndexToPhysical);
   ToFloat3x3(glm::transpose(glm::inverse(physical)), s.GradientToPhysical);
   s.GradientRange[0] = static_cast<float>(meanSpacing / this->GradientTableRange);
   s.GradientRange[1] = 0.0f;
-  ToFloat3x3(frame.GradientIndexToView, s.GradientToView);
-  ToFloat3x3(frame.IndexToViewLinear, s.IndexToView);
-  const glm::dvec4 origin = frame.WorldToView * frame.IndexToWorld * glm::dvec4(0, 0, 0, 1);
+  ToFloat3x3(f.Rays.GradientIndexToView, s.GradientToView);
+  ToFloat3x3(f.Rays.IndexToViewLinear, s.IndexToView);
+  const glm::dvec4 origin = f.Rays.WorldToView * f.Rays.IndexToWorld * glm::dvec4(0, 0, 0, 1);
   for (int c = 0; c < 3; ++c)
   {
     s.IndexToViewOrigin[c] = static_cast<float>(origin[c]);
@@ -882,13 +1226,24 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   // Lights: headlights shine along each ray (their direction is the ray's, set per ray in
   // the shader, marked by a zero vector); other lights are directional, in view space.
+  s.LightDirection.clear();
+  s.LightDiffuse.clear();
+  s.LightSpecular.clear();
   vtkCollectionSimpleIterator lit;
   ren->GetLights()->InitTraversal(lit);
   while (vtkLight* light = ren->GetLights()->GetNextLight(lit))
   {
-    if (!light->GetSwitch() || s.NumberOfLights >= 6)
+    if (!light->GetSwitch())
     {
       continue;
+    }
+    if (s.NumberOfLights >= MaximumLights)
+    {
+      this->WarnOnce("lights",
+        "The renderer has more than " + std::to_string(MaximumLights) +
+          " lights switched on; the volume is shaded with the first " +
+          std::to_string(MaximumLights) + ".");
+      break;
     }
     const int l = s.NumberOfLights++;
     glm::dvec3 dir(0.0);
@@ -898,10 +1253,10 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
     else
     {
-      double p[3], f[3];
+      double p[3], fp[3];
       light->GetTransformedPosition(p);
-      light->GetTransformedFocalPoint(f);
-      dir = glm::dmat3(worldToView) * glm::dvec3(p[0] - f[0], p[1] - f[1], p[2] - f[2]);
+      light->GetTransformedFocalPoint(fp);
+      dir = glm::dmat3(f.WorldToView) * glm::dvec3(p[0] - fp[0], p[1] - fp[1], p[2] - fp[2]);
       dir = glm::length(dir) > 0 ? glm::normalize(dir) : glm::dvec3(0, 0, 1);
     }
     const double intensity = light->GetIntensity();
@@ -909,37 +1264,44 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const double* sc = light->GetSpecularColor();
     for (int c = 0; c < 3; ++c)
     {
-      s.LightDirection[3 * l + c] = static_cast<float>(dir[c]);
-      s.LightDiffuse[3 * l + c] = static_cast<float>(dc[c] * intensity);
-      s.LightSpecular[3 * l + c] = static_cast<float>(sc[c] * intensity);
-      s.Specular = s.Specular || (s.Ks > 0.0f && s.LightSpecular[3 * l + c] != 0.0f);
+      s.LightDirection.push_back(static_cast<float>(dir[c]));
+      s.LightDiffuse.push_back(static_cast<float>(dc[c] * intensity));
+      s.LightSpecular.push_back(static_cast<float>(sc[c] * intensity));
+      s.Specular = s.Specular || (s.Ks > 0.0f && s.LightSpecular.back() != 0.0f);
     }
   }
-  if (blend == vtkVDLSLayerPass::ISOSURFACE)
+  if (f.Blend == vtkVDLSLayerPass::ISOSURFACE)
   {
     vtkContourValues* iso = prop->GetIsoSurfaceValues();
-    s.NumberOfIsoValues = std::min(8, iso->GetNumberOfContours());
+    s.NumberOfIsoValues = iso->GetNumberOfContours();
+    s.IsoValues.clear();
     for (int i = 0; i < s.NumberOfIsoValues; ++i)
     {
-      s.IsoValues[i] = static_cast<float>(iso->GetValue(i));
+      s.IsoValues.push_back(static_cast<float>(iso->GetValue(i)));
     }
   }
-  if (blend == vtkVDLSLayerPass::AVERAGE)
+  if (f.Blend == vtkVDLSLayerPass::AVERAGE)
   {
     s.AverageRange[0] = static_cast<float>(std::max(-1e30, this->AverageIPScalarRange[0]));
     s.AverageRange[1] = static_cast<float>(std::min(1e30, this->AverageIPScalarRange[1]));
   }
-  if (!this->Layers->Prepare(context, width, height, s))
+}
+
+void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
+{
+  const vtkVDLSLayerPass::Settings& s = f.Settings;
+  if (!this->Layers->Prepare(f.Context, f.Width, f.Height, s))
   {
     vtkErrorMacro("Cannot prepare the layer passes (shader compilation or float targets).");
     return;
   }
   this->Layers->Clear();
+  const std::array<int, 4>& rect = f.Rect;
   const int lpp = this->LayersPerPass;
-  const int total = static_cast<int>(layers);
+  const int total = f.Layers;
   const int rw = rect[2] - rect[0], rh = rect[3] - rect[1];
   // Per-ray sample counts still to be evaluated; early ray termination zeroes them.
-  std::vector<float> live = counts;
+  std::vector<float> live = f.Counts;
   auto buildNodes = [&]()
   {
     std::vector<vdls::QuadtreeNode> n;
@@ -970,7 +1332,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const int passes = (total + lpp - 1) / lpp;
   for (int p = 0; p < passes; ++p)
   {
-    const int pass = s.BackToFront && blend == vtkVDLSLayerPass::COMPOSITE ? passes - 1 - p : p;
+    const int pass = s.BackToFront && f.Blend == vtkVDLSLayerPass::COMPOSITE ? passes - 1 - p : p;
     const int first = pass * lpp;
     if (s.EarlyRayTermination && p > 0 && p % this->TerminationCheckInterval == 0)
     {
@@ -1014,10 +1376,8 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // an upper bound when rays stop inside their segments.
   const double counted = this->Layers->CountEvaluatedSamples(rect.data());
   this->NumberOfSamplesLastRender = counted >= 0.0 ? counted : scheduled;
-  this->Layers->Resolve(viewport, this->RaySetup);
+  this->Layers->Resolve(f.Viewport, this->RaySetup);
   glFinish();
-  this->TimeToDraw =
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void vtkVDLSVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)

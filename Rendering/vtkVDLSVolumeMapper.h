@@ -2,37 +2,46 @@
  * @class   vtkVDLSVolumeMapper
  * @brief   Volume ray casting by View Dependent Layer Sampling (Chen, Peng, Bao 2006).
  *
- * A drop-in for vtkGPUVolumeRayCastMapper on vtkImageData point scalars (one component:
- * 8-, 16-, 32-bit integers, float, double). Every ray's samples are organised in layers:
- * a ray set-up pass rasterizes the proxy box into two float buffers, the layer sample
- * texture (entry point) and the delta vector texture (step and sample count); layer passes
- * then evaluate LayersPerPass layers of every ray per draw (segmented ray traversal), with
- * an early outside-volume test against each ray's sample count, and blending folds the
- * segments into the image (front-to-back by default).
+ * A vtkGPUVolumeRayCastMapper (so code typed on that class, vtkSmartVolumeMapper through the
+ * object-factory override, and ParaView take it) that is its own ray caster: no VTK volume
+ * shader. Input: vtkImageData point scalars, one component (8-, 16-, 32-bit integers,
+ * float, double). Every ray's samples are organised in layers: a ray set-up pass rasterizes
+ * the proxy box into two float buffers, the layer sample texture (entry point) and the
+ * delta vector texture (step and sample count); layer passes then evaluate LayersPerPass
+ * layers of every ray per draw (segmented ray traversal), with an early outside-volume test
+ * against each ray's sample count, and blending folds the segments into the image
+ * (front-to-back by default).
  *
  * Blend modes: composite (the paper's arbitrary filter), maximum, minimum, average (VTK's
  * opacity-weighted mean, or the paper's plain mean with PlainMean on), additive and
  * iso-surface. Classification, opacity correction, shading (ambient, diffuse, specular with
- * the renderer's lights), gradient opacity, interpolation type and sample placement follow
- * vtkGPUVolumeRayCastMapper so that swapping the class keeps the picture.
+ * the renderer's lights), gradient opacity, interpolation type, sample placement, clipping
+ * planes and cropping follow vtkGPUVolumeRayCastMapper so that swapping the class keeps the
+ * picture. Clipping planes and box-shaped cropping cut each ray on its own sample lattice
+ * (a plane moves no sample); other cropping flags add a per-sample region test.
  *
  * What it models is only what a scene needs: the volume is uploaded once per change, a
- * transfer-function edit rebuilds only the tables, a camera move redoes only the ray set-up,
- * and no gradient volume is stored (gradients are computed on the fly, and only when shading
- * or gradient opacity needs them).
+ * transfer-function edit rebuilds only the tables (and refreshes the gradient atlas in
+ * place), a camera move redoes only the ray set-up. Gradients are precomputed only for the
+ * visible bricks, and only when shading or gradient opacity needs them
+ * (PrecomputedGradients); otherwise they are computed on the fly.
  *
- * Not supported (an error, nothing drawn): cell scalars, multi-component scalars, non-image
- * input. Cropping and clipping planes are ignored.
+ * Settings of VTK's mapper, volume and property that it does not honour are reported once
+ * per mapper and setting with a warning that names the setting and says what is drawn
+ * instead (see the README's drop-in table); cell scalars, several components, vtkMultiVolume
+ * and the slice blend mode are errors (nothing drawn).
  */
 #ifndef vtkVDLSVolumeMapper_h
 #define vtkVDLSVolumeMapper_h
 
 #include "VDLSRenderingModule.h" // For export macro
-#include "vtkSmartPointer.h"     // For members
-#include "vtkVolumeMapper.h"
+#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkSmartPointer.h" // For members
 
 #include <array>  // For boxes
 #include <memory> // For the bricks
+#include <set>    // For the warnings given
+#include <string> // For the warnings given
 #include <vector> // For boxes
 
 class vtkHomoRegionFilter;
@@ -49,67 +58,41 @@ class vtkVDLSRaySetupPass;
 class vtkVDLSTransferFunctionTable;
 class vtkVDLSVolumeTexture;
 
-class VDLSRENDERING_EXPORT vtkVDLSVolumeMapper : public vtkVolumeMapper
+class VDLSRENDERING_EXPORT vtkVDLSVolumeMapper : public vtkGPUVolumeRayCastMapper
 {
 public:
   static vtkVDLSVolumeMapper* New();
-  vtkTypeMacro(vtkVDLSVolumeMapper, vtkVolumeMapper);
+  vtkTypeMacro(vtkVDLSVolumeMapper, vtkGPUVolumeRayCastMapper);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
   /**
-   * Distance between two samples of a ray, in world units (default 1). Used as given when
-   * AutoAdjustSampleDistances is off; with it on (the default, as in VTK) the distance is the
-   * smallest world spacing of the volume.
+   * Object-factory override, opt-in: after OverrideGPUVolumeRayCastMapper(true),
+   * vtkGPUVolumeRayCastMapper::New() returns a vtkVDLSVolumeMapper in this process (so
+   * vtkSmartVolumeMapper and ParaView's "Volume" representation render through VDLS);
+   * OverrideGPUVolumeRayCastMapper(false) restores VTK's mapper. Mappers made before the
+   * call keep their class. Setting the environment variable VDLS_OVERRIDE_GPU_MAPPER=1 turns
+   * it on when the library loads (the ParaView plugin's option).
    */
-  vtkSetClampMacro(SampleDistance, double, 1e-300, VTK_DOUBLE_MAX);
-  vtkGetMacro(SampleDistance, double);
-  vtkSetClampMacro(AutoAdjustSampleDistances, vtkTypeBool, 0, 1);
-  vtkGetMacro(AutoAdjustSampleDistances, vtkTypeBool);
-  vtkBooleanMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  static void OverrideGPUVolumeRayCastMapper(bool on);
+  static bool GetGPUVolumeRayCastMapperOverridden();
   ///@}
 
-  ///@{
   /**
-   * As vtkGPUVolumeRayCastMapper: with AutoAdjustSampleDistances off, lock the sample
-   * distance to the input spacing (vtkVolumeMapper::SpacingAdjustedSampleDistance); off by
-   * default.
+   * 1 when `window` is an OpenGL window that can run the VDLS passes (float render
+   * targets, 3D textures: OpenGL 3.2), as vtkSmartVolumeMapper asks.
    */
-  vtkSetClampMacro(LockSampleDistanceToInputSpacing, vtkTypeBool, 0, 1);
-  vtkGetMacro(LockSampleDistanceToInputSpacing, vtkTypeBool);
-  vtkBooleanMacro(LockSampleDistanceToInputSpacing, vtkTypeBool);
-  ///@}
+  int IsRenderSupported(vtkRenderWindow* window, vtkVolumeProperty* property) override;
+
+  /** Always (1, 1, 1): the volume is never resampled to fit a memory budget. */
+  void GetReductionRatio(double ratio[3]) override;
 
   ///@{
-  /**
-   * As vtkGPUVolumeRayCastMapper: offset each ray's first sample by a per-pixel
-   * pseudo-random fraction of a step (trades wood-grain artefacts for noise; off by
-   * default).
-   */
-  vtkSetClampMacro(UseJittering, vtkTypeBool, 0, 1);
-  vtkGetMacro(UseJittering, vtkTypeBool);
-  vtkBooleanMacro(UseJittering, vtkTypeBool);
+  /** RenderToImage is not supported: these warn and leave the image untouched. */
+  void GetDepthImage(vtkImageData*) override;
+  void GetColorImage(vtkImageData*) override;
   ///@}
 
-  ///@{
-  /**
-   * As vtkGPUVolumeRayCastMapper: the final colour is scaled by window and level,
-   * rgb' = rgb / window + (0.5 - level / window) alpha (defaults 1 and 0.5: unchanged).
-   */
-  vtkSetMacro(FinalColorWindow, float);
-  vtkGetMacro(FinalColorWindow, float);
-  vtkSetMacro(FinalColorLevel, float);
-  vtkGetMacro(FinalColorLevel, float);
-  ///@}
-
-  ///@{
-  /**
-   * Pixels per ray along each axis of the image (default 1: one ray per pixel; 2: a quarter
-   * of the rays, upsampled bilinearly).
-   */
-  vtkSetClampMacro(ImageSampleDistance, double, 0.25, 16.0);
-  vtkGetMacro(ImageSampleDistance, double);
-  ///@}
 
   ///@{
   /**
@@ -289,7 +272,6 @@ public:
   vtkGetMacro(NumberOfSamplesLastRender, double);
   vtkGetMacro(NumberOfPassesLastRender, int);
   vtkGetMacro(NumberOfLayersLastRender, int);
-  vtkGetMacro(TimeToDraw, double);
   vtkGetMacro(SampleDistanceLastRender, double);
   double GetTextureBytes() const;
   /**
@@ -320,8 +302,25 @@ protected:
   vtkVDLSVolumeMapper();
   ~vtkVDLSVolumeMapper() override;
 
+  // vtkGPUVolumeRayCastMapper's block-rendering hooks: Render() does all of it.
+  void PreRender(vtkRenderer*, vtkVolume*, double[6], double[2], int, unsigned int) override {}
+  void RenderBlock(vtkRenderer*, vtkVolume*, unsigned int) override {}
+  void PostRender(vtkRenderer*, int) override {}
+
   /** Checks the input; returns the scalars to render, or null after an error. */
-  vtkDataArray* ValidateInput(vtkImageData* input);
+  vtkDataArray* ValidateScalars(vtkImageData* input);
+
+  /**
+   * Warns once per setting of the mapper, volume, property and renderer that is not
+   * honoured; returns false (after an error) where drawing anyway would mislead.
+   */
+  bool CheckSettings(vtkRenderer* ren, vtkVolume* vol);
+
+  /** A vtkWarningMacro naming `setting`, once per mapper and setting. */
+  void WarnOnce(const std::string& setting, const std::string& message);
+
+  /** The world sample distance of this frame (VTK's rules), or <= 0 after an error. */
+  double ComputeSampleDistance(vtkImageData* input, vtkVolume* vol);
 
   /** Rebuilds the classification tables when the property or the sample distance changed. */
   bool UpdateTables(vtkOpenGLRenderWindow* context, vtkVolume* vol, double sampleDistance);
@@ -343,13 +342,21 @@ protected:
   vtkTextureObject* CaptureDepth(
     vtkRenderer* ren, vtkOpenGLRenderWindow* context, const int viewport[4]);
 
-  double SampleDistance = 1.0;
-  vtkTypeBool LockSampleDistanceToInputSpacing = 0;
-  vtkTypeBool UseJittering = 0;
-  float FinalColorWindow = 1.0f;
-  float FinalColorLevel = 0.5f;
-  vtkTypeBool AutoAdjustSampleDistances = 1;
-  double ImageSampleDistance = 1.0;
+  /** What one frame computes once and its steps share (defined in the .cxx). */
+  struct Frame;
+
+  ///@{
+  /** The steps of Render(), in order. Each returns false when nothing is to be drawn. */
+  bool SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f);
+  bool SetUpClipping(vtkVolume* vol, Frame& f);
+  bool SetUpHull(vtkVolume* vol, Frame& f);
+  bool SetUpRays(vtkRenderer* ren, Frame& f);
+  bool SetUpAccelerations(Frame& f);
+  void SetUpShading(vtkRenderer* ren, vtkVolume* vol, Frame& f);
+  void DrawLayerPasses(Frame& f);
+  ///@}
+
+  double SampleDistanceLastRender = 0;
   int LayersPerPass = 128;
   int TraversalOrder = FRONT_TO_BACK;
   bool PlainMean = false;
@@ -375,13 +382,36 @@ protected:
   double NumberOfSamplesLastRender = 0;
   int NumberOfPassesLastRender = 0;
   int NumberOfLayersLastRender = 0;
-  double TimeToDraw = 0;
-  double SampleDistanceLastRender = 0;
   int NumberOfTableBuilds = 0;
 
 private:
   vtkVDLSVolumeMapper(const vtkVDLSVolumeMapper&) = delete;
   void operator=(const vtkVDLSVolumeMapper&) = delete;
+
+  /** What the classification tables were built for. */
+  struct TableKey
+  {
+    double SampleDistance = 0;
+    int BlendMode = -1;
+    double Range[2] = { 0, 0 };
+    int Interpolation = -1;
+    bool GradientOpacity = false;
+    bool operator==(const TableKey& o) const;
+  };
+  /** What the visible homo-region boxes were merged for. */
+  struct BoxesKey
+  {
+    int Budget = 0;
+    double ValueScale[2] = { 0, 0 };
+    bool operator==(const BoxesKey& o) const;
+  };
+  /** What the brick occupancy texture was classified for. */
+  struct OccupancyKey
+  {
+    int TableBuild = -1;
+    int BrickSize = 0;
+    bool operator==(const OccupancyKey& o) const;
+  };
 
   vtkSmartPointer<vtkVDLSVolumeTexture> Volume;
   vtkSmartPointer<vtkVDLSRaySetupPass> RaySetup;
@@ -390,23 +420,21 @@ private:
   vtkSmartPointer<vtkTextureObject> ColorTable;
   vtkSmartPointer<vtkTextureObject> GradientOpacityTable;
   vtkSmartPointer<vtkTextureObject> Depth;
-  bool WarnedMultisampledDepth = false;
+  std::set<std::string> Warned; // settings already reported
   vtkSmartPointer<vtkHomoRegionFilter> Regions;
-  vtkMTimeType RegionsTime = 0;
   vtkMTimeType BoxesTime = 0;
-  double BoxesKey[3] = { 0, 0, 0 };
+  BoxesKey VisibleBoxesKey;
   std::vector<std::array<double, 6>> VisibleBoxes;
   std::unique_ptr<vdls::BrickMap> Bricks;
   vtkDataArray* BricksArray = nullptr;
   vtkMTimeType BricksTime = 0;
-  int OccupancyKey[2] = { -1, -1 }; // table builds, brick size
+  OccupancyKey OccupancyBuiltFor;
   vtkSmartPointer<vtkTextureObject> Occupancy;
   std::vector<unsigned char> OccupancyBytes; // per brick, 255: visible
   double OccupiedBrickFraction = 1.0;
   vtkSmartPointer<vtkVDLSGradientAtlasTexture> GradientAtlas;
   vtkMTimeType TableBuildTime = 0;
-  double TableKey[6] = { 0, 0, 0, 0, 0, 0 };
-  double ValueToTable[2] = { 1, 0 };
+  TableKey TablesBuiltFor;
   double GradientTableRange = 1;
 };
 

@@ -15,6 +15,8 @@
 // VDLS_ATLAS: composite rays read value and gradient of the visible bricks from one atlas
 // (vdlsGradientAtlas.h), through a page per brick; empty pages are skipped as VDLS_BRICKS.
 // VDLS_ATLAS_PACKED: its gradients are bytes on a per-brick scale (Byte8).
+// VDLS_REGION_TEST: cropping that is not a box: samples outside the kept regions are
+// skipped (box-shaped cropping and clipping planes are cut by the ray set-up instead).
 
 in vec2 texCoord;
 uniform sampler2D u_entry;
@@ -37,10 +39,10 @@ uniform float u_ka;
 uniform float u_kd;
 uniform float u_ks;
 uniform float u_specularPower;
-uniform vec3 u_lightDirection[6]; // view space, pointing from the surface to the light
-uniform vec3 u_lightDiffuse[6];
-uniform vec3 u_lightSpecular[6];
-uniform float u_isoValues[8];
+uniform vec3 u_lightDirection[VDLS_LIGHT_SLOTS]; // view space, from the surface to the light
+uniform vec3 u_lightDiffuse[VDLS_LIGHT_SLOTS];
+uniform vec3 u_lightSpecular[VDLS_LIGHT_SLOTS];
+uniform float u_isoValues[VDLS_ISO_SLOTS];
 uniform int u_numberOfIsoValues;
 uniform float u_averageRange[2];
 #if VDLS_ATLAS
@@ -84,6 +86,22 @@ int layersToLeave(vec3 p, vec3 dv, vec3 brick)
 #else
   return int(stepsOutOfBrick(p, dv, brick)) - 1;
 #endif
+}
+#endif
+#if VDLS_REGION_TEST
+uniform vec3 u_regionLo; // index-space cropping planes, lo < hi
+uniform vec3 u_regionHi;
+uniform int u_regionFlags; // bit cx + 3 cy + 9 cz: region kept
+// Whether VTK's cropping drops the sample at p (region 0 below lo, 1 between, 2 above).
+bool cropped(vec3 p)
+{
+  ivec3 c = ivec3(greaterThanEqual(p, u_regionLo)) + ivec3(greaterThanEqual(p, u_regionHi));
+  return ((u_regionFlags >> (c.x + 3 * c.y + 9 * c.z)) & 1) == 0;
+}
+#else
+bool cropped(vec3 p)
+{
+  return false;
 }
 #endif
 #if VDLS_TERMINATION
@@ -194,8 +212,9 @@ void main()
 #if VDLS_BLEND == 0 || VDLS_BLEND == 5
   vec4 acc = vec4(0.0);
 #if VDLS_BLEND == 5
-  float previous = sampleValue(entry + float(u_firstLayer - 1) * dv.xyz);
-  bool havePrevious = u_firstLayer > 0 && !isnan(previous);
+  vec3 previousPosition = entry + float(u_firstLayer - 1) * dv.xyz;
+  float previous = sampleValue(previousPosition);
+  bool havePrevious = u_firstLayer > 0 && !isnan(previous) && !cropped(previousPosition);
   evaluated += 1.0;
 #endif
 #if VDLS_BACK_TO_FRONT && VDLS_BLEND == 0
@@ -205,6 +224,15 @@ void main()
 #endif
   {
     vec3 p = entry + float(k) * dv.xyz; // direct positions: no drift over layers
+#if VDLS_REGION_TEST
+    if (cropped(p))
+    {
+#if VDLS_BLEND == 5
+      havePrevious = false;
+#endif
+      continue;
+    }
+#endif
 #if VDLS_ATLAS && VDLS_BLEND == 0
     // Value and gradient from the brick's page; an empty page is skipped to its faces.
     vec3 q = clamp(p, vec3(0.0), u_maxIndex);
@@ -333,8 +361,9 @@ void main()
 #endif
   for (int k = u_firstLayer; k < end; ++k)
   {
-    float v = sampleValue(entry + float(k) * dv.xyz);
-    if (!isnan(v))
+    vec3 p = entry + float(k) * dv.xyz;
+    float v = sampleValue(p);
+    if (!isnan(v) && !cropped(p))
     {
 #if VDLS_BLEND == 1
       extreme = max(extreme, v);
@@ -353,8 +382,9 @@ void main()
   vec4 sum = vec4(0.0);
   for (int k = u_firstLayer; k < end; ++k)
   {
-    float v = sampleValue(entry + float(k) * dv.xyz);
-    if (isnan(v))
+    vec3 p = entry + float(k) * dv.xyz;
+    float v = sampleValue(p);
+    if (isnan(v) || cropped(p))
     {
       continue;
     }

@@ -34,6 +34,12 @@ uniform int u_useHull;
 uniform int u_hullFromNear;
 uniform sampler2D u_hullEntry;
 uniform sampler2D u_hullExit;
+// Clipping planes and box-shaped cropping: index-space half-spaces dot(xyz, p) + w >= 0.
+// Their intersection with the ray is one interval; samples outside it are dropped, the
+// others stay where they were (the lattice is the volume's, not the planes').
+#if VDLS_CLIP_PLANES > 0
+uniform vec4 u_clipPlanes[VDLS_CLIP_PLANES];
+#endif
 
 vec3 unproject(vec2 ndc, float z)
 {
@@ -87,6 +93,40 @@ void main()
     float len = (min(tExit, tOpaque) - tEntry) * worldLength;
     kLast = max(floor(len / u_sampleDistance), 1.0);
   }
+  // Lattice: sample k lies at tEntry + (k + jitter) stepT, jitter in (-1, 0].
+  float jitter = 0.0;
+  if (u_jitter != 0)
+  {
+    // A per-pixel hash in [0, 1): the lattice starts that fraction of a step past the entry.
+    jitter = fract(sin(dot(gl_FragCoord.xy, vec2(12.9898, 78.233))) * 43758.5453) - 1.0;
+  }
+#if VDLS_CLIP_PLANES > 0
+  if (kLast >= kFirst)
+  {
+    float tIn = -1e30;
+    float tOut = 1e30;
+    for (int i = 0; i < VDLS_CLIP_PLANES; ++i)
+    {
+      float rate = dot(u_clipPlanes[i].xyz, dir);
+      float at0 = dot(u_clipPlanes[i].xyz, a) + u_clipPlanes[i].w;
+      if (rate > 0.0)
+      {
+        tIn = max(tIn, -at0 / rate);
+      }
+      else if (rate < 0.0)
+      {
+        tOut = min(tOut, -at0 / rate);
+      }
+      else if (at0 < 0.0)
+      {
+        tOut = -1e30; // parallel to the plane, on the clipped side
+      }
+    }
+    float stepT = u_sampleDistance / worldLength;
+    kFirst = max(kFirst, ceil((tIn - tEntry) / stepT - jitter));
+    kLast = min(kLast, floor((tOut - tEntry) / stepT - jitter));
+  }
+#endif
   if (u_useHull != 0 && kLast >= kFirst)
   {
     float zx = texture(u_hullExit, uv).r;
@@ -111,12 +151,7 @@ void main()
     }
   }
   float n = kLast >= kFirst ? min(kLast - kFirst + 1.0, float(u_maxSamples)) : 0.0;
-  float offset = kFirst;
-  if (u_jitter != 0)
-  {
-    // A per-pixel hash in [0, 1): the lattice starts that fraction of a step past the entry.
-    offset += fract(sin(dot(gl_FragCoord.xy, vec2(12.9898, 78.233))) * 43758.5453) - 1.0;
-  }
+  float offset = kFirst + jitter;
   gl_FragData[0] = vec4(a + tEntry * dir + offset * step, 1.0);
   gl_FragData[1] = vec4(step, n);
 }
