@@ -75,3 +75,5 @@ if (TEST VDLSPlugin.VolumeRepresentationMPI)
   set_tests_properties(VDLSPlugin.VolumeRepresentationMPI PROPERTIES
     FIXTURES_REQUIRED VDLSPluginSerialPicture)
 endif ()
+
+vdls_add_plugin_test(VDLSPlugin.ParaViewDropIn 1 TestVDLSParaViewDropIn.py)

@@ -10,3 +10,7 @@ vdls_add_python_test(VDLSRendering.TestVDLSAccelerations
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSAccelerations.py")
 vdls_add_python_test(VDLSRendering.TestVDLSExtremes
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSExtremes.py" TIMEOUT 300)
+vdls_add_python_test(VDLSRendering.TestVDLSClipping
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSClipping.py" TIMEOUT 300)
+vdls_add_python_test(VDLSRendering.TestVDLSOverride
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSOverride.py")

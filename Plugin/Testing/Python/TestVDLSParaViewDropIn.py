@@ -1,0 +1,93 @@
+"""ParaView with VDLS as a drop-in (pvpython):
+
+- "VDLS Volume" honours the representation's crop box (Cropping, CroppingOrigin,
+  CroppingScale, as ParaView's "Volume" does): the cropped picture matches ParaView's
+  cropped "Volume" and differs from the uncropped one;
+- with the object-factory override (vdls.override_gpu_mapper(), or the plugin's option, the
+  environment variable VDLS_OVERRIDE_GPU_MAPPER=1 checked in a second pvpython), ParaView's
+  own "Volume" representation, with all of its controls, renders through VDLS: its picture
+  is VDLS's at VTK's settings (close to VTK's, not identical), and undoing the override gives
+  VTK's picture again, to the pixel.
+
+usage: TestVDLSParaViewDropIn.py <VDLS.so>
+"""
+
+import os
+import shutil
+import subprocess
+import sys
+
+import vdls_plugin_testing as pt
+import vdls_testing as t
+from paraview import simple
+
+VOLUME_PSNR = 35.0  # "VDLS Volume" against ParaView's "Volume" (as TestVDLSVolumeRepresentation)
+
+pt.load_plugin(globals())
+import vdls  # noqa: E402
+
+failures = []
+
+
+def check(ok, message):
+    print(("  ok      " if ok else "  FAILED  ") + message)
+    if not ok:
+        failures.append(message)
+
+
+def picture(representation, crop=False, tag=""):
+    wavelet, view, display = pt.volume_scene(representation)
+    if crop:
+        # A box over part of the wavelet: the representation turns origin + extent x scale
+        # into the mapper's cropping planes.
+        display.UseCropping = 1
+        display.CroppingOrigin = [-20.0, -25.0, -31.0]
+        display.CroppingScale = [0.6, 0.7, 0.55]
+    name = "ParaViewDropIn.%s%s%s.png" % (representation.replace(" ", ""), ".crop" if crop else "",
+                                          tag)
+    image = t.read_png(pt.screenshot(view, os.path.join(pt.OUTPUT_DIR, name)))
+    simple.Delete(display)
+    simple.Delete(view)
+    simple.Delete(wavelet)
+    return image
+
+
+print("crop box")
+vtk_crop = picture("Volume", crop=True)
+vdls_crop = picture("VDLS Volume", crop=True)
+vdls_full = picture("VDLS Volume")
+p = t.psnr(vdls_crop, vtk_crop)
+check(p >= VOLUME_PSNR, "cropped 'VDLS Volume' against cropped 'Volume': %.2f dB (>= %.0f)"
+      % (p, VOLUME_PSNR))
+p = t.psnr(vdls_crop, vdls_full)
+check(p < 30.0, "the crop box changes the picture (%.2f dB from uncropped)" % p)
+
+print("object-factory override")
+vtk_volume = picture("Volume")
+vdls.override_gpu_mapper()
+overridden = picture("Volume", tag=".override")
+vdls.override_gpu_mapper(False)
+restored = picture("Volume", tag=".restored")
+# The overriding mapper gets every setting VTK's got (through vtkMultiBlockVolumeMapper and
+# vtkSmartVolumeMapper: the sample distance locked to the spacing, where "VDLS Volume"
+# samples at the spacing), so its picture is VDLS's at VTK's settings: near VTK's, not it.
+p = t.psnr(overridden, vtk_volume)
+check(VOLUME_PSNR <= p < float("inf"),
+      "'Volume' with the override is drawn by VDLS at VTK's settings: %.2f dB from VTK's "
+      "'Volume' (>= %.0f, not identical)" % (p, VOLUME_PSNR))
+check(t.psnr(restored, vtk_volume) == float("inf"), "undone, 'Volume' is VTK's picture again")
+
+# The plugin's option: the environment variable, in a fresh pvpython that loads the plugin.
+code = ("import sys; from paraview import simple; simple.LoadPlugin(sys.argv[1], remote=False); "
+        "import vtk; print(vtk.vtkGPUVolumeRayCastMapper().GetClassName())")
+out = subprocess.run([shutil.which("pvpython") or "pvpython", "-c", code, sys.argv[1]],
+                     env=dict(os.environ, VDLS_OVERRIDE_GPU_MAPPER="1"),
+                     capture_output=True, text=True)
+lines = out.stdout.strip().splitlines()
+name = lines[-1] if lines else out.stderr[-300:]
+check(name == "vtkVDLSVolumeMapper",
+      "VDLS_OVERRIDE_GPU_MAPPER=1 with the plugin loaded: vtkGPUVolumeRayCastMapper() is %s" % name)
+
+if failures:
+    pt.fail("; ".join(failures))
+print("OK")

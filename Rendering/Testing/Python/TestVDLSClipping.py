@@ -1,0 +1,173 @@
+"""Clipping planes and cropping, as a scene written for vtkGPUVolumeRayCastMapper uses them:
+the same picture as VTK's (PSNR >= 40 dB), the accelerations exact under every cut
+(all on against all off >= 50 dB), and the cuts' exact properties (a plane moves no sample,
+invalid crop planes draw nothing) checked to the pixel."""
+
+import vtk
+
+import vdls
+import vdls_testing as t
+from vdls import phantoms, scenes
+
+failures = []
+
+
+def check(ok, message):
+    print(("  ok      " if ok else "  FAILED  ") + message)
+    if not ok:
+        failures.append(message)
+
+
+IMAGE = phantoms.ct_head((48, 52, 44), spacing=(1.0, 0.9, 1.2))
+B = IMAGE.GetBounds()
+C = [0.5 * (B[0] + B[1]), 0.5 * (B[2] + B[3]), 0.5 * (B[4] + B[5])]
+L = [B[1] - B[0], B[3] - B[2], B[5] - B[4]]
+# Cropping planes at about a third and two thirds of each axis (data coordinates).
+THIRDS = [B[0] + 0.3 * L[0], B[0] + 0.7 * L[0], B[2] + 0.35 * L[1], B[2] + 0.65 * L[1],
+          B[4] + 0.3 * L[2], B[4] + 0.72 * L[2]]
+
+
+def plane(origin, normal):
+    p = vtk.vtkPlane()
+    p.SetOrigin(*origin)
+    p.SetNormal(*normal)
+    return p
+
+
+def render(mapper_class, planes=(), crop=None, blend="composite", inside=False,
+           accelerations=True, camera=None, size=112):
+    mapper = mapper_class()
+    mapper.AutoAdjustSampleDistancesOff()
+    mapper.SetSampleDistance(0.5)
+    if not accelerations:
+        # The exact accelerations (the gradient atlas is an encoding, on in both: its
+        # accuracy is TestVDLSAccelerations' subject).
+        for name in ("SpaceLeaping", "BrickSkipping", "ScreenQuadtree", "EarlyRayTermination"):
+            getattr(mapper, "Set" + name)(False)
+    for p in planes:
+        mapper.AddClippingPlane(p)
+    if crop is not None:
+        region, flags = crop
+        mapper.CroppingOn()
+        mapper.SetCroppingRegionPlanes(*region)
+        mapper.SetCroppingRegionFlags(flags)
+    win, ren, vol = scenes.make_scene(mapper, IMAGE, blend=blend, size=size, inside=inside)
+    if camera:
+        camera(ren.GetActiveCamera())
+        ren.ResetCameraClippingRange()
+    return t.to_numpy(t.capture(win)), mapper
+
+
+def background():
+    win, ren, vol = scenes.make_scene(vdls.vtkVDLSVolumeMapper(), IMAGE, size=112)
+    vol.VisibilityOff()
+    return t.to_numpy(t.capture(win))
+
+
+def compare(name, **scene):
+    """VDLS against VTK's GPU mapper (>= 40 dB) and against itself without accelerations
+    (>= 50 dB) on one scene."""
+    ref, _ = render(vtk.vtkGPUVolumeRayCastMapper, **scene)
+    img, mapper = render(vdls.vtkVDLSVolumeMapper, **scene)
+    plain, _ = render(vdls.vtkVDLSVolumeMapper, accelerations=False, **scene)
+    p, q = t.psnr(img, ref), t.psnr(img, plain)
+    check(p >= 40.0, "%s: %.2f dB against vtkGPUVolumeRayCastMapper (>= 40)" % (name, p))
+    check(q >= 50.0, "%s: accelerations on against off %.2f dB (>= 50)" % (name, q))
+    return img, mapper
+
+
+print("clipping planes")
+full, _ = render(vdls.vtkVDLSVolumeMapper)
+one, m1 = compare("1 plane", planes=[plane(C, (1, 0.3, 0.2))])
+check(t.psnr(one, full) < 30.0, "1 plane changes the picture (%.1f dB from unclipped)"
+      % t.psnr(one, full))
+compare("3 planes", planes=[plane(C, (1, 0, 0)), plane(C, (0, -1, 0)),
+                            plane((C[0], C[1], C[2] + 0.2 * L[2]), (0.2, 0.1, -1))])
+six = [plane((B[0] + 0.15 * L[0], 0, 0), (1, 0, 0)), plane((B[1] - 0.1 * L[0], 0, 0), (-1, 0, 0)),
+       plane((0, B[2] + 0.2 * L[1], 0), (0, 1, 0)), plane((0, B[3] - 0.25 * L[1], 0), (0, -1, 0)),
+       plane((0, 0, B[4] + 0.1 * L[2]), (0, 0, 1)), plane((0, 0, B[5] - 0.3 * L[2]), (0, 0, -1))]
+compare("6 planes", planes=six)
+compare("9 planes (more than VTK's 8 are honoured by VDLS; VTK's first 8 here)",
+        planes=six[:6] + [plane(C, (1, 1, 0)), plane(C, (-1, 1, 0.5))])
+
+
+def look_along_x(cam):
+    cam.SetFocalPoint(*C)
+    cam.SetPosition(C[0] - 3 * L[0], C[1], C[2])
+    cam.SetViewUp(0, 0, 1)
+
+
+# A plane containing the view direction (the camera looks along x; the plane's normal is y):
+# rays in it graze it, half of the image is cut.
+compare("plane parallel to the view rays", planes=[plane(C, (0, 1, 0))], camera=look_along_x)
+
+
+def eye_on_plane(cam):
+    look_along_x(cam)
+    cam.Azimuth(20)
+
+
+# A plane through the eye position, at an angle to the view direction.
+def eye_plane():
+    win, ren, vol = scenes.make_scene(vdls.vtkVDLSVolumeMapper(), IMAGE, size=112)
+    eye_on_plane(ren.GetActiveCamera())
+    return plane(ren.GetActiveCamera().GetPosition(), (0.3, 1, 0.2))
+
+
+compare("plane through the eye", planes=[eye_plane()], camera=eye_on_plane)
+compare("camera inside, 1 plane", planes=[plane(C, (0, 0.4, 1))], inside=True)
+for blend in ("maximum", "minimum", "average", "additive", "isosurface"):
+    compare("1 plane, %s" % blend, planes=[plane(C, (1, 0.3, 0.2))], blend=blend)
+
+# A plane moves no sample: one that keeps the whole volume gives the unclipped picture.
+keep_all, _ = render(vdls.vtkVDLSVolumeMapper, planes=[plane((B[0] - 1, 0, 0), (1, 0.2, 0))])
+check(t.psnr(keep_all, full) == float("inf"),
+      "a plane keeping the whole volume leaves the picture unchanged (%.2f dB)"
+      % t.psnr(keep_all, full))
+bg = background()
+none, m = render(vdls.vtkVDLSVolumeMapper, planes=[plane((B[0] - 1, 0, 0), (-1, 0, 0))])
+check(t.psnr(none, bg) == float("inf") and m.GetNumberOfSamplesLastRender() == 0,
+      "a plane whose kept side misses the volume draws nothing (%d samples)"
+      % m.GetNumberOfSamplesLastRender())
+check(m1.GetNumberOfSamplesLastRender() > 0, "the clipped scene evaluated %d samples"
+      % m1.GetNumberOfSamplesLastRender())
+
+print("cropping")
+named = (("sub-volume", 0x0002000), ("fence", 0x2ebfeba), ("inverted fence", 0x5140145),
+         ("cross", 0x0417410), ("inverted cross", 0x7be8bef),
+         ("arbitrary: corners", 0x4000001 | 0x0000004 | 0x1000000),
+         ("arbitrary: an L of slabs", 0x00001ff | 0x0492492))
+images = {}
+for name, flags in named:
+    images[name], _ = compare("crop %s" % name, crop=(THIRDS, flags))
+compare("crop sub-volume, camera inside", crop=(THIRDS, 0x0002000), inside=True)
+compare("crop fence, camera inside", crop=(THIRDS, 0x2ebfeba), inside=True)
+for blend in ("maximum", "minimum", "average", "additive", "isosurface"):
+    compare("crop fence, %s" % blend, crop=(THIRDS, 0x2ebfeba), blend=blend)
+# The front of the head is opaque: cropping it away shows what early termination, the hull
+# and the bricks had hidden before.
+front = [B[0] - 1, B[1] + 1, B[2] - 1, B[3] + 1, B[4] - 1, B[5] + 1]
+compare("crop with planes and flags together", planes=[plane(C, (0, 0, 1))],
+        crop=(THIRDS, 0x2ebfeba))
+
+# Box-shaped flags are a box clip: the same picture as six clipping planes of the box.
+box_planes = [plane((THIRDS[0], 0, 0), (1, 0, 0)), plane((THIRDS[1], 0, 0), (-1, 0, 0)),
+              plane((0, THIRDS[2], 0), (0, 1, 0)), plane((0, THIRDS[3], 0), (0, -1, 0)),
+              plane((0, 0, THIRDS[4]), (0, 0, 1)), plane((0, 0, THIRDS[5]), (0, 0, -1))]
+as_planes, _ = render(vdls.vtkVDLSVolumeMapper, planes=box_planes)
+p = t.psnr(images["sub-volume"], as_planes)
+check(p >= 60.0, "sub-volume crop against the six planes of its box: %.2f dB (>= 60)" % p)
+# Invalid planes (xmin >= xmax) draw nothing, as in VTK; so do flags that keep no region.
+invalid = list(THIRDS)
+invalid[0], invalid[1] = invalid[1], invalid[0]
+img, m = render(vdls.vtkVDLSVolumeMapper, crop=(invalid, 0x0002000))
+check(t.psnr(img, bg) == float("inf"), "invalid crop planes draw nothing")
+img, m = render(vdls.vtkVDLSVolumeMapper, crop=(THIRDS, 0))
+check(t.psnr(img, bg) == float("inf"), "crop flags 0 draw nothing")
+# Planes outside the bounds are clamped to them: a crop box larger than the volume keeps it.
+img, _ = render(vdls.vtkVDLSVolumeMapper, crop=(front, 0x0002000))
+check(t.psnr(img, full) == float("inf"), "a crop box around the volume keeps all of it")
+
+if failures:
+    t.fail("%d check(s) failed:\n  " % len(failures) + "\n  ".join(failures))
+print("all clipping and cropping checks passed")
