@@ -14,3 +14,5 @@ vdls_add_python_test(VDLSRendering.TestVDLSClipping
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSClipping.py" TIMEOUT 300)
 vdls_add_python_test(VDLSRendering.TestVDLSOverride
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSOverride.py")
+vdls_add_python_test(VDLSRendering.TestVDLSSettings
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSSettings.py")
