@@ -24,6 +24,8 @@ Scenes (all shaded composite, linear interpolation, 512x512 by default):
   colour map and opacity for |f| > 0.35;
 * ``ct128`` and ``ct256x225``: the CT-like phantom (vdls.phantoms.ct_head_array, 128^3 and
   256x256x225 uint8) with vdls.scenes.ct_transfer_functions;
+* ``ct128clip`` and ``ct128crop``: ct128 with two oblique clipping planes, and with VTK's
+  fence cropping (every mapper gets the same cut);
 * ``blobs128``: sparse Gaussian blobs, 128^3 uint8 (vdls.phantoms.blobs_array);
 * ``mni152``: the MNI152 ICBM 2009a nonlinear symmetric 1 mm T1 template, 197x233x189 uint8,
   read out of the nilearn wheel from PyPI with vtkNIFTIImageReader (mni_template.py, shared
@@ -187,9 +189,34 @@ def load_mni_image(cache):
 
 
 class Scene:
-    def __init__(self, name, title, make, prop, note, up_axis=1):
+    def __init__(self, name, title, make, prop, note, up_axis=1, cut=None):
         self.name, self.title, self.make, self.prop, self.note = name, title, make, prop, note
         self.up_axis = up_axis
+        self.cut = cut  # cut(mapper, image): clipping planes or cropping, on every mapper
+
+
+def clip_oblique(mapper, image):
+    """Two clipping planes through the centre, opening the volume to the camera."""
+    b = image.GetBounds()
+    c = [0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])]
+    for normal in ((1.0, 0.2, 0.5), (-0.3, -1.0, 0.4)):
+        p = vtk.vtkPlane()
+        p.SetOrigin(*c)
+        p.SetNormal(*normal)
+        mapper.AddClippingPlane(p)
+
+
+def crop_fence(mapper, image):
+    """VTK's fence cropping over planes at 30% and 70% of each axis (a per-sample region
+    test in VDLS)."""
+    b = image.GetBounds()
+    planes = []
+    for a in range(3):
+        planes += [b[2 * a] + 0.3 * (b[2 * a + 1] - b[2 * a]),
+                   b[2 * a] + 0.7 * (b[2 * a + 1] - b[2 * a])]
+    mapper.CroppingOn()
+    mapper.SetCroppingRegionPlanes(*planes)
+    mapper.SetCroppingRegionFlagsToFence()
 
 
 def scene_list(args):
@@ -219,6 +246,14 @@ def scene_list(args):
             ct_big[2], ct_big[1], ct_big[0]),
             img(lambda: phantoms.ct_head_array(ct_big)), ct_property,
             "vdls.phantoms.ct_head_array(%s), ct_transfer_functions" % (ct_big,)),
+        Scene(f"ct{ct_small}clip", f"CT phantom {ct_small}^3 uint8, 2 clipping planes",
+              img(lambda: phantoms.ct_head_array((ct_small,) * 3)), ct_property,
+              "as ct%d, with two oblique clipping planes through the centre" % ct_small,
+              cut=clip_oblique),
+        Scene(f"ct{ct_small}crop", f"CT phantom {ct_small}^3 uint8, fence cropping",
+              img(lambda: phantoms.ct_head_array((ct_small,) * 3)), ct_property,
+              "as ct%d, cropped by VTK's fence flags (planes at 30%% and 70%%)" % ct_small,
+              cut=crop_fence),
         Scene(f"blobs{blobs_n}", f"sparse blobs {blobs_n}^3 uint8",
               img(lambda: phantoms.blobs_array(blobs_n)), blobs_property,
               f"vdls.phantoms.blobs_array({blobs_n}) (12 Gaussian blobs); opacity from 30, "
@@ -414,6 +449,9 @@ def run_scene(step, steps, scene, image, args):
     reference = None
     if not args.no_reference:
         reference = View("reference", image, scene.prop, size, d_world / 4.0)
+    if scene.cut:
+        for v in list(views.values()) + ([reference] if reference else []):
+            scene.cut(v.mapper, image)
     base = base_camera(views["vdls"], scene.up_axis)
     frames = args.frames
     ref_mses = {k: [] for k in MAPPERS}
