@@ -11,8 +11,10 @@ pixel centres at NDC z = -1 and z = +1), the input's index-to-world matrix (exte
 origin, spacing, direction) and the vtkVolume's matrix, the volume property (colour and
 scalar opacity functions, gradient opacity, interpolation type, shading coefficients), the
 renderer's lights, two-sided lighting and background, and the mapper's blend mode, average
-range and plain-mean flag. Conventions are those of the VDLS shaders
-(Rendering/shaders/vdlsRaySetupFS.glsl, vdlsLayerPassFS.glsl, vdlsResolveFS.glsl):
+range, plain-mean flag, clipping planes and cropping. Conventions are those of the VDLS
+shaders (Rendering/shaders/vdlsRaySetupFS.glsl, vdlsLayerPassFS.glsl, vdlsResolveFS.glsl),
+and for clipping and cropping those of vtkGPUVolumeRayCastMapper's documentation and shader
+(see the last of these points for where VTK 9.2's picture departs from them):
 
 * rays run from the near plane to the far plane of the camera's clipping range and are
   clipped to the index box (voxel centres 0 .. n-1, an axis with a single voxel padded to
@@ -42,13 +44,50 @@ range and plain-mean flag. Conventions are those of the VDLS shaders
   r = 2 (n.l) n - l; v is the direction from the ray's first sample to the eye position,
   as VTK takes it (so also in parallel projection), and a headlight shines along v (midpoint
   placement: from the entry; the mapper with space leaping takes its first sample after the
-  skipped part, which moves v a little in parallel projection only); other lights are
+  skipped part, which moves v a little in parallel projection only; with clipping planes:
+  from the first sample the planes keep, midpoint placement from the clipped entry, as VTK
+  starts its rays on the plane; cropping does not move it); other lights are
   directional; two-sided lighting flips n.l; result clamped to [0, 1]. A zero or
   non-finite gradient gives the ambient term only;
 * gradient opacity: multiplies a by G(min(|g| * mean |spacing|, (hi - lo) / 4)), |g| the
   gradient magnitude in the image's physical space (index -> physical: direction and
   spacing, not the vtkVolume's matrix), as VTK's GPU mapper: a gradient per mean voxel, so
-  that neither the vtkVolume matrix nor the sign of a spacing changes the image.
+  that neither the vtkVolume matrix nor the sign of a spacing changes the image;
+* clipping planes (the mapper's vtkPlaneCollection, any number of planes; VTK's shader takes
+  at most 8): each vtkPlane's origin o and normal n (normalised; a zero normal clips
+  nothing) are in world coordinates, after the vtkVolume's matrix, and keep the points x
+  with dot(n, x - o) >= 0 (VTK clips where dot(n, o - x) > 0). The kept part of a ray is one
+  interval of its parameter (the intersection of half-spaces); the ray is clipped to it
+  without moving the sample lattice: placement="mapper" keeps its samples at entry + k h
+  (k = 1 .. n over the unclipped box segment) and evaluates those inside the interval, the
+  midpoint rule integrates over the clipped segment. A ray whose clipped segment is empty
+  is background. VTK instead moves its ray start onto the plane, which shifts its lattice
+  by a fraction of a step;
+* cropping (the mapper's Cropping on): if xmin >= xmax, ymin >= ymax or zmin >= zmax in
+  CroppingRegionPlanes, or no region flag is set, nothing of the volume is drawn (VTK's
+  ValidateRender). Otherwise the planes, in the input's data coordinates (origin + spacing
+  index, before the vtkVolume's matrix), are clamped into input.GetBounds() (as VTK: both
+  planes of an axis into [min, max], which for planes that overlap the bounds is
+  max(xmin, min), min(xmax, max)) and taken to index space as VTK's shader takes them: the
+  point with the plane's coordinate on its axis and 0 elsewhere through the physical-to-
+  index matrix (inverse of GetIndexToPhysicalMatrix, so with the direction matrix),
+  that axis' component, less the extent start. A sample at index position p lies in region
+  r = c_x + 3 c_y + 9 c_z, c_a = 0 where p_a < lo_a, 1 where lo_a <= p_a < hi_a, 2 where
+  p_a >= hi_a, and is kept where bit r of CroppingRegionFlags is set (VTK_CROP_SUBVOLUME
+  0x0002000 keeps region 13 only; fence 0x2ebfeba, inverted fence 0x5140145, cross
+  0x0417410, inverted cross 0x7be8bef). placement="mapper" tests each lattice sample; the
+  midpoint rule splits the clipped segment where it crosses the cropping planes (up to 7
+  pieces, each inside one region) and integrates over each kept piece with its own steps
+  (the average blend then weights its samples by their step);
+* a sample that is clipped or cropped is skipped in every blend mode: transparent, not
+  counted for the average or the additive sum, not a candidate for the maximum or minimum;
+  a sample must be kept by both. A ray with no sample left is background;
+* VTK 9.2's vtkGPUVolumeRayCastMapper tests both clipping and cropping at a point other than
+  the sample it takes: as measured against this reference (TestReferenceRenderer), its planes
+  act as if the sample at index q on an axis of n voxels were at (q + 0.5) (n - 1) / n, a
+  frame scaled by (n - 1) / n about the volume's centre, so that its planes sit up to half
+  a voxel from their documented place (none at the centre, half a voxel at the box faces).
+  The reference keeps the documented places.
 
 The integral is evaluated by the midpoint rule: a ray segment of world length L inside the
 box gets n = ceil(L / h) samples at the centres of n equal steps h' = L / n <= h, each
@@ -64,11 +103,11 @@ between them). Integer data are used at their true
 values; ``vtk_integer_scaling=True`` applies the mapper's VTKCompatibleIntegerScaling (8-bit
 values times 256/255, 16-bit times 65536/65535, signed types 128/127, 32768/32767).
 
-Not covered: iso-surface blending, opaque geometry in the scene, cropping, clipping planes,
-ImageSampleDistance other than 1, multiple components, cell data. Speed settings are not
-imitated: the reference has no jittering, and no early ray termination (it stops a ray when
-its transmittance falls below 1e-7), so a mapper's termination threshold (vtkVDLSVolumeMapper
-0.99 by default, VTK's 1 - 1/255) shows as error against it.
+Not covered: iso-surface blending, opaque geometry in the scene, ImageSampleDistance other
+than 1, multiple components, cell data. Speed settings are not imitated: the reference has
+no jittering, and no early ray termination (it stops a ray when its transmittance falls
+below 1e-7), so a mapper's termination threshold (vtkVDLSVolumeMapper 0.99 by default,
+VTK's 1 - 1/255) shows as error against it.
 
 Also a command line check of convergence:
 
@@ -77,6 +116,7 @@ Also a command line check of convergence:
 
 import math
 import time
+import warnings
 
 import numpy as np
 from vtkmodules.util import numpy_support
@@ -87,6 +127,8 @@ _INT_SCALING = {
     "uint16": 65536.0 / 65535.0,
     "int16": 32768.0 / 32767.0,
 }
+
+_ALL_REGIONS = (1 << 27) - 1  # the 27 cropping regions' flags
 
 
 def _matrix(m):
@@ -309,6 +351,8 @@ class Scene:
         near, far = camera.GetClippingRange()
         self.t_start = 0.001 if far > near else 0.0
         self.gradient_to_view = np.linalg.inv(self.index_to_view).T
+        self._read_clipping(mapper)
+        self._read_cropping(mapper, image, ext)
 
         # Lights, as the mapper reads them: at most six switched-on lights; headlights
         # shine along the ray (marked by a zero direction).
@@ -333,6 +377,77 @@ class Scene:
             self.lights.append((np.zeros(3), np.ones(3), np.ones(3)))  # VTK's default
         self.two_sided = bool(renderer.GetTwoSidedLighting())
         self.background = np.array(renderer.GetBackground(), dtype=np.float64)
+
+    def _read_clipping(self, mapper):
+        """The mapper's clipping planes as index-space half-spaces dot(m, q) + c >= 0 (kept
+        side), from world planes dot(n, x - o) >= 0 with x = A q + b (A, b: index -> world)."""
+        self.clip_planes = []
+        planes = mapper.GetClippingPlanes()
+        if planes is None:
+            return
+        A = self.index_to_world[:3, :3]
+        b = self.index_to_world[:3, 3]
+        for i in range(planes.GetNumberOfItems()):
+            plane = planes.GetItem(i)
+            n = np.array(plane.GetNormal(), dtype=np.float64)
+            o = np.array(plane.GetOrigin(), dtype=np.float64)
+            norm = np.linalg.norm(n)
+            if not (norm > 0 and np.isfinite(norm) and np.all(np.isfinite(o))):
+                continue  # VTK normalises it to NaNs, which clip nothing
+            n = n / norm
+            self.clip_planes.append((A.T @ n, float(n @ (b - o))))
+
+    def _read_cropping(self, mapper, image, ext):
+        """The mapper's cropping: planes in the reference's index space (lo, hi per axis)
+        and the region flags; `crop_nothing` where nothing of the volume is drawn."""
+        self.crop = None
+        self.crop_nothing = False
+        if not mapper.GetCropping():
+            return
+        planes = [float(p) for p in mapper.GetCroppingRegionPlanes()]
+        flags = int(mapper.GetCroppingRegionFlags()) & _ALL_REGIONS
+        if any(not planes[2 * a] < planes[2 * a + 1] for a in range(3)) or flags == 0:
+            self.crop_nothing = True  # VTK's ValidateRender: an empty box renders nothing
+            return
+        if flags == _ALL_REGIONS:
+            return  # every region kept: no cropping
+        bounds = image.GetBounds()
+        for a in range(3):  # VTK clamps both planes of an axis into the bounds
+            for k in (2 * a, 2 * a + 1):
+                planes[k] = min(max(planes[k], bounds[2 * a]), bounds[2 * a + 1])
+        # As VTK's shader: each plane value as the point with that coordinate on its axis
+        # and 0 elsewhere, taken to index space; that axis' component.
+        physical_to_index = np.linalg.inv(_matrix(image.GetIndexToPhysicalMatrix()))
+        lo, hi = np.zeros(3), np.zeros(3)
+        for a in range(3):
+            for k, out in ((0, lo), (1, hi)):
+                point = np.array([0.0, 0.0, 0.0, 1.0])
+                point[a] = planes[2 * a + k]
+                q = physical_to_index @ point
+                out[a] = q[a] / q[3] - ext[2 * a]
+        self.crop = (lo, hi, flags)
+
+    def crop_keep(self, p):
+        """Whether index-space positions p (M, 3) lie in a kept cropping region."""
+        lo, hi, flags = self.crop
+        c = np.where(p < lo, 0, np.where(p < hi, 1, 2))
+        region = c[:, 0] + 3 * c[:, 1] + 9 * c[:, 2]
+        return (np.right_shift(flags, region) & 1) == 1
+
+    def clip_interval(self, a, d):
+        """Per ray (index-space origin a, direction d, as from rays()), the interval
+        [lo, hi] of the ray parameter t kept by every clipping plane (lo > hi: empty)."""
+        lo = np.full(len(a), -np.inf)
+        hi = np.full(len(a), np.inf)
+        for m, c in self.clip_planes:
+            f0 = a @ m + c       # kept where f0 + t f1 >= 0
+            f1 = d @ m
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = -f0 / f1
+            lo = np.where(f1 > 0, np.maximum(lo, t), lo)
+            hi = np.where(f1 < 0, np.minimum(hi, t), hi)
+            lo = np.where((f1 == 0) & (f0 < 0), np.inf, lo)  # parallel, on the clipped side
+        return lo, hi
 
     # ---------------------------------------------------------------------------------
     def rays(self):
@@ -417,49 +532,93 @@ class Scene:
                termination=1e-7):
         """The image as float64 RGB in [0, 255], shape [height, width, 3], row 0 at the
         bottom (the layout of vdls_testing.to_numpy)."""
+        if placement not in ("midpoint", "mapper"):
+            raise ValueError(placement)
         a, d, t_entry, t_exit, wpt = self.rays()
         n_pix = len(a)
-        length = np.where(t_exit >= t_entry, (t_exit - t_entry) * wpt, -1.0)
-        hit = length >= 0
         h = float(sample_distance)
-        count = np.zeros(n_pix, dtype=np.int64)
-        step = np.zeros(n_pix)
-        first = np.zeros(n_pix)  # world distance of sample 0 from the entry
-        if placement == "midpoint":
-            count[hit] = np.maximum(np.ceil(length[hit] / h - 1e-9), 1).astype(np.int64)
-            step[hit] = length[hit] / count[hit]
-            first = 0.5 * step
-        elif placement == "mapper":
-            count[hit] = np.maximum(np.floor(length[hit] / h), 1).astype(np.int64)
-            step[hit] = h
-            first = step.copy()
+        c_lo, c_hi = self.clip_interval(a, d)
+        t0 = np.maximum(t_entry, c_lo)  # the clipped segment [t0, t1] of the box's
+        t1 = np.minimum(t_exit, c_hi)
+        hit = (t_exit >= t_entry) & (t1 >= t0) & (not self.crop_nothing)
+        # Each ray's samples as pieces: sample k < count of piece j lies at the world
+        # distance base + (koff + k) step from the box entry.
+        crop_pieces = placement == "midpoint" and self.crop is not None
+        shape = (n_pix, 7 if crop_pieces else 1)
+        base, step = np.zeros(shape), np.zeros(shape)
+        koff, count = np.zeros(shape, dtype=np.int64), np.zeros(shape, dtype=np.int64)
+        view = np.zeros(n_pix)  # world distance from the entry of the shading view point
+        w = wpt[hit]
+        if placement == "midpoint" and not crop_pieces:
+            # The midpoint rule over the clipped segment.
+            length = (t1[hit] - t0[hit]) * w
+            count[hit, 0] = np.maximum(np.ceil(length / h - 1e-9), 1).astype(np.int64)
+            step[hit, 0] = length / count[hit, 0]
+            view[hit] = (t0[hit] - t_entry[hit]) * w
+            base[hit, 0] = view[hit] + 0.5 * step[hit, 0]
+        elif crop_pieces:
+            # The clipped segment split where it crosses the cropping planes (up to 7
+            # pieces, each in one region): the midpoint rule over each kept piece.
+            s0, s1, ah, dh = t0[hit], t1[hit], a[hit], d[hit]
+            lo, hi, _ = self.crop
+            ts = [s0]
+            for axis in range(3):
+                for plane in (lo[axis], hi[axis]):
+                    with np.errstate(divide="ignore", invalid="ignore"):
+                        t = (plane - ah[:, axis]) / dh[:, axis]
+                    ts.append(np.clip(np.where(np.isfinite(t), t, s0), s0, s1))
+            ts.append(s1)
+            ts = np.sort(np.stack(ts, axis=1), axis=1)
+            pa, pb = ts[:, :-1], ts[:, 1:]
+            mid = ah[:, None, :] + (0.5 * (pa + pb))[:, :, None] * dh[:, None, :]
+            keep = self.crop_keep(mid.reshape(-1, 3)).reshape(pa.shape) & (pb > pa)
+            length = (pb - pa) * w[:, None]
+            n = np.where(keep, np.maximum(np.ceil(length / h - 1e-9), 1), 0).astype(np.int64)
+            count[hit] = n
+            step[hit] = np.where(n > 0, length / np.maximum(n, 1), 0.0)
+            base[hit] = (pa - t_entry[hit, None]) * w[:, None] + 0.5 * step[hit]
+            view[hit] = (s0 - t_entry[hit]) * w
         else:
-            raise ValueError(placement)
-        self.first_sample_view = placement == "mapper"
-        self.last_sample_count = int(count.sum())
-        self.last_max_samples = int(count.max()) if n_pix else 0
+            # The mapper's lattice over the whole box segment (entry + k h, k = 1 .. n);
+            # the clipping keeps the samples whose distance lies in [lo, hi].
+            length = (t_exit[hit] - t_entry[hit]) * w
+            n = np.maximum(np.floor(length / h), 1)
+            with np.errstate(invalid="ignore"):
+                k_lo = np.clip(np.ceil((c_lo[hit] - t_entry[hit]) * w / h), 1, n + 1)
+                k_hi = np.clip(np.floor((c_hi[hit] - t_entry[hit]) * w / h), 0, n)
+            count[hit, 0] = np.maximum(k_hi - k_lo + 1, 0).astype(np.int64)
+            koff[hit, 0] = (k_lo - 1).astype(np.int64)
+            step[hit, 0] = h
+            base[hit, 0] = h
+            view[hit] = h + koff[hit, 0] * h  # the first sample evaluated
+        total = count.sum(axis=1)
+        hit &= total > 0
+        self.last_sample_count = int(total.sum())
+        self.last_max_samples = int(total.max()) if n_pix else 0
 
         out = np.tile(self.background, (n_pix, 1))
         rays = np.nonzero(hit)[0]
         # Similar lengths together: less padding per chunk.
-        rays = rays[np.argsort(count[rays], kind="stable")]
+        rays = rays[np.argsort(total[rays], kind="stable")]
+        crop_samples = placement == "mapper" and self.crop is not None
         for c0 in range(0, len(rays), chunk):
             idx = rays[c0:c0 + chunk]
-            out[idx] = self._march(idx, a, d, t_entry, wpt, count, step, first, segment,
-                                   termination)
+            out[idx] = self._march(idx, a, d, t_entry, wpt, (base, koff, step, count), view,
+                                   crop_samples, segment, termination)
         return 255.0 * out.reshape(self.height, self.width, 3)
 
-    def _march(self, idx, a, d, t_entry, wpt, count, step, first, segment, termination):
+    def _march(self, idx, a, d, t_entry, wpt, pieces, view, crop_samples, segment,
+               termination):
         m = len(idx)
         entry = a[idx] + t_entry[idx, None] * d[idx]
         dir_index = d[idx] / wpt[idx, None]  # index displacement per world unit
-        n = count[idx]
-        st = step[idx]
-        f0 = first[idx]
+        base, koff, pstep, pcount = (x[idx] for x in pieces)
+        n_pieces = pcount.shape[1]
+        n = pcount.sum(axis=1)
+        cum = np.cumsum(pcount, axis=1)
         # Direction to the eye from the first sample (VTK's convention, also for parallel
         # projection), or against the ray where the sample is at the eye.
-        offset = f0 if self.first_sample_view else np.zeros_like(f0)
-        p0 = entry + offset[:, None] * dir_index
+        p0 = entry + view[idx, None] * dir_index
         p0_view = p0 @ self.index_to_view_affine[:3, :3].T + self.index_to_view_affine[:3, 3]
         along = dir_index @ self.index_to_view.T
         norm = np.linalg.norm(p0_view, axis=1)
@@ -470,6 +629,8 @@ class Scene:
         extreme = np.full(m, np.nan)
         total = np.zeros(m)
         number = np.zeros(m)
+        weighted = np.zeros(m)  # average over pieces of unequal steps: weighted by the step
+        weight = np.zeros(m)
         active = np.arange(m)
         k0 = 0
         nmax = int(n.max())
@@ -478,14 +639,28 @@ class Scene:
             ra = active
             kk = np.broadcast_to(ks, (len(ra), len(ks)))
             valid = kk < n[ra, None]
-            dist = f0[ra, None] + kk * st[ra, None]          # world distance from entry
+            if n_pieces == 1:
+                st = np.broadcast_to(pstep[ra, :1], kk.shape)
+                dist = base[ra, :1] + (koff[ra, :1] + kk) * pstep[ra, :1]  # from the entry
+            else:
+                j = np.minimum(np.sum(kk[:, :, None] >= cum[ra][:, None, :], axis=2),
+                               n_pieces - 1)
+
+                def take(x):
+                    return np.take_along_axis(x[ra], j, axis=1)
+                st = take(pstep)
+                dist = take(base) + (take(koff) + kk - (take(cum) - take(pcount))) * st
             rr = np.broadcast_to(ra[:, None], kk.shape)[valid]
             p = entry[rr] + dist[valid][:, None] * dir_index[rr]
+            if crop_samples:
+                keep = self.crop_keep(p)
+                valid[valid] = keep
+                p, rr = p[keep], rr[keep]
             s = self.field(p)
             v = s[:, 0]
             grad = s[:, 1:4] if s.shape[1] > 1 else None
             if self.blend == 0:
-                rgb, alpha = self._classify(v, st[rr], view_dir[rr], grad)
+                rgb, alpha = self._classify(v, st[valid], view_dir[rr], grad)
                 a_mat = np.zeros(kk.shape)
                 a_mat[valid] = alpha
                 c_mat = np.zeros(kk.shape + (3,))
@@ -501,7 +676,8 @@ class Scene:
                 vm = np.full(kk.shape, np.nan)
                 vm[valid] = v
                 if self.blend in (1, 2):
-                    with np.errstate(all="ignore"):
+                    with np.errstate(all="ignore"), warnings.catch_warnings():
+                        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN rows
                         seg = np.nanmax(vm, axis=1) if self.blend == 1 else np.nanmin(vm, axis=1)
                     old = extreme[ra]
                     if self.blend == 1:
@@ -516,8 +692,11 @@ class Scene:
                     if self.blend == 3:
                         ok &= (vv >= self.average_range[0]) & (vv <= self.average_range[1])
                         w = sn if self.plain_mean else alpha * sn
+                        if n_pieces > 1:
+                            weighted[ra] += np.sum(np.where(ok, w * st, 0.0), axis=1)
+                            weight[ra] += np.sum(np.where(ok, st, 0.0), axis=1)
                     else:
-                        w = np.minimum(1.0, alpha * (st[ra, None] / self.unit)) * sn
+                        w = np.minimum(1.0, alpha * (st / self.unit)) * sn
                     total[ra] += np.sum(np.where(ok, w, 0.0), axis=1)
                     number[ra] += np.sum(ok, axis=1)
                 active = ra[n[ra] > ks[-1] + 1]
@@ -542,7 +721,11 @@ class Scene:
             return out
         got = number > 0
         if self.blend == 3:
-            grey = np.clip(total[got] / number[got], 0.0, 1.0)
+            mean = total[got] / number[got]
+            if n_pieces > 1:
+                wt = weight[got]
+                mean = np.where(wt > 0, weighted[got] / np.where(wt > 0, wt, 1.0), mean)
+            grey = np.clip(mean, 0.0, 1.0)
         else:
             grey = np.clip(total[got], 0.0, 1.0)
         out[got] = over(np.repeat(grey[:, None], 3, axis=1), np.ones(len(grey)))
