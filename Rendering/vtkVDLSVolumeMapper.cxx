@@ -268,6 +268,11 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input)
     vtkErrorMacro("The input has no point scalars to render.");
     return nullptr;
   }
+  if (cellFlag == 2)
+  {
+    vtkErrorMacro("Field data scalars are not supported (ScalarMode); point scalars are.");
+    return nullptr;
+  }
   if (cellFlag)
   {
     vtkErrorMacro("Cell scalars are not supported; convert them to point data first.");
@@ -325,6 +330,15 @@ bool vtkVDLSVolumeMapper::CheckSettings(vtkRenderer* ren, vtkVolume* vol)
     vtkErrorMacro("Several inputs (vtkMultiVolume) are not supported; nothing is drawn.");
     return false;
   }
+  if (ren->GetSelector())
+  {
+    // A hardware-selection pass reads colours as ids: drawing the volume there would give
+    // the selector garbage (hundreds of bogus nodes).
+    this->WarnOnce("HardwareSelection",
+      "Hardware selection (vtkHardwareSelector) is not supported: the volume is left out of "
+      "selection passes, so it is never selected.");
+    return false;
+  }
   // Warnings: what is drawn instead is said, once per setting.
   vtkVolumeProperty* prop = vol->GetProperty();
   if (this->RenderToImage)
@@ -366,11 +380,13 @@ bool vtkVDLSVolumeMapper::CheckSettings(vtkRenderer* ren, vtkVolume* vol)
   if (this->MinimumImageSampleDistance != 1.0f || this->MaximumImageSampleDistance != 10.0f)
   {
     this->WarnOnce("Min/MaximumImageSampleDistance",
-      "MinimumImageSampleDistance/MaximumImageSampleDistance are not supported: the image is "
-      "sampled at ImageSampleDistance, also during interaction.");
+      "MinimumImageSampleDistance/MaximumImageSampleDistance (the bounds of VTK's coarser image "
+      "during interaction) are not supported: the image is always sampled at "
+      "ImageSampleDistance.");
   }
-  if (this->GlobalIlluminationReach != 0.0f || this->VolumetricScatteringBlending != 0.0f ||
-    prop->GetScatteringAnisotropy() != 0.0f)
+  if (prop->GetShade(0) &&
+    (this->GlobalIlluminationReach != 0.0f || this->VolumetricScatteringBlending != 0.0f ||
+      prop->GetScatteringAnisotropy() != 0.0f))
   {
     this->WarnOnce("GlobalIllumination",
       "GlobalIlluminationReach/VolumetricScatteringBlending/ScatteringAnisotropy are not "
@@ -387,19 +403,6 @@ bool vtkVDLSVolumeMapper::CheckSettings(vtkRenderer* ren, vtkVolume* vol)
     this->WarnOnce("UseClippedVoxelIntensity",
       "UseClippedVoxelIntensity is not supported: gradients next to clipping planes use the "
       "voxels' own values.");
-  }
-  if (prop->GetColorChannels(0) == 1)
-  {
-    this->WarnOnce("GrayTransferFunction",
-      "A gray transfer function is not supported: colours come from GetRGBTransferFunction(0) "
-      "(as vtkGPUVolumeRayCastMapper).");
-  }
-  if (prop->GetInterpolationType() != VTK_NEAREST_INTERPOLATION &&
-    prop->GetInterpolationType() != VTK_LINEAR_INTERPOLATION)
-  {
-    this->WarnOnce("InterpolationType",
-      "InterpolationType " + std::string(prop->GetInterpolationTypeAsString()) +
-        " is not supported: linear interpolation is used.");
   }
   if (ren->GetUseDepthPeeling() && ren->GetUseDepthPeelingForVolumes())
   {
@@ -461,11 +464,39 @@ void vtkVDLSVolumeMapper::GetColorImage(vtkImageData*)
     "GetColorImage", "GetColorImage: RenderToImage is not supported; the image is left untouched.");
 }
 
+vtkColorTransferFunction* vtkVDLSVolumeMapper::GrayToColor(vtkPiecewiseFunction* gray)
+{
+  if (!this->GrayColor)
+  {
+    this->GrayColor = vtkSmartPointer<vtkColorTransferFunction>::New();
+  }
+  if (gray != this->GrayBuiltFrom || gray->GetMTime() > this->GrayBuiltTime)
+  {
+    this->GrayBuiltFrom = gray;
+    this->GrayBuiltTime = gray->GetMTime();
+    // The same nodes (value, midpoint, sharpness), grey; both classes interpolate nodes
+    // alike.
+    this->GrayColor->RemoveAllPoints();
+    this->GrayColor->SetClamping(gray->GetClamping());
+    double node[4];
+    for (int i = 0; i < gray->GetSize(); ++i)
+    {
+      gray->GetNodeValue(i, node);
+      this->GrayColor->AddRGBPoint(node[0], node[1], node[1], node[1], node[2], node[3]);
+    }
+  }
+  return this->GrayColor;
+}
+
 bool vtkVDLSVolumeMapper::UpdateTables(
   vtkOpenGLRenderWindow* context, vtkVolume* vol, double sampleDistance)
 {
   vtkVolumeProperty* prop = vol->GetProperty();
-  vtkColorTransferFunction* color = prop->GetRGBTransferFunction(0);
+  // A gray transfer function is drawn grey (vtkGPUVolumeRayCastMapper draws its default RGB
+  // ramp instead); an unset colour is VTK's default ramp either way.
+  vtkColorTransferFunction* color = prop->GetColorChannels(0) == 1
+    ? this->GrayToColor(prop->GetGrayTransferFunction(0))
+    : prop->GetRGBTransferFunction(0);
   vtkPiecewiseFunction* opacity = prop->GetScalarOpacity(0);
   const bool gradientOpacity = prop->HasGradientOpacity(0);
   vtkPiecewiseFunction* gradient = gradientOpacity ? prop->GetGradientOpacity(0) : nullptr;

@@ -44,7 +44,9 @@
 #include <string> // For the warnings given
 #include <vector> // For boxes
 
+class vtkColorTransferFunction;
 class vtkHomoRegionFilter;
+class vtkPiecewiseFunction;
 namespace vdls
 {
 struct BrickMap;
@@ -322,6 +324,9 @@ protected:
   /** The world sample distance of this frame (VTK's rules), or <= 0 after an error. */
   double ComputeSampleDistance(vtkImageData* input, vtkVolume* vol);
 
+  /** A gray transfer function as a grey vtkColorTransferFunction (kept while unchanged). */
+  vtkColorTransferFunction* GrayToColor(vtkPiecewiseFunction* gray);
+
   /** Rebuilds the classification tables when the property or the sample distance changed. */
   bool UpdateTables(vtkOpenGLRenderWindow* context, vtkVolume* vol, double sampleDistance);
 
@@ -418,6 +423,9 @@ private:
   vtkSmartPointer<vtkVDLSLayerPass> Layers;
   vtkSmartPointer<vtkVDLSTransferFunctionTable> Table;
   vtkSmartPointer<vtkTextureObject> ColorTable;
+  vtkSmartPointer<vtkColorTransferFunction> GrayColor;
+  vtkPiecewiseFunction* GrayBuiltFrom = nullptr; // compared, never dereferenced
+  vtkMTimeType GrayBuiltTime = 0;
   vtkSmartPointer<vtkTextureObject> GradientOpacityTable;
   vtkSmartPointer<vtkTextureObject> Depth;
   std::set<std::string> Warned; // settings already reported

@@ -22,8 +22,9 @@
  * and switches it back on when it is hidden or removed, if it was on before.
  *
  * Only one-component point scalars of a vtkImageData are drawn (the mapper's limits:
- * no cell data, no multi-component or 2D transfer functions, no cropping); cropping and
- * render-mode settings of the base class have no effect.
+ * no cell data, no multi-component or 2D transfer functions). The base class's crop box
+ * (Cropping, CroppingOrigin, CroppingScale) reaches the mapper, which crops as VTK's does;
+ * its render-mode setting has no effect (there is one mapper).
  */
 #ifndef vtkVDLSVolumeRepresentation_h
 #define vtkVDLSVolumeRepresentation_h

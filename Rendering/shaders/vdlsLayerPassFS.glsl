@@ -280,14 +280,18 @@ void main()
     {
       float data0 = previous * u_valueToData.x + u_valueToData.y;
       float data1 = v * u_valueToData.x + u_valueToData.y;
+      // The first surface the segment meets: of the iso values it crosses, the one
+      // nearest to where it starts (whatever their order).
+      float nearest = 1e30;
       for (int s = 0; s < u_numberOfIsoValues; ++s)
       {
         float iso = u_isoValues[s];
-        if ((data0 - iso) * (data1 - iso) <= 0.0 && data0 != data1)
+        if ((data0 - iso) * (data1 - iso) <= 0.0 && data0 != data1 &&
+          abs(iso - data0) < nearest)
         {
           hit = true;
+          nearest = abs(iso - data0);
           hitValue = (iso - u_valueToData.y) / u_valueToData.x;
-          break;
         }
       }
     }

@@ -81,13 +81,6 @@ def many_lights(m, v, r, w):
         r.AddLight(light)
 
 
-def gray(m, v, r, w):
-    g = vtk.vtkPiecewiseFunction()
-    g.AddPoint(0, 0)
-    g.AddPoint(255, 1)
-    v.GetProperty().SetColor(g)
-
-
 def peeling(m, v, r, w):
     r.SetUseDepthPeeling(1)
     r.SetUseDepthPeelingForVolumes(1)
@@ -112,7 +105,6 @@ warned = (
     ("ComputeNormalFromOpacity", lambda m, v, r, w: m.ComputeNormalFromOpacityOn()),
     ("UseClippedVoxelIntensity", lambda m, v, r, w: (
         v.GetProperty().UseClippedVoxelIntensityOn(), m.AddClippingPlane(plane()))),
-    ("gray transfer function", gray),
     ("UseDepthPeelingForVolumes", peeling),
     ("Positional", positional),
     ("AmbientColor", ambient_light),
@@ -173,6 +165,128 @@ def zero_normal(m, v, r, w):
 warnings, errors, mapper = messages(zero_normal)
 check(len(warnings) == 1 and "ClippingPlanes" in warnings[0] and not errors,
       "one warning naming ClippingPlanes: %s" % " | ".join(map(body, warnings))[:170])
+
+print("no silent caps: VTK's limits are lifted")
+
+
+def iso_scene(mapper_class, values):
+    mapper = mapper_class()
+    win, ren, vol = scenes.make_scene(mapper, IMAGE, blend="isosurface", size=64)
+    iso = vol.GetProperty().GetIsoSurfaceValues()
+    iso.SetNumberOfContours(len(values))
+    for i, v in enumerate(values):
+        iso.SetValue(i, v)
+    return t.to_numpy(t.capture(win))
+
+
+# Ten iso values: the first eight lie above the data (they draw nothing), the 9th and 10th
+# (bone and soft tissue) draw the surfaces.
+values = [300, 310, 320, 330, 340, 350, 360, 370, 200, 95]
+ours, theirs = iso_scene(vdls.vtkVDLSVolumeMapper, values), iso_scene(
+    vtk.vtkGPUVolumeRayCastMapper, values)
+eight = iso_scene(vdls.vtkVDLSVolumeMapper, values[:8])
+reordered = iso_scene(vdls.vtkVDLSVolumeMapper, values[::-1])
+p, q = t.psnr(ours, theirs), t.psnr(ours, eight)
+check(p >= 40.0 and q < 30.0, "10 iso values: %.2f dB against VTK's (>= 40), %.2f dB from the "
+      "first 8 alone (< 30: the 9th and 10th are drawn)" % (p, q))
+# A segment that crosses several values meets the nearest first, whatever their order (as
+# VTK, which sorts them); measured 37.9 dB between the two orders before.
+check(t.psnr(ours, reordered) == float("inf"), "the order of the iso values does not matter")
+
+
+def lit_scene(lights):
+    """The scene lit by scene lights [(position, intensity)] aimed at the volume's centre."""
+    mapper = vdls.vtkVDLSVolumeMapper()
+    win, ren, vol = scenes.make_scene(mapper, IMAGE, size=64)
+    ren.RemoveAllLights()
+    for position, intensity in lights:
+        light = vtk.vtkLight()
+        light.SetLightTypeToSceneLight()
+        light.SetPosition(*position)
+        light.SetFocalPoint(12, 12, 12)
+        light.SetIntensity(intensity)
+        light.SetColor(1.0, 0.8, 0.6)
+        ren.AddLight(light)
+    return t.to_numpy(t.capture(win))
+
+
+# VTK's shader takes 6 lights. Exact: a 7th light equal to the 1st adds what doubling the
+# 1st adds, and 8 lights are not the first 6.
+P = [(60 * (i % 3 - 1), 40 * (i % 2) - 20, 50 if i < 6 else -50) for i in range(8)]
+six = lit_scene([(P[0], 0.24)] + [(P[i], 0.12) for i in range(1, 6)])
+seven = lit_scene([(P[i], 0.12) for i in range(6)] + [(P[0], 0.12)])
+check(t.psnr(six, seven) == float("inf"),
+      "a 7th light equal to the 1st is the 1st at double intensity (%.2f dB)" % t.psnr(six, seven))
+p = t.psnr(lit_scene([(P[i], 0.12) for i in range(8)]), lit_scene([(P[i], 0.12) for i in range(6)]))
+check(p < 40.0, "8 lights against their first 6: %.2f dB (< 40: the 7th and 8th shine)" % p)
+
+print("hardware selection: the volume is left out, with a warning")
+
+
+def selection_scene(m, v, r, w):
+    sphere = vtk.vtkSphereSource()
+    sphere.SetCenter(30, 12, 12)
+    sphere.SetRadius(4)
+    sm = vtk.vtkPolyDataMapper()
+    sm.SetInputConnection(sphere.GetOutputPort())
+    actor = vtk.vtkActor()
+    actor.SetMapper(sm)
+    r.AddActor(actor)
+    r.ResetCamera()
+
+
+sel_mapper = vdls.vtkVDLSVolumeMapper()
+sel_warnings = []
+
+
+@vtk.calldata_type(vtk.VTK_STRING)
+def on_sel_warning(obj, event, message):
+    sel_warnings.append(message)
+
+
+sel_mapper.AddObserver("WarningEvent", on_sel_warning)
+win, ren, vol = scenes.make_scene(sel_mapper, IMAGE, size=48)
+selection_scene(sel_mapper, vol, ren, win)
+win.Render()
+selector = vtk.vtkHardwareSelector()
+selector.SetRenderer(ren)
+selector.SetArea(0, 0, 47, 47)
+selector.SetFieldAssociation(vtk.vtkDataObject.FIELD_ASSOCIATION_CELLS)
+selection = selector.Select()
+nodes = selection.GetNumberOfNodes()
+check(nodes == 1 and len(sel_warnings) == 1 and "Hardware selection" in sel_warnings[0],
+      "a cell selection over the volume and a sphere gives %d node(s) (the sphere's), "
+      "warning: %s" % (nodes, " | ".join(map(body, sel_warnings))[:150]))
+win.Render()
+check(sel_mapper.GetNumberOfSamplesLastRender() > 0, "the volume is drawn again after it")
+
+print("a gray transfer function is drawn grey")
+
+
+def grey_picture(mapper_class, use_gray):
+    mapper = mapper_class()
+    win, ren, vol = scenes.make_scene(mapper, IMAGE, size=64)
+    points = ((0, 0.0, 0.5, 0.0), (90, 0.3, 0.4, 0.2), (200, 0.9, 0.5, 0.0), (255, 1.0, 0.5, 0.0))
+    if use_gray:
+        g = vtk.vtkPiecewiseFunction()
+        for x, y, mid, sharp in points:
+            g.AddPoint(x, y, mid, sharp)
+        vol.GetProperty().SetColor(g)
+    else:
+        c = vtk.vtkColorTransferFunction()
+        for x, y, mid, sharp in points:
+            c.AddRGBPoint(x, y, y, y, mid, sharp)
+        vol.GetProperty().SetColor(c)
+    return t.to_numpy(t.capture(win))
+
+
+ours = grey_picture(vdls.vtkVDLSVolumeMapper, True)
+rgb = grey_picture(vdls.vtkVDLSVolumeMapper, False)
+theirs = grey_picture(vtk.vtkGPUVolumeRayCastMapper, True)
+check(t.psnr(ours, rgb) == float("inf"), "the gray function's picture is that of the same "
+      "nodes as an RGB function")
+print("  (vtkGPUVolumeRayCastMapper draws its default RGB ramp instead: %.2f dB from it)"
+      % t.psnr(theirs, rgb))
 
 print("a plain scene")
 warnings, errors, mapper = messages(lambda m, v, r, w: None)
