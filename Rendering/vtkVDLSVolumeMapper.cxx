@@ -1431,15 +1431,10 @@ void vtkVDLSVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 
 void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
+  // The base class prints VTK's settings (sample distances, jittering, final colour...).
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "SampleDistance: " << this->SampleDistance << "\n";
-  os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
-  os << indent << "LockSampleDistanceToInputSpacing: " << this->LockSampleDistanceToInputSpacing
-     << "\n";
-  os << indent << "UseJittering: " << this->UseJittering << "\n";
-  os << indent << "FinalColorWindow: " << this->FinalColorWindow << "\n";
-  os << indent << "FinalColorLevel: " << this->FinalColorLevel << "\n";
-  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "GPUVolumeRayCastMapperOverridden: "
+     << vtkVDLSVolumeMapper::GetGPUVolumeRayCastMapperOverridden() << "\n";
   os << indent << "LayersPerPass: " << this->LayersPerPass << "\n";
   os << indent << "TraversalOrder: "
      << (this->TraversalOrder == BACK_TO_FRONT ? "BackToFront" : "FrontToBack") << "\n";
@@ -1450,14 +1445,34 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SpaceLeapingBoxBudget: " << this->SpaceLeapingBoxBudget << "\n";
   os << indent << "BrickSkipping: " << this->BrickSkipping << "\n";
   os << indent << "BrickSize: " << this->BrickSize << "\n";
+  os << indent << "PrecomputedGradients: " << this->PrecomputedGradients << "\n";
+  os << indent << "CompactGradients: " << this->CompactGradients << "\n";
   os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
   os << indent << "EarlyRayTerminationThreshold: " << this->EarlyRayTerminationThreshold << "\n";
   os << indent << "TerminationCheckInterval: " << this->TerminationCheckInterval << "\n";
   os << indent << "ScreenQuadtree: " << this->ScreenQuadtree << "\n";
   os << indent << "QuadtreeLeafSize: " << this->QuadtreeLeafSize << "\n";
   os << indent << "QuadtreeMergeThreshold: " << this->QuadtreeMergeThreshold << "\n";
+  os << indent << "SampleDistanceLastRender: " << this->SampleDistanceLastRender << "\n";
   os << indent << "NumberOfSamplesLastRender: " << this->NumberOfSamplesLastRender << "\n";
   os << indent << "NumberOfPassesLastRender: " << this->NumberOfPassesLastRender << "\n";
   os << indent << "NumberOfLayersLastRender: " << this->NumberOfLayersLastRender << "\n";
-  os << indent << "TimeToDraw: " << this->TimeToDraw << "\n";
+  os << indent << "NumberOfProxyBoxesLastRender: " << this->NumberOfProxyBoxesLastRender << "\n";
+  os << indent << "NumberOfRayFragmentsLastRender: " << this->NumberOfRayFragmentsLastRender
+     << "\n";
+  os << indent << "NumberOfQuadtreeNodesLastRender: " << this->NumberOfQuadtreeNodesLastRender
+     << "\n";
+  os << indent << "NumberOfRegionScans: " << this->NumberOfRegionScans << "\n";
+  os << indent << "NumberOfTableBuilds: " << this->NumberOfTableBuilds << "\n";
+  os << indent << "NumberOfVolumeUploads: " << this->GetNumberOfVolumeUploads() << "\n";
+  os << indent << "NumberOfGradientAtlasBuilds: " << this->GetNumberOfGradientAtlasBuilds() << "\n";
+  os << indent << "NumberOfGradientAtlasRefreshes: " << this->GetNumberOfGradientAtlasRefreshes()
+     << "\n";
+  os << indent << "TextureBytes: " << this->GetTextureBytes() << "\n";
+  os << indent << "SettingsWarned:";
+  for (const std::string& w : this->Warned)
+  {
+    os << " " << w;
+  }
+  os << "\n";
 }
