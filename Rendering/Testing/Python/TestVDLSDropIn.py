@@ -5,7 +5,7 @@ import vtk
 
 import vdls
 import vdls_testing as t
-from vdls import phantoms
+from vdls import phantoms, scenes
 
 
 def render(mapper_class, **settings):
@@ -63,4 +63,51 @@ for settings, minimum in variants:
     print("%-60s %.2f dB" % (settings, q))
     if q < minimum:
         t.fail("%s: %.2f dB < %.1f dB against VTK" % (settings, q, minimum))
+
+# Code typed on vtkGPUVolumeRayCastMapper takes VDLS, and VTK's methods are there.
+mapper = vdls.vtkVDLSVolumeMapper()
+if not mapper.IsA("vtkGPUVolumeRayCastMapper") or not isinstance(
+        mapper, vtk.vtkGPUVolumeRayCastMapper):
+    t.fail("vtkVDLSVolumeMapper is not a vtkGPUVolumeRayCastMapper")
+if vtk.vtkGPUVolumeRayCastMapper.SafeDownCast(mapper) is None:
+    t.fail("SafeDownCast to vtkGPUVolumeRayCastMapper fails")
+for method in ("SetMaskInput", "SetMaskTypeToLabelMap", "SetRenderToImage", "GetColorImage",
+               "GetDepthImage", "SetUseDepthPass", "GetDepthPassContourValues",
+               "SetMaxMemoryInBytes", "SetMaxMemoryFraction", "SetReportProgress",
+               "SetColorRangeType", "SetScalarOpacityRangeType", "SetGradientOpacityRangeType",
+               "SetMinimumImageSampleDistance", "SetMaximumImageSampleDistance",
+               "SetGlobalIlluminationReach", "SetVolumetricScatteringBlending",
+               "SetTransfer2DYAxisArray", "GetInputCount", "GetTransformedInput",
+               "GetBoundsFromPort", "CreateCanonicalView", "IsRenderSupported",
+               "SetDepthImageScalarTypeToFloat", "SetClampDepthToBackface"):
+    if not hasattr(mapper, method):
+        t.fail("vtkGPUVolumeRayCastMapper's %s is missing" % method)
+
+
+# ScalarMode / SelectScalarArray: a second point array drawn by name, as VTK draws it.
+def two_arrays(mapper_class, by_name):
+    image = phantoms.ct_head((40, 40, 40))
+    other = vtk.vtkFloatArray()
+    other.DeepCopy(image.GetPointData().GetScalars())
+    other.SetName("other")
+    for i in range(other.GetNumberOfTuples()):
+        other.SetValue(i, 255.0 - other.GetValue(i))
+    image.GetPointData().AddArray(other)
+    mapper = mapper_class()
+    if by_name:
+        mapper.SetScalarModeToUsePointFieldData()
+        mapper.SelectScalarArray("other")
+    mapper.SetInputData(image)
+    win, ren, vol = scenes.make_scene(mapper, image, size=96)
+    return t.to_numpy(t.capture(win))
+
+
+ours, theirs = two_arrays(vdls.vtkVDLSVolumeMapper, True), two_arrays(
+    vtk.vtkGPUVolumeRayCastMapper, True)
+active = two_arrays(vdls.vtkVDLSVolumeMapper, False)
+p, q = t.psnr(ours, theirs), t.psnr(ours, active)
+print("SelectScalarArray('other'): %.2f dB against VTK, %.2f dB from the active scalars" % (p, q))
+if p < 40.0 or q > 30.0:
+    t.fail("SelectScalarArray: %.2f dB against VTK (< 40) or %.2f dB from the active "
+           "scalars (> 30: the array was not used)" % (p, q))
 print("TestVDLSDropIn passed")
