@@ -354,14 +354,14 @@ class Scene:
         self._read_clipping(mapper)
         self._read_cropping(mapper, image, ext)
 
-        # Lights, as the mapper reads them: at most six switched-on lights; headlights
-        # shine along the ray (marked by a zero direction).
+        # Lights: every switched-on light (no cap); headlights shine along the ray (marked
+        # by a zero direction).
         self.lights = []
         lights = renderer.GetLights()
         lights.InitTraversal()
         for _ in range(lights.GetNumberOfItems()):
             light = lights.GetNextItem()
-            if not light.GetSwitch() or len(self.lights) >= 6:
+            if not light.GetSwitch():
                 continue
             direction = np.zeros(3)
             if not light.LightTypeIsHeadlight():

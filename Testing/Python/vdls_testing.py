@@ -147,3 +147,41 @@ def array_to_image(arr):
 def fail(message):
     print("FAILED:", message, file=sys.stderr)
     sys.exit(1)
+
+
+class Checks:
+    """A test's checks: each prints ok / FAILED with its message; finish() fails the test
+    (listing the failed ones) if any failed, else prints `passed`."""
+
+    def __init__(self):
+        self.failures = []
+
+    def __call__(self, ok, message):
+        print(("  ok      " if ok else "  FAILED  ") + message)
+        if not ok:
+            self.failures.append(message)
+        return ok
+
+    def finish(self, passed, fail_with=None):
+        if self.failures:
+            (fail_with or fail)("%d check(s) failed:\n  " % len(self.failures) +
+                                "\n  ".join(self.failures))
+        print(passed)
+
+
+def collect_messages(obj, *events):
+    """Lists of the messages `obj` sends with each of `events` ("WarningEvent",
+    "ErrorEvent"), filled as they come: {event: [message, ...]}."""
+    from vtkmodules.util.misc import calldata_type
+    from vtkmodules.util.vtkConstants import VTK_STRING
+    got = {e: [] for e in events}
+
+    def observer(event):
+        @calldata_type(VTK_STRING)
+        def on(caller, name, message):
+            got[event].append(message)
+        return on
+
+    for e in events:
+        obj.AddObserver(e, observer(e))
+    return got

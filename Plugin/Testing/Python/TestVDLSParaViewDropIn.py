@@ -26,13 +26,7 @@ VOLUME_PSNR = 35.0  # "VDLS Volume" against ParaView's "Volume" (as TestVDLSVolu
 pt.load_plugin(globals())
 import vdls  # noqa: E402
 
-failures = []
-
-
-def check(ok, message):
-    print(("  ok      " if ok else "  FAILED  ") + message)
-    if not ok:
-        failures.append(message)
+check = t.Checks()
 
 
 def picture(representation, crop=False, tag=""):
@@ -88,6 +82,4 @@ name = lines[-1] if lines else out.stderr[-300:]
 check(name == "vtkVDLSVolumeMapper",
       "VDLS_OVERRIDE_GPU_MAPPER=1 with the plugin loaded: vtkGPUVolumeRayCastMapper() is %s" % name)
 
-if failures:
-    pt.fail("; ".join(failures))
-print("OK")
+check.finish("OK", fail_with=pt.fail)

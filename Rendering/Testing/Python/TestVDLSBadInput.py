@@ -12,13 +12,7 @@ background = np.array([0.1, 0.1, 0.15]) * 255
 
 def check(image, expected):
     mapper = vdls.vtkVDLSVolumeMapper()
-    errors = []
-
-    @vtk.calldata_type(vtk.VTK_STRING)
-    def on_error(obj, event, message):
-        errors.append(message)
-
-    mapper.AddObserver("ErrorEvent", on_error)
+    errors = t.collect_messages(mapper, "ErrorEvent")["ErrorEvent"]
     good = phantoms.to_image(phantoms.ct_head_array((16, 16, 16)))
     win, ren, vol = scenes.make_scene(mapper, good, size=64)
     mapper.SetInputData(image)

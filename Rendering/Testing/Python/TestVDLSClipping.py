@@ -21,13 +21,7 @@ import vdls_reference as R
 import vdls_testing as t
 from vdls import phantoms, scenes
 
-failures = []
-
-
-def check(ok, message):
-    print(("  ok      " if ok else "  FAILED  ") + message)
-    if not ok:
-        failures.append(message)
+check = t.Checks()
 
 
 IMAGE = phantoms.ct_head((48, 52, 44), spacing=(1.0, 0.9, 1.2))
@@ -191,6 +185,4 @@ check(t.psnr(img, bg) == float("inf"), "crop flags 0 draw nothing")
 img, _ = render(vdls.vtkVDLSVolumeMapper, crop=(front, 0x0002000))
 check(t.psnr(img, full) == float("inf"), "a crop box around the volume keeps all of it")
 
-if failures:
-    t.fail("%d check(s) failed:\n  " % len(failures) + "\n  ".join(failures))
-print("all clipping and cropping checks passed")
+check.finish("all clipping and cropping checks passed")

@@ -14,13 +14,7 @@ import vdls
 import vdls_testing as t
 from vdls import phantoms, scenes
 
-failures = []
-
-
-def check(ok, message):
-    print(("  ok      " if ok else "  FAILED  ") + message)
-    if not ok:
-        failures.append(message)
+check = t.Checks()
 
 
 IMAGE = phantoms.ct_head((40, 44, 36), spacing=(1.0, 0.9, 1.2))
@@ -85,6 +79,4 @@ for order in ("import vtk, vdls", "import vdls, vtk"):
     check(name == "vtkVDLSVolumeMapper",
           "VDLS_OVERRIDE_GPU_MAPPER=1 (%s): vtkGPUVolumeRayCastMapper() is %s" % (order, name))
 
-if failures:
-    t.fail("%d check(s) failed:\n  " % len(failures) + "\n  ".join(failures))
-print("override checks passed")
+check.finish("override checks passed")

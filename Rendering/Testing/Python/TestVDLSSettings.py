@@ -10,30 +10,15 @@ import vdls
 import vdls_testing as t
 from vdls import phantoms, scenes
 
-failures = []
+check = t.Checks()
 IMAGE = phantoms.ct_head((24, 24, 24))
-
-
-def check(ok, message):
-    print(("  ok      " if ok else "  FAILED  ") + message)
-    if not ok:
-        failures.append(message)
 
 
 def messages(setup, renders=2):
     """Warnings and errors of a fresh mapper over `renders` renders of a small scene, after
     setup(mapper, volume, renderer, window)."""
     mapper = vdls.vtkVDLSVolumeMapper()
-    got = {"WarningEvent": [], "ErrorEvent": []}
-
-    def observer(kind):
-        @vtk.calldata_type(vtk.VTK_STRING)
-        def on(obj, event, message):
-            got[kind].append(message)
-        return on
-
-    for kind in got:
-        mapper.AddObserver(kind, observer(kind))
+    got = t.collect_messages(mapper, "WarningEvent", "ErrorEvent")
     win, ren, vol = scenes.make_scene(mapper, IMAGE, size=48)
     setup(mapper, vol, ren, win)
     for _ in range(renders):
@@ -236,15 +221,7 @@ def selection_scene(m, v, r, w):
 
 
 sel_mapper = vdls.vtkVDLSVolumeMapper()
-sel_warnings = []
-
-
-@vtk.calldata_type(vtk.VTK_STRING)
-def on_sel_warning(obj, event, message):
-    sel_warnings.append(message)
-
-
-sel_mapper.AddObserver("WarningEvent", on_sel_warning)
+sel_warnings = t.collect_messages(sel_mapper, "WarningEvent")["WarningEvent"]
 win, ren, vol = scenes.make_scene(sel_mapper, IMAGE, size=48)
 selection_scene(sel_mapper, vol, ren, win)
 win.Render()
@@ -293,6 +270,4 @@ warnings, errors, mapper = messages(lambda m, v, r, w: None)
 check(not warnings and not errors, "no message (%d warnings, %d errors)"
       % (len(warnings), len(errors)))
 
-if failures:
-    t.fail("%d check(s) failed:\n  " % len(failures) + "\n  ".join(failures))
-print("all settings checks passed")
+check.finish("all settings checks passed")
