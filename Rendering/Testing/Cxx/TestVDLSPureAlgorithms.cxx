@@ -3,6 +3,7 @@
 #include "vdlsGradientAtlas.h"
 #include "vdlsRayFrame.h"
 #include "vdlsScreenQuadtree.h"
+#include "vdlsVolumeClip.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -185,8 +186,132 @@ double AtlasError(const std::vector<T>& volume, const int dims[3], int brick, do
 }
 }
 
+namespace
+{
+// VTK's cropping rule on a point in data coordinates, written directly: region coordinate 0
+// below the (clamped) lower plane, 1 between, 2 at or above the upper; bit r of the flags.
+bool CropKeepsData(const glm::dvec3& x, const double planes[6], const double bounds[6], int flags)
+{
+  int r = 0;
+  const int weight[3] = { 1, 3, 9 };
+  for (int a = 0; a < 3; ++a)
+  {
+    const double lo = std::max(planes[2 * a], bounds[2 * a]);
+    const double hi = std::min(planes[2 * a + 1], bounds[2 * a + 1]);
+    r += weight[a] * (x[a] < lo ? 0 : (x[a] < hi ? 1 : 2));
+  }
+  return ((flags >> r) & 1) != 0;
+}
+
+int TestVolumeClip()
+{
+  // Index -> world: spacing (2, -1, 0.5) (y mirrored), origin (10, 40, -3), a rotation.
+  const glm::dmat4 indexToData = glm::translate(glm::dmat4(1.0), glm::dvec3(10, 40, -3)) *
+    glm::scale(glm::dmat4(1.0), glm::dvec3(2.0, -1.0, 0.5));
+  const glm::dmat4 volume = glm::rotate(glm::dmat4(1.0), 0.4, glm::dvec3(0.3, 1.0, 0.2));
+  const glm::dmat4 indexToWorld = volume * indexToData;
+  // World planes: a point on each maps to 0, the kept side to >= 0, any normal length.
+  vdls::VolumeClip clip;
+  const std::vector<vdls::WorldPlane> planes = { { glm::dvec3(12, 30, 0), glm::dvec3(3, 0, 1) },
+    { glm::dvec3(0, 0, 0), glm::dvec3(0, 0, 0) } };
+  clip.AddWorldPlanes(planes, indexToWorld);
+  if (clip.Planes.size() != 1 || clip.DegeneratePlanes != 1)
+  {
+    return Fail("VolumeClip: the zero normal is not left out");
+  }
+  const glm::dmat4 worldToIndex = glm::inverse(indexToWorld);
+  const glm::dvec3 on = glm::dvec3(worldToIndex * glm::dvec4(planes[0].Origin, 1.0));
+  const glm::dvec3 kept =
+    glm::dvec3(worldToIndex * glm::dvec4(planes[0].Origin + planes[0].Normal, 1.0));
+  const glm::dvec4& q = clip.Planes[0];
+  if (std::abs(glm::dot(glm::dvec3(q), on) + q.w) > 1e-9 || !clip.Keeps(kept) ||
+    std::abs(glm::length(glm::dvec3(q)) - 1.0) > 1e-12)
+  {
+    return Fail("VolumeClip: world plane in index space");
+  }
+  // Cropping on a 20x30x10 image: every flag set of VTK against the rule in data
+  // coordinates, at random index points (the y axis runs against the data).
+  const glm::dmat4 dataToIndex = glm::inverse(indexToData);
+  double bounds[6];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double e0 = indexToData[3][a];
+    const double e1 = (indexToData * glm::dvec4(19, 29, 9, 1))[a];
+    bounds[2 * a] = std::min(e0, e1);
+    bounds[2 * a + 1] = std::max(e0, e1);
+  }
+  const double crop[6] = { 16, 30, 20, 28, -10, -1 }; // x lower, z upper beyond the bounds
+  std::mt19937 rng(5);
+  const int named[] = { 0x0002000, 0x2ebfeba, 0x5140145, 0x0417410, 0x7be8bef, 0x7ffffff };
+  std::vector<int> flagSets(std::begin(named), std::end(named));
+  for (int i = 0; i < 20; ++i)
+  {
+    flagSets.push_back(static_cast<int>(rng() % 0x8000000));
+  }
+  for (int flags : flagSets)
+  {
+    vdls::VolumeClip c;
+    c.AddCropping(crop, bounds, dataToIndex, flags);
+    if (c.Empty)
+    {
+      return Fail("VolumeClip: a valid crop is empty");
+    }
+    for (int i = 0; i < 2000; ++i)
+    {
+      const glm::dvec3 p(std::uniform_real_distribution<double>(-1, 20)(rng),
+        std::uniform_real_distribution<double>(-1, 30)(rng),
+        std::uniform_real_distribution<double>(-1, 10)(rng));
+      const glm::dvec3 x = glm::dvec3(indexToData * glm::dvec4(p, 1.0));
+      // Points within 1e-9 of a plane may fall either side by rounding.
+      bool nearPlane = false;
+      for (int a = 0; a < 3; ++a)
+      {
+        for (double v :
+          { std::max(crop[2 * a], bounds[2 * a]), std::min(crop[2 * a + 1], bounds[2 * a + 1]) })
+        {
+          nearPlane = nearPlane || std::abs(x[a] - v) < 1e-9;
+        }
+      }
+      if (!nearPlane && c.Keeps(p) != CropKeepsData(x, crop, bounds, flags))
+      {
+        return Fail("VolumeClip: cropping disagrees with VTK's rule in data coordinates");
+      }
+    }
+  }
+  // The sub-volume is a box clip (six half-spaces at most, no region test); the fence is not.
+  vdls::VolumeClip sub, fence;
+  sub.AddCropping(crop, bounds, dataToIndex, 0x0002000);
+  fence.AddCropping(crop, bounds, dataToIndex, 0x2ebfeba);
+  if (sub.NeedsRegionTest || sub.Planes.size() != 6 || !fence.NeedsRegionTest)
+  {
+    return Fail("VolumeClip: box-shaped flags are not a box clip");
+  }
+  // Nine regions of one x slab are a box too (one half-space).
+  vdls::VolumeClip slab;
+  slab.AddCropping(crop, bounds, dataToIndex, 0x1249249);
+  if (slab.NeedsRegionTest || slab.Planes.size() != 1)
+  {
+    return Fail("VolumeClip: a slab of regions is not one half-space");
+  }
+  // Invalid planes, and no region, draw nothing.
+  const double invalid[6] = { 30, 16, 20, 28, -10, -1 };
+  vdls::VolumeClip bad, none;
+  bad.AddCropping(invalid, bounds, dataToIndex, 0x0002000);
+  none.AddCropping(crop, bounds, dataToIndex, 0);
+  if (!bad.Empty || !none.Empty || bad.Keeps(glm::dvec3(5, 5, 5)))
+  {
+    return Fail("VolumeClip: invalid cropping draws");
+  }
+  return 0;
+}
+}
+
 int TestVDLSPureAlgorithms(int, char*[])
 {
+  if (TestVolumeClip())
+  {
+    return 1;
+  }
   // Quadtree: a uniform 64x64 screen with leaves of 8 merges into one root.
   std::vector<float> flat(64 * 64, 10.0f);
   auto nodes = vdls::BuildScreenQuadtree(flat, 64, 64, { { 0, 0 } }, 8, 4);
