@@ -428,9 +428,15 @@ class Scene:
         self.crop = (lo, hi, flags)
 
     def crop_keep(self, p):
-        """Whether index-space positions p (M, 3) lie in a kept cropping region."""
+        """Whether index-space positions p (M, 3) lie in a kept cropping region. The regions
+        are those of the data coordinates: on an axis whose index runs against them (a
+        negative spacing or a mirroring direction) region 0 (below the lower plane) is at
+        the high indices."""
         lo, hi, flags = self.crop
+        flip = lo > hi
+        lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
         c = np.where(p < lo, 0, np.where(p < hi, 1, 2))
+        c = np.where(flip, 2 - c, c)
         region = c[:, 0] + 3 * c[:, 1] + 9 * c[:, 2]
         return (np.right_shift(flags, region) & 1) == 1
 

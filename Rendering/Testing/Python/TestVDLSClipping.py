@@ -41,8 +41,11 @@ def plane(origin, normal):
 
 
 def render(mapper_class, planes=(), crop=None, blend="composite", inside=False,
-           accelerations=True, camera=None, size=112, reference=False):
+           accelerations=True, camera=None, size=112, reference=False, image=None,
+           jitter=False):
+    image = image or IMAGE
     mapper = mapper_class()
+    mapper.SetUseJittering(jitter)
     mapper.AutoAdjustSampleDistancesOff()
     mapper.SetSampleDistance(0.5)
     if not accelerations:
@@ -57,7 +60,7 @@ def render(mapper_class, planes=(), crop=None, blend="composite", inside=False,
         mapper.CroppingOn()
         mapper.SetCroppingRegionPlanes(*region)
         mapper.SetCroppingRegionFlags(flags)
-    win, ren, vol = scenes.make_scene(mapper, IMAGE, blend=blend, size=size, inside=inside)
+    win, ren, vol = scenes.make_scene(mapper, image, blend=blend, size=size, inside=inside)
     if camera:
         camera(ren.GetActiveCamera())
         ren.ResetCameraClippingRange()
@@ -141,6 +144,11 @@ keep_all, _ = render(vdls.vtkVDLSVolumeMapper, planes=[plane((B[0] - 1, 0, 0), (
 check(t.psnr(keep_all, full) == float("inf"),
       "a plane keeping the whole volume leaves the picture unchanged (%.2f dB)"
       % t.psnr(keep_all, full))
+jittered, _ = render(vdls.vtkVDLSVolumeMapper, jitter=True)
+jittered_cut, _ = render(vdls.vtkVDLSVolumeMapper, jitter=True,
+                         planes=[plane((B[0] - 1, 0, 0), (1, 0.2, 0))])
+check(t.psnr(jittered, jittered_cut) == float("inf"),
+      "with jittering too, a plane keeping the whole volume leaves the picture unchanged")
 bg = background()
 none, m = render(vdls.vtkVDLSVolumeMapper, planes=[plane((B[0] - 1, 0, 0), (-1, 0, 0))])
 check(t.psnr(none, bg) == float("inf") and m.GetNumberOfSamplesLastRender() == 0,
@@ -166,6 +174,15 @@ for blend in ("maximum", "minimum", "average", "additive", "isosurface"):
 front = [B[0] - 1, B[1] + 1, B[2] - 1, B[3] + 1, B[4] - 1, B[5] + 1]
 compare("crop with planes and flags together", planes=[plane(C, (0, 0, 1))],
         crop=(THIRDS, 0x2ebfeba))
+
+# A mirrored axis (negative spacing): the regions keep their meaning in data coordinates.
+MIRRORED = phantoms.ct_head((48, 52, 44), spacing=(1.0, -0.9, 1.2))
+MB = MIRRORED.GetBounds()
+mirrored_planes = [MB[0] + 0.3 * L[0], MB[0] + 0.7 * L[0], MB[2] + 0.2 * L[1],
+                   MB[2] + 0.55 * L[1], MB[4] + 0.3 * L[2], MB[4] + 0.72 * L[2]]
+compare("crop fence, y spacing negative", crop=(mirrored_planes, 0x2ebfeba), image=MIRRORED)
+compare("crop corners, y spacing negative", crop=(mirrored_planes, 0x4000001 | 0x0000004),
+        image=MIRRORED)
 
 # Box-shaped flags are a box clip: the same picture as six clipping planes of the box.
 box_planes = [plane((THIRDS[0], 0, 0), (1, 0, 0)), plane((THIRDS[1], 0, 0), (-1, 0, 0)),
