@@ -5,6 +5,7 @@ set(classes
 # GL helpers of the mapper: not wrapped, not installed.
 set(private_classes
   vdlsFloatTexture
+  vdlsUnhonouredSettings
   vtkVDLSObjectFactory
   vtkVDLSGradientAtlasTexture
   vtkVDLSLayerPass

@@ -5,6 +5,7 @@
 #include "vdlsHomoRegions.h"
 #include "vdlsRayFrame.h"
 #include "vdlsScreenQuadtree.h"
+#include "vdlsUnhonouredSettings.h"
 #include "vdlsVolumeClip.h"
 #include "vtkVDLSGradientAtlasTexture.h"
 #include "vtkVDLSLayerPass.h"
@@ -340,93 +341,9 @@ bool vtkVDLSVolumeMapper::CheckSettings(vtkRenderer* ren, vtkVolume* vol)
     return false;
   }
   // Warnings: what is drawn instead is said, once per setting.
-  vtkVolumeProperty* prop = vol->GetProperty();
-  if (this->RenderToImage)
+  for (const vdls::UnhonouredSetting& u : vdls::FindUnhonouredSettings(this, ren, vol))
   {
-    this->WarnOnce("RenderToImage",
-      "RenderToImage is not supported: the volume is drawn into the render window, and "
-      "GetColorImage/GetDepthImage return nothing.");
-  }
-  if (this->UseDepthPass)
-  {
-    this->WarnOnce("UseDepthPass",
-      "UseDepthPass is not supported: the volume is drawn without the depth pass (its depth "
-      "pass contour values are not used).");
-  }
-  if (this->MaskInput)
-  {
-    this->WarnOnce("MaskInput",
-      "MaskInput is not supported (masks and label maps: MaskType, MaskBlendFactor and the "
-      "property's label functions): the volume is drawn unmasked.");
-  }
-  if (this->Transfer2DYAxisArray && this->Transfer2DYAxisArray[0])
-  {
-    this->WarnOnce("Transfer2DYAxisArray",
-      "Transfer2DYAxisArray is not supported: the 2D transfer function is not drawn.");
-  }
-  if (prop->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D)
-  {
-    this->WarnOnce("TransferFunctionMode",
-      "TransferFunctionMode 2D is not supported: the volume is drawn with the 1D colour and "
-      "scalar opacity functions.");
-  }
-  if (this->ColorRangeType != SCALAR || this->ScalarOpacityRangeType != SCALAR ||
-    this->GradientOpacityRangeType != SCALAR)
-  {
-    this->WarnOnce("RangeType",
-      "ColorRangeType/ScalarOpacityRangeType/GradientOpacityRangeType NATIVE is not "
-      "supported: the transfer functions are tabulated over the scalar range (SCALAR).");
-  }
-  if (this->MinimumImageSampleDistance != 1.0f || this->MaximumImageSampleDistance != 10.0f)
-  {
-    this->WarnOnce("Min/MaximumImageSampleDistance",
-      "MinimumImageSampleDistance/MaximumImageSampleDistance (the bounds of VTK's coarser image "
-      "during interaction) are not supported: the image is always sampled at "
-      "ImageSampleDistance.");
-  }
-  if (prop->GetShade(0) &&
-    (this->GlobalIlluminationReach != 0.0f || this->VolumetricScatteringBlending != 0.0f ||
-      prop->GetScatteringAnisotropy() != 0.0f))
-  {
-    this->WarnOnce("GlobalIllumination",
-      "GlobalIlluminationReach/VolumetricScatteringBlending/ScatteringAnisotropy are not "
-      "supported: the volume is shaded by local gradients only.");
-  }
-  if (this->ComputeNormalFromOpacity)
-  {
-    this->WarnOnce("ComputeNormalFromOpacity",
-      "ComputeNormalFromOpacity is not supported: normals are the gradients of the scalars.");
-  }
-  if (prop->GetUseClippedVoxelIntensity() && this->ClippingPlanes &&
-    this->ClippingPlanes->GetNumberOfItems() > 0)
-  {
-    this->WarnOnce("UseClippedVoxelIntensity",
-      "UseClippedVoxelIntensity is not supported: gradients next to clipping planes use the "
-      "voxels' own values.");
-  }
-  if (ren->GetUseDepthPeeling() && ren->GetUseDepthPeelingForVolumes())
-  {
-    this->WarnOnce("UseDepthPeelingForVolumes",
-      "UseDepthPeelingForVolumes is not supported: the volume is not peeled with translucent "
-      "geometry; it is drawn after it (as with the setting off).");
-  }
-  vtkCollectionSimpleIterator lit;
-  ren->GetLights()->InitTraversal(lit);
-  while (vtkLight* light = ren->GetLights()->GetNextLight(lit))
-  {
-    if (light->GetSwitch() && light->GetPositional())
-    {
-      this->WarnOnce("Positional",
-        "Positional and spot lights (vtkLight::Positional) are not supported: they shine as "
-        "directional lights from their position towards their focal point.");
-    }
-    const double* ac = light->GetAmbientColor();
-    if (light->GetSwitch() && (ac[0] != 0.0 || ac[1] != 0.0 || ac[2] != 0.0))
-    {
-      this->WarnOnce("AmbientColor",
-        "A light's ambient colour (vtkLight::AmbientColor) is not supported: the ambient term "
-        "is Ambient x the sample's colour.");
-    }
+    this->WarnOnce(u.Setting, u.Message);
   }
   return true;
 }

@@ -1,0 +1,110 @@
+#include "vdlsUnhonouredSettings.h"
+
+#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
+#include "vtkPlaneCollection.h"
+#include "vtkRenderer.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+namespace vdls
+{
+
+std::vector<UnhonouredSetting> FindUnhonouredSettings(
+  vtkGPUVolumeRayCastMapper* mapper, vtkRenderer* ren, vtkVolume* vol)
+{
+  std::vector<UnhonouredSetting> out;
+  vtkVolumeProperty* prop = vol->GetProperty();
+  if (mapper->GetRenderToImage())
+  {
+    out.push_back({ "RenderToImage",
+      "RenderToImage is not supported: the volume is drawn into the render window, and "
+      "GetColorImage/GetDepthImage return nothing." });
+  }
+  if (mapper->GetUseDepthPass())
+  {
+    out.push_back({ "UseDepthPass",
+      "UseDepthPass is not supported: the volume is drawn without the depth pass (its depth "
+      "pass contour values are not used)." });
+  }
+  if (mapper->GetMaskInput())
+  {
+    out.push_back({ "MaskInput",
+      "MaskInput is not supported (masks and label maps: MaskType, MaskBlendFactor and the "
+      "property's label functions): the volume is drawn unmasked." });
+  }
+  if (mapper->GetTransfer2DYAxisArray() && mapper->GetTransfer2DYAxisArray()[0])
+  {
+    out.push_back({ "Transfer2DYAxisArray",
+      "Transfer2DYAxisArray is not supported: the 2D transfer function is not drawn." });
+  }
+  if (prop->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D)
+  {
+    out.push_back({ "TransferFunctionMode",
+      "TransferFunctionMode 2D is not supported: the volume is drawn with the 1D colour and "
+      "scalar opacity functions." });
+  }
+  if (mapper->GetColorRangeType() != vtkGPUVolumeRayCastMapper::SCALAR ||
+    mapper->GetScalarOpacityRangeType() != vtkGPUVolumeRayCastMapper::SCALAR ||
+    mapper->GetGradientOpacityRangeType() != vtkGPUVolumeRayCastMapper::SCALAR)
+  {
+    out.push_back({ "RangeType",
+      "ColorRangeType/ScalarOpacityRangeType/GradientOpacityRangeType NATIVE is not "
+      "supported: the transfer functions are tabulated over the scalar range (SCALAR)." });
+  }
+  if (mapper->GetMinimumImageSampleDistance() != 1.0f ||
+    mapper->GetMaximumImageSampleDistance() != 10.0f)
+  {
+    out.push_back({ "Min/MaximumImageSampleDistance",
+      "MinimumImageSampleDistance/MaximumImageSampleDistance (the bounds of VTK's coarser image "
+      "during interaction) are not supported: the image is always sampled at "
+      "ImageSampleDistance." });
+  }
+  if (prop->GetShade(0) &&
+    (mapper->GetGlobalIlluminationReach() != 0.0f ||
+      mapper->GetVolumetricScatteringBlending() != 0.0f || prop->GetScatteringAnisotropy() != 0.0f))
+  {
+    out.push_back({ "GlobalIllumination",
+      "GlobalIlluminationReach/VolumetricScatteringBlending/ScatteringAnisotropy are not "
+      "supported: the volume is shaded by local gradients only." });
+  }
+  if (mapper->GetComputeNormalFromOpacity())
+  {
+    out.push_back({ "ComputeNormalFromOpacity",
+      "ComputeNormalFromOpacity is not supported: normals are the gradients of the scalars." });
+  }
+  if (prop->GetUseClippedVoxelIntensity() && mapper->GetClippingPlanes() &&
+    mapper->GetClippingPlanes()->GetNumberOfItems() > 0)
+  {
+    out.push_back({ "UseClippedVoxelIntensity",
+      "UseClippedVoxelIntensity is not supported: gradients next to clipping planes use the "
+      "voxels' own values." });
+  }
+  if (ren->GetUseDepthPeeling() && ren->GetUseDepthPeelingForVolumes())
+  {
+    out.push_back({ "UseDepthPeelingForVolumes",
+      "UseDepthPeelingForVolumes is not supported: the volume is not peeled with translucent "
+      "geometry; it is drawn after it (as with the setting off)." });
+  }
+  vtkCollectionSimpleIterator lit;
+  ren->GetLights()->InitTraversal(lit);
+  while (vtkLight* light = ren->GetLights()->GetNextLight(lit))
+  {
+    if (light->GetSwitch() && light->GetPositional())
+    {
+      out.push_back({ "Positional",
+        "Positional and spot lights (vtkLight::Positional) are not supported: they shine as "
+        "directional lights from their position towards their focal point." });
+    }
+    const double* ac = light->GetAmbientColor();
+    if (light->GetSwitch() && (ac[0] != 0.0 || ac[1] != 0.0 || ac[2] != 0.0))
+    {
+      out.push_back({ "AmbientColor",
+        "A light's ambient colour (vtkLight::AmbientColor) is not supported: the ambient term "
+        "is Ambient x the sample's colour." });
+    }
+  }
+  return out;
+}
+}
