@@ -1,6 +1,7 @@
 #include "vdlsUnhonouredSettings.h"
 
 #include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkImageData.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkPlaneCollection.h"
@@ -81,11 +82,12 @@ std::vector<UnhonouredSetting> FindUnhonouredSettings(
       "UseClippedVoxelIntensity is not supported: gradients next to clipping planes use the "
       "voxels' own values." });
   }
-  if (ren->GetUseDepthPeeling() && ren->GetUseDepthPeelingForVolumes())
+  vtkImageData* input = vtkImageData::SafeDownCast(mapper->GetInput());
+  if (input && (input->HasAnyBlankCells() || input->HasAnyBlankPoints()))
   {
-    out.push_back({ "UseDepthPeelingForVolumes",
-      "UseDepthPeelingForVolumes is not supported: the volume is not peeled with translucent "
-      "geometry; it is drawn after it (as with the setting off)." });
+    out.push_back({ "Blanking",
+      "Blanking (hidden points or cells in the vtkGhostType arrays, vtkUniformGrid blanking) "
+      "is not supported: hidden points and cells are drawn." });
   }
   vtkCollectionSimpleIterator lit;
   ren->GetLights()->InitTraversal(lit);

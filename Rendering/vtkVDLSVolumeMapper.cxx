@@ -21,12 +21,14 @@
 #include "vtkDataArray.h"
 #include "vtkHomoRegionFilter.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
 #include "vtkMultiVolume.h"
 #include "vtkObjectFactory.h"
+#include "vtkOpenGLRenderPass.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLState.h"
 #include "vtkPiecewiseFunction.h"
@@ -48,10 +50,21 @@
 #include <cfloat>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
 vtkStandardNewMacro(vtkVDLSVolumeMapper);
+
+// An error of the render path, once until the input, the mapper or the volume changes (a
+// scene that cannot be drawn is drawn at every frame of an interaction).
+#define vdlsErrorOnce(x)                                                                           \
+  do                                                                                               \
+  {                                                                                                \
+    std::ostringstream vdlsMessage;                                                                \
+    vdlsMessage << x;                                                                              \
+    this->ErrorOnce(vdlsMessage.str());                                                            \
+  } while (false)
 
 namespace
 {
@@ -246,19 +259,19 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input)
 {
   if (!input)
   {
-    vtkErrorMacro("No input, or the input is not vtkImageData.");
+    vdlsErrorOnce("No input, or the input is not vtkImageData.");
     return nullptr;
   }
   int dims[3];
   input->GetDimensions(dims);
   if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || input->GetNumberOfPoints() < 1)
   {
-    vtkErrorMacro("The input image is empty.");
+    vdlsErrorOnce("The input image is empty.");
     return nullptr;
   }
   if (input->GetNumberOfPoints() < 2)
   {
-    vtkErrorMacro("The input image has a single voxel: there is no volume to render.");
+    vdlsErrorOnce("The input image has a single voxel: there is no volume to render.");
     return nullptr;
   }
   int cellFlag = 0;
@@ -266,22 +279,22 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input)
     input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
   if (!scalars)
   {
-    vtkErrorMacro("The input has no point scalars to render.");
+    vdlsErrorOnce("The input has no point scalars to render.");
     return nullptr;
   }
   if (cellFlag == 2)
   {
-    vtkErrorMacro("Field data scalars are not supported (ScalarMode); point scalars are.");
+    vdlsErrorOnce("Field data scalars are not supported (ScalarMode); point scalars are.");
     return nullptr;
   }
   if (cellFlag)
   {
-    vtkErrorMacro("Cell scalars are not supported; convert them to point data first.");
+    vdlsErrorOnce("Cell scalars are not supported; convert them to point data first.");
     return nullptr;
   }
   if (scalars->GetNumberOfComponents() != 1)
   {
-    vtkErrorMacro("Scalars with " << scalars->GetNumberOfComponents()
+    vdlsErrorOnce("Scalars with " << scalars->GetNumberOfComponents()
                                   << " components are not supported; exactly one is required.");
     return nullptr;
   }
@@ -303,16 +316,24 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input)
     case VTK_DOUBLE:
       break;
     default:
-      vtkErrorMacro("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
+      vdlsErrorOnce("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
       return nullptr;
   }
   if (scalars->GetNumberOfTuples() != input->GetNumberOfPoints() ||
     !scalars->HasStandardMemoryLayout())
   {
-    vtkErrorMacro("The scalars do not match the image's points.");
+    vdlsErrorOnce("The scalars do not match the image's points.");
     return nullptr;
   }
   return scalars;
+}
+
+void vtkVDLSVolumeMapper::ErrorOnce(const std::string& message)
+{
+  if (this->ErrorsGiven.insert(message).second)
+  {
+    vtkErrorMacro(<< message);
+  }
 }
 
 void vtkVDLSVolumeMapper::WarnOnce(const std::string& setting, const std::string& message)
@@ -328,7 +349,7 @@ bool vtkVDLSVolumeMapper::CheckSettings(vtkRenderer* ren, vtkVolume* vol)
   // Errors: drawing anyway would show a different thing than asked for.
   if (this->GetInputCount() > 1 || vtkMultiVolume::SafeDownCast(vol))
   {
-    vtkErrorMacro("Several inputs (vtkMultiVolume) are not supported; nothing is drawn.");
+    vdlsErrorOnce("Several inputs (vtkMultiVolume) are not supported; nothing is drawn.");
     return false;
   }
   if (ren->GetSelector())
@@ -338,6 +359,17 @@ bool vtkVDLSVolumeMapper::CheckSettings(vtkRenderer* ren, vtkVolume* vol)
     this->WarnOnce("HardwareSelection",
       "Hardware selection (vtkHardwareSelector) is not supported: the volume is left out of "
       "selection passes, so it is never selected.");
+    return false;
+  }
+  vtkInformation* keys = vol->GetPropertyKeys();
+  if (keys && keys->Has(vtkOpenGLRenderPass::RenderPasses()))
+  {
+    // VTK's dual depth peeling draws the volume inside its peeling loop (the only render
+    // pass that attaches itself to volumes), through vtkOpenGLGPUVolumeRayCastMapper's own
+    // protocol: whatever VDLS drew there would be lost.
+    vdlsErrorOnce("UseDepthPeelingForVolumes (with translucent geometry) is not supported: "
+                  "the volume is not drawn; turn the renderer's UseDepthPeelingForVolumes off "
+                  "to draw it after the translucent geometry.");
     return false;
   }
   // Warnings: what is drawn instead is said, once per setting.
@@ -507,7 +539,7 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
   const vdls::HomoRegionSet* regions = this->Regions->GetRegionSet();
   if (!regions)
   {
-    vtkErrorMacro("Space leaping: the homo-region pass failed.");
+    vdlsErrorOnce("Space leaping: the homo-region pass failed.");
     return false;
   }
   if (this->Regions->GetOutput()->GetMTime() != before)
@@ -752,6 +784,16 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // VTK's order of a GPU render: input and settings, sample distance and tables, the cuts
   // (clipping planes, cropping), space leaping, the rays, the accelerations, shading, the
   // layer passes.
+  // Errors are repeated once something changed.
+  vtkDataObject* input =
+    this->GetNumberOfInputConnections(0) > 0 ? this->GetInputDataObject(0, 0) : nullptr;
+  const std::array<vtkMTimeType, 4> errorKey{ { input ? input->GetMTime() : 0, this->GetMTime(),
+    vol ? vol->GetMTime() : 0, vol && vol->GetProperty() ? vol->GetProperty()->GetMTime() : 0 } };
+  if (errorKey != this->ErrorKey)
+  {
+    this->ErrorsGiven.clear();
+    this->ErrorKey = errorKey;
+  }
   Frame f;
   if (this->SetUpFrame(ren, vol, f) && this->SetUpClipping(vol, f) && this->SetUpHull(vol, f) &&
     this->SetUpRays(ren, f) && this->SetUpAccelerations(f))
@@ -789,7 +831,7 @@ double vtkVDLSVolumeMapper::ComputeSampleDistance(vtkImageData* input, vtkVolume
   }
   if (!(d > 0.0) || !std::isfinite(d))
   {
-    vtkErrorMacro("The sample distance " << d << " is not positive and finite.");
+    vdlsErrorOnce("The sample distance " << d << " is not positive and finite.");
     return 0.0;
   }
   return d;
@@ -799,7 +841,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
 {
   if (!ren || !vol)
   {
-    vtkErrorMacro("Render needs a renderer and a volume.");
+    vdlsErrorOnce("Render needs a renderer and a volume.");
     return false;
   }
   if (this->GetNumberOfInputConnections(0) > 0)
@@ -815,7 +857,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   f.Blend = ToLayerBlend(this->BlendMode);
   if (f.Blend < 0)
   {
-    vtkErrorMacro("Blend mode " << this->BlendMode
+    vdlsErrorOnce("Blend mode " << this->BlendMode
                                 << " is not supported (the slice blend mode is not); nothing "
                                    "is drawn.");
     return false;
@@ -823,7 +865,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   f.Context = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
   if (!f.Context || !vol->GetProperty())
   {
-    vtkErrorMacro("vtkVDLSVolumeMapper needs an OpenGL render window and a volume property.");
+    vdlsErrorOnce("vtkVDLSVolumeMapper needs an OpenGL render window and a volume property.");
     return false;
   }
   f.Property = vol->GetProperty();
@@ -841,7 +883,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   // The value mapping and range now; the texture itself once it is known to be read.
   if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error, false))
   {
-    vtkErrorMacro("Cannot render: " << error << ".");
+    vdlsErrorOnce("Cannot render: " << error << ".");
     return false;
   }
 
@@ -862,7 +904,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   f.Box = vdls::PaddedIndexBox(zeroExtent);
   if (!f.Rays.Set(f.IndexToWorld, f.WorldToView, f.ViewToClip, f.Box))
   {
-    vtkErrorMacro("The volume's index-to-world matrix is singular (zero spacing?).");
+    vdlsErrorOnce("The volume's index-to-world matrix is singular (zero spacing?).");
     return false;
   }
 
@@ -928,7 +970,7 @@ bool vtkVDLSVolumeMapper::SetUpClipping(vtkVolume* vtkNotUsed(vol), Frame& f)
     }
     if (static_cast<int>(planes.size()) > MaximumClippingPlanes)
     {
-      vtkErrorMacro("ClippingPlanes: " << planes.size() << " planes; at most "
+      vdlsErrorOnce("ClippingPlanes: " << planes.size() << " planes; at most "
                                        << MaximumClippingPlanes
                                        << " are supported. Nothing is drawn.");
       return false;
@@ -1013,7 +1055,7 @@ bool vtkVDLSVolumeMapper::SetUpRays(vtkRenderer* ren, Frame& f)
   if (!this->RaySetup->Render(
         f.Context, f.Rays, f.Width, f.Height, f.SampleDistance, f.MaxSamples, depth, nearNdc))
   {
-    vtkErrorMacro("The ray set-up pass failed: this context lacks float render targets or "
+    vdlsErrorOnce("The ray set-up pass failed: this context lacks float render targets or "
                   "could not compile the VDLS shaders.");
     return false;
   }
@@ -1112,7 +1154,7 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
     std::string error;
     if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error))
     {
-      vtkErrorMacro("Cannot render: " << error << ".");
+      vdlsErrorOnce("Cannot render: " << error << ".");
       return false;
     }
   }
@@ -1240,7 +1282,7 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
   const vtkVDLSLayerPass::Settings& s = f.Settings;
   if (!this->Layers->Prepare(f.Context, f.Width, f.Height, s))
   {
-    vtkErrorMacro("Cannot prepare the layer passes (shader compilation or float targets).");
+    vdlsErrorOnce("Cannot prepare the layer passes (shader compilation or float targets).");
     return;
   }
   this->Layers->Clear();

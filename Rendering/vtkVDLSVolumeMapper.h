@@ -321,6 +321,9 @@ protected:
   /** A vtkWarningMacro naming `setting`, once per mapper and setting. */
   void WarnOnce(const std::string& setting, const std::string& message);
 
+  /** A vtkErrorMacro, once until the input, the mapper, the volume or its property change. */
+  void ErrorOnce(const std::string& message);
+
   /** The world sample distance of this frame (VTK's rules), or <= 0 after an error. */
   double ComputeSampleDistance(vtkImageData* input, vtkVolume* vol);
 
@@ -428,7 +431,9 @@ private:
   vtkMTimeType GrayBuiltTime = 0;
   vtkSmartPointer<vtkTextureObject> GradientOpacityTable;
   vtkSmartPointer<vtkTextureObject> Depth;
-  std::set<std::string> Warned; // settings already reported
+  std::set<std::string> Warned;      // settings already reported
+  std::set<std::string> ErrorsGiven; // errors reported since ErrorKey last changed
+  std::array<vtkMTimeType, 4> ErrorKey{ { 0, 0, 0, 0 } };
   vtkSmartPointer<vtkHomoRegionFilter> Regions;
   vtkMTimeType BoxesTime = 0;
   BoxesKey VisibleBoxesKey;

@@ -66,9 +66,30 @@ def many_lights(m, v, r, w):
         r.AddLight(light)
 
 
-def peeling(m, v, r, w):
-    r.SetUseDepthPeeling(1)
-    r.SetUseDepthPeelingForVolumes(1)
+def blanked():
+    """IMAGE with a block of cells hidden (vtkGhostType HIDDENCELL)."""
+    image = vtk.vtkImageData()
+    image.DeepCopy(IMAGE)
+    ghosts = vtk.vtkUnsignedCharArray()
+    ghosts.SetName(vtk.vtkDataSetAttributes.GhostArrayName())
+    ghosts.SetNumberOfTuples(image.GetNumberOfCells())
+    ghosts.Fill(0)
+    for i in range(0, image.GetNumberOfCells(), 7):
+        ghosts.SetValue(i, vtk.vtkDataSetAttributes.HIDDENCELL)
+    image.GetCellData().AddArray(ghosts)
+    return image
+
+
+def translucent_sphere(m, v, r, w):
+    sphere = vtk.vtkSphereSource()
+    sphere.SetCenter(12, 12, 12)
+    sphere.SetRadius(14)
+    sm = vtk.vtkPolyDataMapper()
+    sm.SetInputConnection(sphere.GetOutputPort())
+    actor = vtk.vtkActor()
+    actor.SetMapper(sm)
+    actor.GetProperty().SetOpacity(0.3)
+    r.AddActor(actor)
 
 
 # (setting named in the message, how to set it)
@@ -90,7 +111,7 @@ warned = (
     ("ComputeNormalFromOpacity", lambda m, v, r, w: m.ComputeNormalFromOpacityOn()),
     ("UseClippedVoxelIntensity", lambda m, v, r, w: (
         v.GetProperty().UseClippedVoxelIntensityOn(), m.AddClippingPlane(plane()))),
-    ("UseDepthPeelingForVolumes", peeling),
+    ("Blanking", lambda m, v, r, w: m.SetInputData(blanked())),
     ("Positional", positional),
     ("AmbientColor", ambient_light),
     ("lights", many_lights),
@@ -104,6 +125,34 @@ for name, setup in warned:
               name, len(warnings), "naming it" if name.lower() in text.lower() else "NOT naming it",
               text[:170]))
     check(mapper.GetNumberOfSamplesLastRender() > 0, "%s: the volume is still drawn" % name)
+
+print("depth peeling for volumes")
+
+
+def peeled(volumes, translucent=True):
+    def setup(m, v, r, w):
+        r.SetUseDepthPeeling(1)
+        r.SetUseDepthPeelingForVolumes(volumes)
+        if translucent:
+            translucent_sphere(m, v, r, w)
+    return setup
+
+
+warnings, errors, mapper = messages(peeled(True), renders=3)
+check(len(errors) == 1 and "UseDepthPeelingForVolumes" in errors[0] and
+      mapper.GetNumberOfSamplesLastRender() == 0,
+      "with translucent geometry: one error over three renders, naming it, nothing drawn: %s"
+      % " | ".join(map(body, errors))[:170])
+warnings, errors, mapper = messages(peeled(False))
+check(not errors and not warnings and mapper.GetNumberOfSamplesLastRender() > 0,
+      "with UseDepthPeelingForVolumes off: drawn after the translucent geometry, no message")
+warnings, errors, mapper = messages(peeled(True, translucent=False))
+check(not errors and not warnings and mapper.GetNumberOfSamplesLastRender() > 0,
+      "without translucent geometry (VTK peels nothing): drawn, no message")
+
+print("errors are given once until something changes")
+warnings, errors, mapper = messages(lambda m, v, r, w: m.SetBlendModeToSlice(), renders=3)
+check(len(errors) == 1, "three renders of a slice blend: %d error(s)" % len(errors))
 
 print("RenderToImage's images")
 warnings, errors, mapper = messages(lambda m, v, r, w: None)
