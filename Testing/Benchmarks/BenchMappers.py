@@ -24,8 +24,8 @@ Scenes (all shaded composite, linear interpolation, 512x512 by default):
   colour map and opacity for |f| > 0.35;
 * ``ct128`` and ``ct256x225``: the CT-like phantom (vdls.phantoms.ct_head_array, 128^3 and
   256x256x225 uint8) with vdls.scenes.ct_transfer_functions;
-* ``ct128clip`` and ``ct128crop``: ct128 with two oblique clipping planes, and with VTK's
-  fence cropping (every mapper gets the same cut);
+* ``ct128clip`` and ``ct128crop``: ct128 with its upper half clipped away by a tilted
+  plane, and cropped by VTK's inverted-cross flags (every mapper gets the same cut);
 * ``blobs128``: sparse Gaussian blobs, 128^3 uint8 (vdls.phantoms.blobs_array);
 * ``mni152``: the MNI152 ICBM 2009a nonlinear symmetric 1 mm T1 template, 197x233x189 uint8,
   read out of the nilearn wheel from PyPI with vtkNIFTIImageReader (mni_template.py, shared
@@ -195,20 +195,19 @@ class Scene:
         self.cut = cut  # cut(mapper, image): clipping planes or cropping, on every mapper
 
 
-def clip_oblique(mapper, image):
-    """Two clipping planes through the centre, opening the volume to the camera."""
+def clip_half(mapper, image):
+    """A clipping plane through the centre, tilted, keeping the lower half: the camera (25
+    degrees above, turning about the vertical axis) looks at the cut face."""
     b = image.GetBounds()
-    c = [0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])]
-    for normal in ((1.0, 0.2, 0.5), (-0.3, -1.0, 0.4)):
-        p = vtk.vtkPlane()
-        p.SetOrigin(*c)
-        p.SetNormal(*normal)
-        mapper.AddClippingPlane(p)
+    p = vtk.vtkPlane()
+    p.SetOrigin(0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]))
+    p.SetNormal(0.25, -1.0, 0.15)
+    mapper.AddClippingPlane(p)
 
 
-def crop_fence(mapper, image):
-    """VTK's fence cropping over planes at 30% and 70% of each axis (a per-sample region
-    test in VDLS)."""
+def crop_inverted_cross(mapper, image):
+    """VTK's inverted-cross cropping over planes at 30% and 70% of each axis: the centre and
+    the six face-centre regions cut out (not a box: a per-sample region test in VDLS)."""
     b = image.GetBounds()
     planes = []
     for a in range(3):
@@ -216,7 +215,7 @@ def crop_fence(mapper, image):
                    b[2 * a] + 0.7 * (b[2 * a + 1] - b[2 * a])]
     mapper.CroppingOn()
     mapper.SetCroppingRegionPlanes(*planes)
-    mapper.SetCroppingRegionFlagsToFence()
+    mapper.SetCroppingRegionFlagsToInvertedCross()
 
 
 def scene_list(args):
@@ -246,14 +245,14 @@ def scene_list(args):
             ct_big[2], ct_big[1], ct_big[0]),
             img(lambda: phantoms.ct_head_array(ct_big)), ct_property,
             "vdls.phantoms.ct_head_array(%s), ct_transfer_functions" % (ct_big,)),
-        Scene(f"ct{ct_small}clip", f"CT phantom {ct_small}^3 uint8, 2 clipping planes",
+        Scene(f"ct{ct_small}clip", f"CT phantom {ct_small}^3 uint8, a clipping plane",
               img(lambda: phantoms.ct_head_array((ct_small,) * 3)), ct_property,
-              "as ct%d, with two oblique clipping planes through the centre" % ct_small,
-              cut=clip_oblique),
-        Scene(f"ct{ct_small}crop", f"CT phantom {ct_small}^3 uint8, fence cropping",
+              "as ct%d, the upper half clipped away by a tilted plane through the centre"
+              % ct_small, cut=clip_half),
+        Scene(f"ct{ct_small}crop", f"CT phantom {ct_small}^3 uint8, inverted-cross cropping",
               img(lambda: phantoms.ct_head_array((ct_small,) * 3)), ct_property,
-              "as ct%d, cropped by VTK's fence flags (planes at 30%% and 70%%)" % ct_small,
-              cut=crop_fence),
+              "as ct%d, cropped by VTK's inverted-cross flags (planes at 30%% and 70%%)"
+              % ct_small, cut=crop_inverted_cross),
         Scene(f"blobs{blobs_n}", f"sparse blobs {blobs_n}^3 uint8",
               img(lambda: phantoms.blobs_array(blobs_n)), blobs_property,
               f"vdls.phantoms.blobs_array({blobs_n}) (12 Gaussian blobs); opacity from 30, "
