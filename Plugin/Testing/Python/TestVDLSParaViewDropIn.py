@@ -6,8 +6,9 @@
 - with the object-factory override (vdls.override_gpu_mapper(), or the plugin's option, the
   environment variable VDLS_OVERRIDE_GPU_MAPPER=1 checked in a second pvpython), ParaView's
   own "Volume" representation, with all of its controls, renders through VDLS: its picture
-  is VDLS's at VTK's settings (close to VTK's, not identical), and undoing the override gives
-  VTK's picture again, to the pixel.
+  is VDLS's at VTK's settings: identical to "VDLS Volume" given the settings ParaView's
+  "Volume" gives its mapper, close to VTK's (not identical); undoing the override gives VTK's
+  picture again, to the pixel.
 
 usage: TestVDLSParaViewDropIn.py <VDLS.so>
 """
@@ -29,8 +30,17 @@ import vdls  # noqa: E402
 check = t.Checks()
 
 
-def picture(representation, crop=False, tag=""):
+def picture(representation, crop=False, tag="", as_smart=False):
     wavelet, view, display = pt.volume_scene(representation)
+    if as_smart:
+        # What ParaView's "Volume" (vtkMultiBlockVolumeMapper, vtkSmartVolumeMapper) asks of
+        # its GPU mapper for a still render (the sample distance locked to the spacing,
+        # jittering), on the "VDLS Volume" representation's own mapper.
+        simple.Render(view)
+        mapper = display.GetClientSideObject().GetActiveRepresentation().GetActor().GetMapper()
+        mapper.AutoAdjustSampleDistancesOff()
+        mapper.LockSampleDistanceToInputSpacingOn()
+        mapper.UseJitteringOn()
     if crop:
         # A box over part of the wavelet: the representation turns origin + extent x scale
         # into the mapper's cropping planes.
@@ -70,6 +80,10 @@ check(VOLUME_PSNR <= p < float("inf"),
       "'Volume' with the override is drawn by VDLS at VTK's settings: %.2f dB from VTK's "
       "'Volume' (>= %.0f, not identical)" % (p, VOLUME_PSNR))
 check(t.psnr(restored, vtk_volume) == float("inf"), "undone, 'Volume' is VTK's picture again")
+as_smart = picture("VDLS Volume", tag=".smartsettings", as_smart=True)
+p = t.psnr(overridden, as_smart)
+check(p == float("inf"), "'Volume' with the override against 'VDLS Volume' at the same "
+      "settings: %.2f dB (identical)" % p)
 
 # The plugin's option: the environment variable, in a fresh pvpython that loads the plugin.
 code = ("import sys; from paraview import simple; simple.LoadPlugin(sys.argv[1], remote=False); "
