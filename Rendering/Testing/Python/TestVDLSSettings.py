@@ -80,16 +80,20 @@ def blanked():
     return image
 
 
-def translucent_sphere(m, v, r, w):
+def add_sphere(renderer, center, radius, opacity=1.0):
     sphere = vtk.vtkSphereSource()
-    sphere.SetCenter(12, 12, 12)
-    sphere.SetRadius(14)
+    sphere.SetCenter(*center)
+    sphere.SetRadius(radius)
     sm = vtk.vtkPolyDataMapper()
     sm.SetInputConnection(sphere.GetOutputPort())
     actor = vtk.vtkActor()
     actor.SetMapper(sm)
-    actor.GetProperty().SetOpacity(0.3)
-    r.AddActor(actor)
+    actor.GetProperty().SetOpacity(opacity)
+    renderer.AddActor(actor)
+
+
+def translucent_sphere(m, v, r, w):
+    add_sphere(r, (12, 12, 12), 14, opacity=0.3)
 
 
 # (setting named in the message, how to set it)
@@ -258,14 +262,7 @@ print("hardware selection: the volume is left out, with a warning")
 
 
 def selection_scene(m, v, r, w):
-    sphere = vtk.vtkSphereSource()
-    sphere.SetCenter(30, 12, 12)
-    sphere.SetRadius(4)
-    sm = vtk.vtkPolyDataMapper()
-    sm.SetInputConnection(sphere.GetOutputPort())
-    actor = vtk.vtkActor()
-    actor.SetMapper(sm)
-    r.AddActor(actor)
+    add_sphere(r, (30, 12, 12), 4)
     r.ResetCamera()
 
 
