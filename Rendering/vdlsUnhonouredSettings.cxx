@@ -89,23 +89,40 @@ std::vector<UnhonouredSetting> FindUnhonouredSettings(
       "Blanking (hidden points or cells in the vtkGhostType arrays, vtkUniformGrid blanking) "
       "is not supported: hidden points and cells are drawn." });
   }
+  // VTK's "default lighting" is one switched-on headlight of intensity 1; with any other set
+  // of lights its mapper takes the ambient term as Ambient x the sum of the lights'
+  // AmbientColor, not x the sample's colour.
+  int lights = 0;
+  bool defaultLighting = false;
+  bool positional = false;
+  bool ambientColor = false;
   vtkCollectionSimpleIterator lit;
   ren->GetLights()->InitTraversal(lit);
   while (vtkLight* light = ren->GetLights()->GetNextLight(lit))
   {
-    if (light->GetSwitch() && light->GetPositional())
+    if (!light->GetSwitch())
     {
-      out.push_back({ "Positional",
-        "Positional and spot lights (vtkLight::Positional) are not supported: they shine as "
-        "directional lights from their position towards their focal point." });
+      continue;
     }
+    defaultLighting =
+      ++lights == 1 && light->LightTypeIsHeadlight() && light->GetIntensity() == 1.0;
+    positional = positional || light->GetPositional();
     const double* ac = light->GetAmbientColor();
-    if (light->GetSwitch() && (ac[0] != 0.0 || ac[1] != 0.0 || ac[2] != 0.0))
-    {
-      out.push_back({ "AmbientColor",
-        "A light's ambient colour (vtkLight::AmbientColor) is not supported: the ambient term "
-        "is Ambient x the sample's colour." });
-    }
+    ambientColor = ambientColor || ac[0] != 0.0 || ac[1] != 0.0 || ac[2] != 0.0;
+  }
+  if (positional)
+  {
+    out.push_back({ "Positional",
+      "Positional and spot lights (vtkLight::Positional) are not supported: they shine as "
+      "directional lights from their position towards their focal point." });
+  }
+  if (prop->GetShade(0) && lights > 0 && !defaultLighting &&
+    (ambientColor || prop->GetAmbient(0) != 0.0))
+  {
+    out.push_back({ "AmbientColor",
+      "The ambient term of vtkGPUVolumeRayCastMapper with these lights (Ambient x the lights' "
+      "AmbientColor) is not supported: it is Ambient x the sample's colour, as VTK's with one "
+      "headlight." });
   }
   return out;
 }

@@ -45,11 +45,18 @@ def label_mask(m, v, r, w):
 
 
 def positional(m, v, r, w):
+    v.GetProperty().SetAmbient(0.0)  # (else VTK's other ambient term is reported too)
     light = vtk.vtkLight()
     light.SetPositional(1)
     light.SetConeAngle(60)
     light.SetPosition(50, 50, 50)
     r.AddLight(light)
+
+
+def light_kit(m, v, r, w):
+    v.GetProperty().SetAmbient(0.2)
+    kit = vtk.vtkLightKit()
+    kit.AddLightsToRenderer(r)
 
 
 def ambient_light(m, v, r, w):
@@ -59,6 +66,7 @@ def ambient_light(m, v, r, w):
 
 
 def many_lights(m, v, r, w):
+    v.GetProperty().SetAmbient(0.0)
     for i in range(40):
         light = vtk.vtkLight()
         light.SetPosition(i, 10, 30)
@@ -118,6 +126,7 @@ warned = (
     ("Blanking", lambda m, v, r, w: m.SetInputData(blanked())),
     ("Positional", positional),
     ("AmbientColor", ambient_light),
+    ("AmbientColor", light_kit),
     ("lights", many_lights),
 )
 print("settings that are not honoured: one warning each, naming the setting")
@@ -236,6 +245,7 @@ def lit_scene(lights):
     """The scene lit by scene lights [(position, intensity)] aimed at the volume's centre."""
     mapper = vdls.vtkVDLSVolumeMapper()
     win, ren, vol = scenes.make_scene(mapper, IMAGE, size=64)
+    vol.GetProperty().SetAmbient(0.0)  # the diffuse terms alone (VTK's ambient differs here)
     ren.RemoveAllLights()
     for position, intensity in lights:
         light = vtk.vtkLight()
