@@ -94,7 +94,6 @@ std::vector<UnhonouredSetting> FindUnhonouredSettings(
   // AmbientColor, not x the sample's colour.
   int lights = 0;
   bool defaultLighting = false;
-  bool positional = false;
   bool ambientColor = false;
   vtkCollectionSimpleIterator lit;
   ren->GetLights()->InitTraversal(lit);
@@ -106,15 +105,8 @@ std::vector<UnhonouredSetting> FindUnhonouredSettings(
     }
     defaultLighting =
       ++lights == 1 && light->LightTypeIsHeadlight() && light->GetIntensity() == 1.0;
-    positional = positional || light->GetPositional();
     const double* ac = light->GetAmbientColor();
     ambientColor = ambientColor || ac[0] != 0.0 || ac[1] != 0.0 || ac[2] != 0.0;
-  }
-  if (positional)
-  {
-    out.push_back({ "Positional",
-      "Positional and spot lights (vtkLight::Positional) are not supported: they shine as "
-      "directional lights from their position towards their focal point." });
   }
   if (prop->GetShade(0) && lights > 0 && !defaultLighting &&
     (ambientColor || prop->GetAmbient(0) != 0.0))

@@ -51,6 +51,7 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_ISO_SLOTS " << std::max(1, s.NumberOfIsoValues) << "\n"
     << "#define VDLS_REGION_TEST " << (s.RegionTest ? 1 : 0) << "\n"
     << "#define VDLS_HEADLIGHTS " << s.HeadlightMask << "\n"
+    << "#define VDLS_POSITIONAL " << s.PositionalMask << "\n"
     << "#define VDLS_SPECULAR " << (s.Specular ? 1 : 0) << "\n"
     << "#define VDLS_TWO_SIDED " << (s.TwoSided ? 1 : 0) << "\n";
   return d.str();
@@ -253,6 +254,14 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     p->SetUniform3fv("u_lightDirection", s.NumberOfLights, s.LightDirection.data());
     p->SetUniform3fv("u_lightDiffuse", s.NumberOfLights, s.LightDiffuse.data());
     p->SetUniform3fv("u_lightSpecular", s.NumberOfLights, s.LightSpecular.data());
+    if (s.PositionalMask)
+    {
+      p->SetUniform3fv("u_lightPosition", s.NumberOfLights, s.LightPosition.data());
+      p->SetUniform3fv("u_lightSpotAxis", s.NumberOfLights, s.LightSpotAxis.data());
+      p->SetUniform3fv("u_lightAttenuation", s.NumberOfLights, s.LightAttenuation.data());
+      p->SetUniform1fv("u_lightConeCos", s.NumberOfLights, s.LightConeCos.data());
+      p->SetUniform1fv("u_lightExponent", s.NumberOfLights, s.LightExponent.data());
+    }
   }
   p->SetUniformi("u_numberOfIsoValues", s.NumberOfIsoValues);
   if (s.NumberOfIsoValues > 0)

@@ -86,6 +86,12 @@ public:
     std::vector<float> LightDirection; ///< 3 per light
     std::vector<float> LightDiffuse;
     std::vector<float> LightSpecular;
+    int PositionalMask = 0;              ///< bit l: light l is positional (the five below are used)
+    std::vector<float> LightPosition;    ///< 3 per light, view space
+    std::vector<float> LightSpotAxis;    ///< 3 per light, view space
+    std::vector<float> LightAttenuation; ///< 3 per light
+    std::vector<float> LightConeCos;     ///< 1 per light; < -1: no cone
+    std::vector<float> LightExponent;    ///< 1 per light
     int TwoSided = 1;
     int NumberOfIsoValues = 0;
     std::vector<float> IsoValues;

@@ -24,6 +24,7 @@
 #include "vtkInformation.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
+#include "vtkMath.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
 #include "vtkMultiVolume.h"
@@ -1216,9 +1217,12 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, vtkVolume* vtkNotUsed(v
 
   // Lights: headlights shine along each ray (their direction is the ray's, set per ray in
   // the shader, marked by a zero vector); other lights are directional, in view space.
-  s.LightDirection.clear();
-  s.LightDiffuse.clear();
-  s.LightSpecular.clear();
+  // Positional lights (VTK's model) shine from their view-space position, within their cone.
+  for (auto* v : { &s.LightDirection, &s.LightDiffuse, &s.LightSpecular, &s.LightPosition,
+         &s.LightSpotAxis, &s.LightAttenuation, &s.LightConeCos, &s.LightExponent })
+  {
+    v->clear();
+  }
   vtkCollectionSimpleIterator lit;
   ren->GetLights()->InitTraversal(lit);
   while (vtkLight* light = ren->GetLights()->GetNextLight(lit))
@@ -1248,6 +1252,29 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, vtkVolume* vtkNotUsed(v
       light->GetTransformedFocalPoint(fp);
       dir = glm::dmat3(f.WorldToView) * glm::dvec3(p[0] - fp[0], p[1] - fp[1], p[2] - fp[2]);
       dir = glm::length(dir) > 0 ? glm::normalize(dir) : glm::dvec3(0, 0, 1);
+    }
+    glm::dvec3 position(0.0), axis(0.0, 0.0, -1.0);
+    if (light->GetPositional())
+    {
+      s.PositionalMask |= 1 << l;
+      double p[3], fp[3];
+      light->GetTransformedPosition(p);
+      light->GetTransformedFocalPoint(fp);
+      position = glm::dvec3(f.WorldToView * glm::dvec4(p[0], p[1], p[2], 1.0));
+      axis = glm::dmat3(f.WorldToView) * glm::dvec3(fp[0] - p[0], fp[1] - p[1], fp[2] - p[2]);
+      axis = glm::length(axis) > 0 ? glm::normalize(axis) : glm::dvec3(0, 0, -1);
+    }
+    // As VTK: a cone of 90 degrees or less makes a spot light.
+    const double cone = light->GetConeAngle();
+    s.LightConeCos.push_back(
+      cone <= 90.0 ? static_cast<float>(std::cos(vtkMath::RadiansFromDegrees(cone))) : -2.0f);
+    s.LightExponent.push_back(static_cast<float>(light->GetExponent()));
+    const double* k = light->GetAttenuationValues();
+    for (int c = 0; c < 3; ++c)
+    {
+      s.LightPosition.push_back(static_cast<float>(position[c]));
+      s.LightSpotAxis.push_back(static_cast<float>(axis[c]));
+      s.LightAttenuation.push_back(static_cast<float>(k[c]));
     }
     const double intensity = light->GetIntensity();
     const double* dc = light->GetDiffuseColor();

@@ -42,6 +42,13 @@ uniform float u_specularPower;
 uniform vec3 u_lightDirection[VDLS_LIGHT_SLOTS]; // view space, from the surface to the light
 uniform vec3 u_lightDiffuse[VDLS_LIGHT_SLOTS];
 uniform vec3 u_lightSpecular[VDLS_LIGHT_SLOTS];
+#if VDLS_POSITIONAL
+uniform vec3 u_lightPosition[VDLS_LIGHT_SLOTS];    // view space
+uniform vec3 u_lightSpotAxis[VDLS_LIGHT_SLOTS];    // view space, from the light outwards
+uniform vec3 u_lightAttenuation[VDLS_LIGHT_SLOTS]; // 1 / (x + y d + z d^2)
+uniform float u_lightConeCos[VDLS_LIGHT_SLOTS];    // cos(cone angle); < -1: no cone
+uniform float u_lightExponent[VDLS_LIGHT_SLOTS];
+#endif
 uniform float u_isoValues[VDLS_ISO_SLOTS];
 uniform int u_numberOfIsoValues;
 uniform float u_averageRange[2];
@@ -141,9 +148,12 @@ vec3 gradientIndex(vec3 p)
 
 #if VDLS_SHADE
 // VDLS_LIGHTS lights (compile-time, so the loop unrolls); bit l of VDLS_HEADLIGHTS marks a
-// headlight, which shines along the ray. VDLS_SPECULAR is 0 when no light can add a
-// specular term (ks or every specular colour zero), VDLS_TWO_SIDED follows the renderer.
-vec3 shade(vec3 color, vec3 gView, vec3 viewDir)
+// headlight, which shines along the ray, bit l of VDLS_POSITIONAL a positional light (VTK's
+// model: from its position to the sample, attenuated by 1 / (a0 + a1 d + a2 d^2), and within
+// its cone (angle <= 90) by the cosine to its axis to the power of its exponent). VDLS_SPECULAR
+// is 0 when no light can add a specular term (ks or every specular colour zero),
+// VDLS_TWO_SIDED follows the renderer. pView: the sample's view-space position.
+vec3 shade(vec3 color, vec3 gView, vec3 viewDir, vec3 pView)
 {
   float len2 = dot(gView, gView);
   vec3 result = u_ka * u_ambient * color;
@@ -156,18 +166,34 @@ vec3 shade(vec3 color, vec3 gView, vec3 viewDir)
   for (int l = 0; l < VDLS_LIGHTS; ++l)
   {
     vec3 ldir = ((VDLS_HEADLIGHTS >> l) & 1) != 0 ? viewDir : u_lightDirection[l];
+    float attenuation = 1.0;
+#if VDLS_POSITIONAL
+    if (((VDLS_POSITIONAL >> l) & 1) != 0)
+    {
+      vec3 toLight = u_lightPosition[l] - pView;
+      float d = length(toLight);
+      ldir = d > 0.0 ? toLight / d : viewDir;
+      vec3 k = u_lightAttenuation[l];
+      attenuation = 1.0 / max(k.x + k.y * d + k.z * d * d, 1e-30);
+      float coneDot = dot(-ldir, u_lightSpotAxis[l]);
+      if (u_lightConeCos[l] >= -1.0)
+      {
+        attenuation *= coneDot >= u_lightConeCos[l] ? pow(max(coneDot, 0.0), u_lightExponent[l]) : 0.0;
+      }
+    }
+#endif
     float nDotL = dot(normal, ldir);
 #if VDLS_TWO_SIDED
     nDotL = abs(nDotL);
 #endif
-    result += u_kd * max(nDotL, 0.0) * u_lightDiffuse[l] * color;
+    result += u_kd * attenuation * max(nDotL, 0.0) * u_lightDiffuse[l] * color;
 #if VDLS_SPECULAR
     // Phong: the reflected light direction against the direction to the eye.
     vec3 r = 2.0 * dot(normal, ldir) * normal - ldir;
     float rDotV = dot(r, viewDir);
     if (nDotL > 0.0 && rDotV > 0.0)
     {
-      result += u_ks * pow(rDotV, u_specularPower) * u_lightSpecular[l];
+      result += u_ks * attenuation * pow(rDotV, u_specularPower) * u_lightSpecular[l];
     }
 #endif
   }
@@ -339,7 +365,12 @@ void main()
     }
 #if VDLS_SHADE
     // Direction only: the sign of the data scale decides which way "dense" is.
-    c.rgb = shade(c.rgb, u_gradientToView * gIndex * sign(u_valueToData.x), viewDir);
+#if VDLS_POSITIONAL
+    vec3 pView = u_indexToView * p + u_indexToViewOrigin;
+#else
+    vec3 pView = vec3(0.0);
+#endif
+    c.rgb = shade(c.rgb, u_gradientToView * gIndex * sign(u_valueToData.x), viewDir, pView);
 #endif
 #if VDLS_BACK_TO_FRONT && VDLS_BLEND == 0
     acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;

@@ -46,8 +46,10 @@ and for clipping and cropping those of vtkGPUVolumeRayCastMapper's documentation
   placement: from the entry; the mapper with space leaping takes its first sample after the
   skipped part, which moves v a little in parallel projection only; with clipping planes:
   from the first sample the planes keep, midpoint placement from the clipped entry, as VTK
-  starts its rays on the plane; cropping does not move it); other lights are
-  directional; two-sided lighting flips n.l; result clamped to [0, 1]. A zero or
+  starts its rays on the plane; cropping does not move it); positional lights shine
+  from their view-space position to each sample, attenuated by 1 / (a0 + a1 d + a2 d^2) and,
+  with a cone of 90 degrees or less, zero outside it and cos^exponent to its axis inside
+  (VTK's model); other lights are directional; two-sided lighting flips n.l; result clamped to [0, 1]. A zero or
   non-finite gradient gives the ambient term only;
 * gradient opacity: multiplies a by G(min(|g| * mean |spacing|, (hi - lo) / 4)), |g| the
   gradient magnitude in the image's physical space (index -> physical: direction and
@@ -371,10 +373,25 @@ class Scene:
                 norm = np.linalg.norm(direction)
                 direction = direction / norm if norm > 0 else np.array([0.0, 0.0, 1.0])
             k = light.GetIntensity()
+            spot = None
+            if light.GetPositional():
+                # VTK's positional light: from its view-space position to the sample,
+                # attenuated by 1 / (a0 + a1 d + a2 d^2); with a cone of 90 degrees or less,
+                # zero outside the cone and cos^exponent (to its axis) inside.
+                p = np.array(light.GetTransformedPosition())
+                f = np.array(light.GetTransformedFocalPoint())
+                position = world_to_view[:3, :3] @ p + world_to_view[:3, 3]
+                axis = world_to_view[:3, :3] @ (f - p)
+                norm = np.linalg.norm(axis)
+                axis = axis / norm if norm > 0 else np.array([0.0, 0.0, -1.0])
+                cone = light.GetConeAngle()
+                spot = (position, axis, np.array(light.GetAttenuationValues()),
+                        math.cos(math.radians(cone)) if cone <= 90.0 else None,
+                        light.GetExponent())
             self.lights.append((direction, k * np.array(light.GetDiffuseColor()),
-                                k * np.array(light.GetSpecularColor())))
+                                k * np.array(light.GetSpecularColor()), spot))
         if not self.lights and renderer.GetAutomaticLightCreation():
-            self.lights.append((np.zeros(3), np.ones(3), np.ones(3)))  # VTK's default
+            self.lights.append((np.zeros(3), np.ones(3), np.ones(3), None))  # VTK's default
         self.two_sided = bool(renderer.GetTwoSidedLighting())
         self.background = np.array(renderer.GetBackground(), dtype=np.float64)
 
@@ -490,8 +507,9 @@ class Scene:
         return a, d, t_entry, t_exit, world_per_t
 
     # ---------------------------------------------------------------------------------
-    def _classify(self, v, step, ray_dir_view, grad):
-        """Colour and opacity (corrected for the per-sample world step `step`) of samples."""
+    def _classify(self, v, step, ray_dir_view, grad, p_view=None):
+        """Colour and opacity (corrected for the per-sample world step `step`) of samples
+        (p_view: their view-space positions, for positional lights)."""
         ok = np.isfinite(v)
         vv = np.where(ok, v, self.lo)
         rgb = self.color(vv)
@@ -507,29 +525,42 @@ class Scene:
                 a = np.where(a >= 1.0, 1.0, -np.expm1(np.log1p(-a) * (step / self.unit)))
         a = np.where(ok, a, 0.0)
         if self.shade:
-            rgb = self._shade(rgb, grad, ray_dir_view)
+            rgb = self._shade(rgb, grad, ray_dir_view, p_view)
         rgb = np.where(ok[:, None], rgb, 0.0)
         return rgb, a
 
-    def _shade(self, rgb, grad, view_dir):
+    def _shade(self, rgb, grad, view_dir, p_view=None):
         with np.errstate(invalid="ignore", divide="ignore"):
             g = grad @ self.gradient_to_view.T
             length = np.linalg.norm(g, axis=1)
             valid = length > 0  # False for NaN too: ambient only, as the shader
             normal = np.where(valid[:, None], -g / np.where(valid, length, 1.0)[:, None], 0.0)
         result = self.ka * rgb
-        for direction, diffuse, specular in self.lights:
+        for direction, diffuse, specular, spot in self.lights:
             ldir = view_dir if not np.any(direction) else np.broadcast_to(direction, rgb.shape)
+            attenuation = np.ones(len(rgb))
+            if spot is not None:
+                position, axis, k, cone_cos, exponent = spot
+                to_light = position - p_view
+                d = np.linalg.norm(to_light, axis=1)
+                ldir = np.where((d > 0)[:, None], to_light / np.where(d > 0, d, 1.0)[:, None],
+                                view_dir)
+                attenuation = 1.0 / np.maximum(k[0] + k[1] * d + k[2] * d * d, 1e-30)
+                if cone_cos is not None:
+                    cone_dot = -np.sum(ldir * axis, axis=1)
+                    attenuation = np.where(cone_dot >= cone_cos, attenuation * np.power(
+                        np.maximum(cone_dot, 0.0), exponent), 0.0)
             ndotl = np.sum(normal * ldir, axis=1)
             lit_ndotl = np.abs(ndotl) if self.two_sided else ndotl
             lit = valid & (lit_ndotl > 0)
-            result = result + np.where(lit, self.kd * lit_ndotl, 0.0)[:, None] * diffuse * rgb
+            result = result + np.where(lit, self.kd * attenuation * lit_ndotl, 0.0)[:, None] * \
+                diffuse * rgb
             r = 2.0 * ndotl[:, None] * normal - ldir
             rdotv = np.sum(r * view_dir, axis=1)
             spec = lit & (rdotv > 0)
             with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-                term = np.where(spec, self.ks * np.power(np.where(spec, rdotv, 1.0), self.power),
-                                0.0)
+                term = np.where(spec, self.ks * attenuation *
+                                np.power(np.where(spec, rdotv, 1.0), self.power), 0.0)
             result = result + term[:, None] * specular
         return np.clip(result, 0.0, 1.0)
 
@@ -666,7 +697,8 @@ class Scene:
             v = s[:, 0]
             grad = s[:, 1:4] if s.shape[1] > 1 else None
             if self.blend == 0:
-                rgb, alpha = self._classify(v, st[valid], view_dir[rr], grad)
+                p_view = p @ self.index_to_view_affine[:3, :3].T + self.index_to_view_affine[:3, 3]
+                rgb, alpha = self._classify(v, st[valid], view_dir[rr], grad, p_view)
                 a_mat = np.zeros(kk.shape)
                 a_mat[valid] = alpha
                 c_mat = np.zeros(kk.shape + (3,))

@@ -4,9 +4,11 @@ that names it (and says what is drawn instead), once per mapper and setting; the
 where drawing anyway would mislead are errors that draw nothing. A scene without such
 settings gives no message at all."""
 
+import numpy as np
 import vtk
 
 import vdls
+import vdls_reference as R
 import vdls_testing as t
 from vdls import phantoms, scenes
 
@@ -42,15 +44,6 @@ def label_mask(m, v, r, w):
     mask = vtk.vtkImageData()
     mask.DeepCopy(IMAGE)
     m.SetMaskInput(mask)
-
-
-def positional(m, v, r, w):
-    v.GetProperty().SetAmbient(0.0)  # (else VTK's other ambient term is reported too)
-    light = vtk.vtkLight()
-    light.SetPositional(1)
-    light.SetConeAngle(60)
-    light.SetPosition(50, 50, 50)
-    r.AddLight(light)
 
 
 def light_kit(m, v, r, w):
@@ -124,7 +117,6 @@ warned = (
     ("UseClippedVoxelIntensity", lambda m, v, r, w: (
         v.GetProperty().UseClippedVoxelIntensityOn(), m.AddClippingPlane(plane()))),
     ("Blanking", lambda m, v, r, w: m.SetInputData(blanked())),
-    ("Positional", positional),
     ("AmbientColor", ambient_light),
     ("AmbientColor", light_kit),
     ("lights", many_lights),
@@ -267,6 +259,52 @@ check(t.psnr(six, seven) == float("inf"),
       "a 7th light equal to the 1st is the 1st at double intensity (%.2f dB)" % t.psnr(six, seven))
 p = t.psnr(lit_scene([(P[i], 0.12) for i in range(8)]), lit_scene([(P[i], 0.12) for i in range(6)]))
 check(p < 40.0, "8 lights against their first 6: %.2f dB (< 40: the 7th and 8th shine)" % p)
+
+print("positional and spot lights, VTK's model")
+
+
+def spot_scene(mapper_class=vdls.vtkVDLSVolumeMapper, size=96, **light_settings):
+    """The volume (centre 11.5) lit by one scene light from (41, 31, 46) aimed a little off
+    its centre: Ambient 0 (VTK's ambient term with such a light differs), specular 0.4.
+    Returns (image, renderer, volume, window)."""
+    mapper = mapper_class()
+    win, ren, vol = scenes.make_scene(mapper, IMAGE, size=size)
+    vol.GetProperty().SetAmbient(0.0)
+    vol.GetProperty().SetSpecular(0.4)
+    ren.RemoveAllLights()
+    light = vtk.vtkLight()
+    light.SetLightTypeToSceneLight()
+    light.SetPosition(41, 31, 46)
+    light.SetFocalPoint(14, 13, 11)
+    for key, value in light_settings.items():
+        getattr(light, "Set" + key)(*value if isinstance(value, tuple) else (value,))
+    ren.AddLight(light)
+    return t.to_numpy(t.capture(win)), ren, vol, win
+
+
+spot = dict(Positional=1, ConeAngle=8, Exponent=2)
+ours, ren, vol, win = spot_scene(**spot)
+theirs = spot_scene(vtk.vtkGPUVolumeRayCastMapper, **spot)[0]
+exact = np.round(R.render(ren, vol, placement="mapper"))  # the same samples: the lights alone
+p, q = R.psnr(ours, exact), R.psnr(theirs, exact)
+unlit = spot_scene(Positional=1, ConeAngle=12, Intensity=0.0)[0]  # a light that adds nothing
+wide = spot_scene(Positional=1, ConeAngle=80, Exponent=2)[0]
+check(p >= 45.0 and p > q and t.psnr(ours, unlit) < 30.0 and t.psnr(ours, wide) < 30.0,
+      "a spot light (cone 8, exponent 2): %.2f dB against the float64 reference (>= 45; "
+      "vtkGPUVolumeRayCastMapper %.2f, must be below); %.2f dB from the unlit volume and %.2f "
+      "from a cone of 80 (< 30: the cone shows)" % (p, q, t.psnr(ours, unlit),
+                                                   t.psnr(ours, wide)))
+away = spot_scene(Positional=1, ConeAngle=12, FocalPoint=(100, 100, 100))[0]
+check(t.psnr(away, unlit) == float("inf"), "a spot pointing away from the volume lights nothing")
+halved = spot_scene(Positional=1, ConeAngle=120, AttenuationValues=(2.0, 0.0, 0.0))[0]
+half = spot_scene(Positional=1, ConeAngle=120, Intensity=0.5)[0]
+check(t.psnr(halved, half) == float("inf"),
+      "attenuation (2, 0, 0) is half the intensity, to the pixel")
+far = spot_scene(Positional=1, ConeAngle=120, Position=(20 + 3.2e4, 16 + 2.1e4, 12 + 4.5e4))[0]
+directional = spot_scene(Position=(20 + 3.2e4, 16 + 2.1e4, 12 + 4.5e4))[0]
+p = t.psnr(far, directional)
+check(p >= 45.0, "a far positional light without a cone is the directional light from there "
+      "(%.2f dB)" % p)
 
 print("hardware selection: the volume is left out, with a warning")
 
