@@ -6,6 +6,7 @@
 #include "vtkLightCollection.h"
 #include "vtkPlaneCollection.h"
 #include "vtkRenderer.h"
+#include "vtkShaderProperty.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
@@ -81,6 +82,16 @@ std::vector<UnhonouredSetting> FindUnhonouredSettings(
     out.push_back({ "UseClippedVoxelIntensity",
       "UseClippedVoxelIntensity is not supported: gradients next to clipping planes use the "
       "voxels' own values." });
+  }
+  vtkShaderProperty* shaders = vol->GetShaderProperty();
+  if (shaders &&
+    (shaders->HasVertexShaderCode() || shaders->HasFragmentShaderCode() ||
+      shaders->HasGeometryShaderCode() || shaders->GetNumberOfShaderReplacements() > 0))
+  {
+    out.push_back({ "ShaderProperty",
+      "Shader code and shader replacements (vtkVolume::GetShaderProperty) are not supported: "
+      "they edit VTK's volume shader, which VDLS does not use; the volume is drawn without "
+      "them." });
   }
   vtkImageData* input = vtkImageData::SafeDownCast(mapper->GetInput());
   if (input && (input->HasAnyBlankCells() || input->HasAnyBlankPoints()))

@@ -117,6 +117,10 @@ warned = (
     ("UseClippedVoxelIntensity", lambda m, v, r, w: (
         v.GetProperty().UseClippedVoxelIntensityOn(), m.AddClippingPlane(plane()))),
     ("Blanking", lambda m, v, r, w: m.SetInputData(blanked())),
+    ("ShaderProperty", lambda m, v, r, w: v.GetShaderProperty().AddFragmentShaderReplacement(
+        "//VTK::Base::Dec", True, "//VTK::Base::Dec\n// replaced", False)),
+    ("ShaderProperty", lambda m, v, r, w: v.GetShaderProperty().SetFragmentShaderCode(
+        "void main() {}")),
     ("AmbientColor", ambient_light),
     ("AmbientColor", light_kit),
     ("lights", many_lights),
