@@ -108,7 +108,7 @@ void VolumeClip::AddCropping(
   }
   for (int a = 0; a < 3; ++a)
   {
-    const double cut[3] = { lo[a], hi[a], 0.0 };
+    const double cut[2] = { lo[a], hi[a] };
     glm::dvec4 plane(0.0);
     if (cmin[a] > 0) // keep p_a >= cut
     {

@@ -796,10 +796,10 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     this->ErrorKey = errorKey;
   }
   Frame f;
-  if (this->SetUpFrame(ren, vol, f) && this->SetUpClipping(vol, f) && this->SetUpHull(vol, f) &&
+  if (this->SetUpFrame(ren, vol, f) && this->SetUpClipping(f) && this->SetUpHull(vol, f) &&
     this->SetUpRays(ren, f) && this->SetUpAccelerations(f))
   {
-    this->SetUpShading(ren, vol, f);
+    this->SetUpShading(ren, f);
     this->DrawLayerPasses(f);
   }
   this->TimeToDraw =
@@ -954,7 +954,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   return true;
 }
 
-bool vtkVDLSVolumeMapper::SetUpClipping(vtkVolume* vtkNotUsed(vol), Frame& f)
+bool vtkVDLSVolumeMapper::SetUpClipping(Frame& f)
 {
   f.Clip = vdls::VolumeClip();
   if (this->ClippingPlanes)
@@ -1188,7 +1188,7 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   return true;
 }
 
-void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, vtkVolume* vtkNotUsed(vol), Frame& f)
+void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
 {
   vtkVolumeProperty* prop = f.Property;
   vtkVDLSLayerPass::Settings& s = f.Settings;

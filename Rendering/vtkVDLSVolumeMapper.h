@@ -356,11 +356,11 @@ protected:
   ///@{
   /** The steps of Render(), in order. Each returns false when nothing is to be drawn. */
   bool SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f);
-  bool SetUpClipping(vtkVolume* vol, Frame& f);
+  bool SetUpClipping(Frame& f);
   bool SetUpHull(vtkVolume* vol, Frame& f);
   bool SetUpRays(vtkRenderer* ren, Frame& f);
   bool SetUpAccelerations(Frame& f);
-  void SetUpShading(vtkRenderer* ren, vtkVolume* vol, Frame& f);
+  void SetUpShading(vtkRenderer* ren, Frame& f);
   void DrawLayerPasses(Frame& f);
   ///@}
 

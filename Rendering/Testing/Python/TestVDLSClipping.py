@@ -169,9 +169,8 @@ compare("crop sub-volume, camera inside", crop=(THIRDS, 0x0002000), inside=True)
 compare("crop fence, camera inside", crop=(THIRDS, 0x2ebfeba), inside=True)
 for blend in ("maximum", "minimum", "average", "additive", "isosurface"):
     compare("crop fence, %s" % blend, crop=(THIRDS, 0x2ebfeba), blend=blend)
-# The front of the head is opaque: cropping it away shows what early termination, the hull
-# and the bricks had hidden before.
-front = [B[0] - 1, B[1] + 1, B[2] - 1, B[3] + 1, B[4] - 1, B[5] + 1]
+# A plane and cropping together (the cut opens what early termination, the hull and the
+# bricks hid before).
 compare("crop with planes and flags together", planes=[plane(C, (0, 0, 1))],
         crop=(THIRDS, 0x2ebfeba))
 
@@ -199,7 +198,8 @@ check(t.psnr(img, bg) == float("inf"), "invalid crop planes draw nothing")
 img, m = render(vdls.vtkVDLSVolumeMapper, crop=(THIRDS, 0))
 check(t.psnr(img, bg) == float("inf"), "crop flags 0 draw nothing")
 # Planes outside the bounds are clamped to them: a crop box larger than the volume keeps it.
-img, _ = render(vdls.vtkVDLSVolumeMapper, crop=(front, 0x0002000))
+around = [B[0] - 1, B[1] + 1, B[2] - 1, B[3] + 1, B[4] - 1, B[5] + 1]
+img, _ = render(vdls.vtkVDLSVolumeMapper, crop=(around, 0x0002000))
 check(t.psnr(img, full) == float("inf"), "a crop box around the volume keeps all of it")
 
 check.finish("all clipping and cropping checks passed")
