@@ -20,7 +20,9 @@
 #include "vtkVDLSRaySetupPass.h"
 
 #include <algorithm>
+#include <iomanip>
 #include <sstream>
+#include <utility>
 
 vtkStandardNewMacro(vtkVDLSLayerPass);
 
@@ -33,10 +35,31 @@ vtkVDLSLayerPass::~vtkVDLSLayerPass()
 
 namespace
 {
+// The blend modes, pick modes and limits the shaders name, from their C++ definitions.
+std::string Constants()
+{
+  using P = vtkVDLSLayerPass;
+  std::ostringstream d;
+  d << std::scientific << std::setprecision(9);
+  const std::pair<const char*, int> names[] = { { "BLEND_COMPOSITE", P::COMPOSITE },
+    { "BLEND_MAXIMUM", P::MAXIMUM }, { "BLEND_MINIMUM", P::MINIMUM },
+    { "BLEND_AVERAGE", P::AVERAGE }, { "BLEND_ADDITIVE", P::ADDITIVE },
+    { "BLEND_ISOSURFACE", P::ISOSURFACE }, { "BLEND_SLICE", P::SLICE },
+    { "PICK_COLOR", P::PICK_COLOR }, { "PICK_CELL_LOW", P::PICK_CELL_LOW },
+    { "PICK_CELL_HIGH", P::PICK_CELL_HIGH } };
+  for (const auto& n : names)
+  {
+    d << "#define VDLS_" << n.first << " " << n.second << "\n";
+  }
+  d << "#define VDLS_PICK_ALPHA " << P::PickAlpha << "\n"
+    << "#define VDLS_NO_VALUE " << P::NoValue << "\n";
+  return d.str();
+}
+
 std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
 {
   std::ostringstream d;
-  d << "#define VDLS_BLEND " << s.BlendMode << "\n"
+  d << Constants() << "#define VDLS_BLEND " << s.BlendMode << "\n"
     << "#define VDLS_BACK_TO_FRONT " << (s.BackToFront ? 1 : 0) << "\n"
     << "#define VDLS_SHADE " << (s.Shade ? 1 : 0) << "\n"
     << "#define VDLS_GRADIENT_OPACITY " << (s.GradientOpacity ? 1 : 0) << "\n"
@@ -53,7 +76,8 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_HEADLIGHTS " << s.HeadlightMask << "\n"
     << "#define VDLS_POSITIONAL " << s.PositionalMask << "\n"
     << "#define VDLS_SPECULAR " << (s.Specular ? 1 : 0) << "\n"
-    << "#define VDLS_TWO_SIDED " << (s.TwoSided ? 1 : 0) << "\n";
+    << "#define VDLS_TWO_SIDED " << (s.TwoSided ? 1 : 0) << "\n"
+    << "#define VDLS_PICK " << (s.PickMode != vtkVDLSLayerPass::PICK_NONE ? 1 : 0) << "\n";
   return d.str();
 }
 
@@ -205,7 +229,7 @@ void vtkVDLSLayerPass::Clear()
   this->Framebuffer->ActivateDrawBuffers(1);
   vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
   state->vtkglDisable(GL_SCISSOR_TEST);
-  const float big = this->Current.HalfFloat ? 6.0e4f : 1e30f;
+  const float big = this->Current.HalfFloat ? 6.0e4f : NoValue;
   const int mode = this->Current.BlendMode;
   const float v = mode == MAXIMUM ? -big : (mode == MINIMUM ? big : 0.0f);
   this->Framebuffer->ActivateDrawBuffers(2);
@@ -277,6 +301,11 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     p->SetUniformi("u_regionFlags", s.RegionFlags);
   }
   p->SetUniform1fv("u_averageRange", 2, s.AverageRange);
+  p->SetUniform3f("u_maxIndex", s.MaxIndex);
+  if (s.BlendMode == SLICE)
+  {
+    p->SetUniform4f("u_slicePlane", s.SlicePlane);
+  }
   if (s.Occupancy)
   {
     s.Occupancy->Activate();
@@ -295,7 +324,6 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
   if (s.Occupancy || s.Atlas)
   {
     p->SetUniformf("u_brickSize", s.BrickSize);
-    p->SetUniform3f("u_maxIndex", s.MaxIndex);
   }
   if (s.EarlyRayTermination && this->OpacitySoFar)
   {
@@ -450,6 +478,20 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
   p->SetUniformi("u_colorTable", this->Current.ColorTable->GetTextureUnit());
   p->SetUniform2f("u_valueToTable", this->Current.ValueToTable);
   p->SetUniform2f("u_finalColor", this->Current.FinalColor);
+  const int pick = this->Current.PickMode;
+  if (pick != PICK_NONE)
+  {
+    p->SetUniformi("u_pickMode", pick);
+    p->SetUniform3f("u_pickColor", this->Current.PickColor);
+    p->SetUniform3f("u_cellDims", this->Current.CellDims);
+    for (auto t : { std::make_pair("u_pickLayers", this->Counts.Get()),
+           std::make_pair("u_entry", proxy->GetEntryTexture()),
+           std::make_pair("u_delta", proxy->GetDeltaTexture()) })
+    {
+      t.second->Activate();
+      p->SetUniformi(t.first, t.second->GetTextureUnit());
+    }
+  }
 
   vtkOpenGLState::ScopedglViewport savedViewport(state);
   vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
@@ -469,6 +511,14 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
   proxy->DrawProxy(p);
   this->Accumulation->Deactivate();
   this->Current.ColorTable->Deactivate();
+  if (pick != PICK_NONE)
+  {
+    for (vtkTextureObject* t :
+      { this->Counts.Get(), proxy->GetEntryTexture(), proxy->GetDeltaTexture() })
+    {
+      t->Deactivate();
+    }
+  }
 }
 
 size_t vtkVDLSLayerPass::GetTargetBytes() const

@@ -44,8 +44,23 @@ public:
     MINIMUM = 2,
     AVERAGE = 3,
     ADDITIVE = 4,
-    ISOSURFACE = 5
+    ISOSURFACE = 5,
+    SLICE = 6
   };
+
+  /** Hardware-selection passes: what the resolve writes where the volume shows. */
+  enum Pick
+  {
+    PICK_NONE = 0,     ///< the picture
+    PICK_COLOR = 1,    ///< the selector's colour (prop, composite and process passes)
+    PICK_CELL_LOW = 2, ///< the picked cell's id + 1, low 24 bits
+    PICK_CELL_HIGH = 3 ///< its high 24 bits
+  };
+
+  /** The opacity past which a ray picks the volume (VTK's: 3 / 255). */
+  static constexpr float PickAlpha = 3.0f / 255.0f;
+  /** The "no value" marker of the maximum and minimum targets. */
+  static constexpr float NoValue = 1e30f;
 
   /** Everything the layer shader needs besides the two ray buffers. */
   struct Settings
@@ -104,6 +119,10 @@ public:
     int RegionFlags = 0;
     float AverageRange[2] = { -1e30f, 1e30f };
     float FinalColor[2] = { 1.0f, 0.5f }; // window, level
+    float SlicePlane[4] = { 0, 0, 1, 0 }; ///< slice mode: index space, n.p + w = 0
+    int PickMode = PICK_NONE;
+    float PickColor[3] = { 0, 0, 0 };
+    float CellDims[3] = { 1, 1, 1 }; ///< cells per axis (at least 1), for PICK_CELL_*
   };
 
   /**
@@ -124,7 +143,7 @@ public:
 
   /**
    * Blends the result over the currently bound framebuffer, into the viewport {x, y, w, h},
-   * drawing the proxy box of `proxy`.
+   * drawing the proxy box of `proxy` (its ray buffers give the picked cells in PICK_CELL_*).
    */
   void Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy);
 

@@ -5,7 +5,9 @@
 // [u_firstLayer, u_firstLayer + u_layerCount) of its ray (segmented ray traversal) and
 // writes the segment's contribution, which fixed-function blending folds into the image.
 //
-// VDLS_BLEND: 0 composite, 1 maximum, 2 minimum, 3 average, 4 additive, 5 iso-surface.
+// VDLS_BLEND: one of the VDLS_BLEND_* modes (composite, maximum, minimum, average, additive,
+// iso-surface, slice), all defined by vtkVDLSLayerPass from its Blend enum, as are the limits.
+// Each mode has its own function over a ray's segment; main() only reads the ray.
 // VDLS_BACK_TO_FRONT: composite the segment back to front (blended "over").
 // VDLS_SHADE, VDLS_GRADIENT_OPACITY: gradients by central differences on the fly.
 // VDLS_TERMINATION: early ray termination from the rays' opacity so far, refreshed every
@@ -17,6 +19,11 @@
 // VDLS_ATLAS_PACKED: its gradients are bytes on a per-brick scale (Byte8).
 // VDLS_REGION_TEST: cropping that is not a box: samples outside the kept regions are
 // skipped (box-shaped cropping and clipping planes are cut by the ray set-up instead).
+// VDLS_PICK: a hardware-selection pass: the second output holds 1 + the layer of the ray's
+// picked sample (0: none) instead of the sample count: the first sample at which the ray's
+// opacity passes VDLS_PICK_ALPHA (composite, iso-surface, slice), the extreme's sample
+// (maximum, minimum), the first sample with some opacity (average, additive). The mapper
+// then draws each ray as one segment.
 
 in vec2 texCoord;
 uniform sampler2D u_entry;
@@ -52,6 +59,10 @@ uniform float u_lightExponent[VDLS_LIGHT_SLOTS];
 uniform float u_isoValues[VDLS_ISO_SLOTS];
 uniform int u_numberOfIsoValues;
 uniform float u_averageRange[2];
+uniform vec3 u_maxIndex;       // dims - 1
+#if VDLS_BLEND == VDLS_BLEND_SLICE
+uniform vec4 u_slicePlane; // index space: dot(xyz, p) + w = 0
+#endif
 #if VDLS_ATLAS
 uniform sampler3D u_pages; // per brick: atlas slot (< 0: empty), packed gradient scales
 uniform sampler3D u_atlas; // (value, gradient) per texel of the visible bricks
@@ -64,7 +75,6 @@ uniform sampler3D u_occupancy; // min-max bricks: 0 where every sample is transp
 #endif
 #if VDLS_BRICKS || VDLS_ATLAS
 uniform float u_brickSize;
-uniform vec3 u_maxIndex;       // dims - 1
 // Steps from sample p to the first sample past its brick's faces along `dir`.
 float stepsOutOfBrick(vec3 p, vec3 dir, vec3 brick)
 {
@@ -114,6 +124,7 @@ bool cropped(vec3 p)
 #if VDLS_TERMINATION
 uniform sampler2D u_opacitySoFar; // accumulated opacity as of the last check
 uniform float u_terminationAlpha;
+float g_opacitySoFar = 0.0;
 #endif
 
 float sampleValue(vec3 p)
@@ -131,6 +142,17 @@ float opacityOf(float v)
 {
   return texture(u_colorTable, vec2(v * u_valueToTable.x + u_valueToTable.y, 0.5)).r;
 }
+
+// One ray: its first sample, the step between samples (index space), its number of samples
+// and the layers [first, end) of this segment.
+struct Ray
+{
+  vec3 entry;
+  vec3 dv;
+  int n;
+  int first;
+  int end;
+};
 
 #if VDLS_SHADE || VDLS_GRADIENT_OPACITY
 // Gradient in texture-value units per index step, by central differences. Data units are
@@ -201,6 +223,310 @@ vec3 shade(vec3 color, vec3 gView, vec3 viewDir, vec3 pView)
 }
 #endif
 
+
+#if VDLS_ATLAS && VDLS_BLEND == VDLS_BLEND_COMPOSITE
+vec4 g_page;  // the atlas page and texel of the last sample fetched
+vec4 g_texel;
+#endif
+#if VDLS_BRICKS
+vec3 g_occupiedBrick = vec3(-1.0);
+#endif
+
+// The value of layer k's sample at p. False when the sample is skipped: cropped, or in an
+// empty brick or atlas page, k then moving on to the brick's faces (before the loop's step).
+bool fetchValue(vec3 p, vec3 dv, inout int k, out float v)
+{
+  v = 0.0;
+  if (cropped(p))
+  {
+    return false;
+  }
+#if VDLS_ATLAS && VDLS_BLEND == VDLS_BLEND_COMPOSITE
+  // Value and gradient from the brick's page; an empty page is skipped to its faces.
+  vec3 q = clamp(p, vec3(0.0), u_maxIndex);
+  vec3 brick = floor(q / u_brickSize);
+  g_page = texelFetch(u_pages, ivec3(brick), 0);
+  if (g_page.x < 0.0)
+  {
+    k += layersToLeave(p, dv, brick);
+    return false;
+  }
+  // Slot -> atlas cell (the +0.5 keeps exact integers exact under inexact division).
+  float row = floor((g_page.x + 0.5) / u_atlasGrid.x);
+  float layer = floor((g_page.x + 0.5) / (u_atlasGrid.x * u_atlasGrid.y));
+  vec3 cell = vec3(g_page.x - row * u_atlasGrid.x, row - layer * u_atlasGrid.y, layer);
+  g_texel = texture(
+    u_atlas, (cell * (u_brickSize + 1.0) + (q - brick * u_brickSize) + 0.5) * u_invAtlasDims);
+  v = g_texel.r * u_atlasValueScale;
+#elif VDLS_BRICKS && VDLS_BLEND == VDLS_BLEND_COMPOSITE
+  // In-ray empty-space skipping: a sample in an empty brick is exactly transparent, and so
+  // are the following ones up to the brick's faces.
+  vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
+  if (brick != g_occupiedBrick && texelFetch(u_occupancy, ivec3(brick), 0).r < 0.5)
+  {
+    k += layersToLeave(p, dv, brick);
+    return false;
+  }
+  g_occupiedBrick = brick; // looked up once per brick the ray enters
+  v = sampleValue(p);
+#else
+  v = sampleValue(p);
+#endif
+  return true;
+}
+
+#if VDLS_SHADE || VDLS_GRADIENT_OPACITY
+// The index-space gradient at the sample last fetched (at p).
+vec3 gradientAt(vec3 p)
+{
+#if VDLS_ATLAS && VDLS_BLEND == VDLS_BLEND_COMPOSITE
+#if VDLS_ATLAS_PACKED
+  // Bytes on the brick's scale: d = 2 g = (byte - z) k / 255, page = z + 256 k.
+  vec3 scaleK = floor(g_page.yzw / 256.0);
+  vec3 zeroByte = g_page.yzw - 256.0 * scaleK;
+  vec3 gIndex = (g_texel.gba * scaleK - zeroByte * scaleK / 255.0) / 510.0;
+  // A zero decodes to float rounding noise (~1e-9); the smallest true value an
+  // interpolated byte gives is 1/256 of a byte, over 7.7e-6: keep zero a zero (no normal).
+  return gIndex * step(vec3(1e-6), abs(gIndex));
+#else
+  return g_texel.gba * u_atlasValueScale;
+#endif
+#else
+  return gradientIndex(p);
+#endif
+}
+#endif
+
+// A sample's colour (not premultiplied): classification of value v, gradient opacity, and
+// shading by the one light loop (shade()). Alpha 0: transparent, nothing else computed.
+vec4 sampleColor(float v, vec3 p, vec3 viewDir)
+{
+  vec4 c = classify(v);
+#if !VDLS_GRADIENT_OPACITY
+  if (c.a <= 0.0)
+  {
+    return c;
+  }
+#endif
+#if VDLS_GRADIENT_OPACITY || VDLS_SHADE
+  vec3 gIndex = gradientAt(p);
+#endif
+#if VDLS_GRADIENT_OPACITY
+  // VTK's convention: the gradient in the image's own space (without the vtkVolume
+  // matrix), in data units, times the mean |spacing| (folded into u_gradientRange.x).
+  float gLength = length(u_gradientToPhysical * gIndex) * abs(u_valueToData.x);
+  c.a *= texture(u_gradientOpacityTable,
+    vec2((gLength - u_gradientRange.y) * u_gradientRange.x, 0.5)).r;
+  if (c.a <= 0.0)
+  {
+    return c;
+  }
+#endif
+#if VDLS_SHADE
+  // Direction only: the sign of the data scale decides which way "dense" is.
+#if VDLS_POSITIONAL
+  vec3 pView = u_indexToView * p + u_indexToViewOrigin;
+#else
+  vec3 pView = vec3(0.0);
+#endif
+  c.rgb = shade(c.rgb, u_gradientToView * gIndex * sign(u_valueToData.x), viewDir, pView);
+#endif
+  return c;
+}
+
+#if VDLS_BLEND == VDLS_BLEND_ISOSURFACE
+// Whether the segment between two samples (texture values v0, v1) crosses an iso value;
+// hitValue: the texture value of the first surface it meets, the crossed iso value nearest
+// to where it starts (whatever their order).
+bool crossesIso(float v0, float v1, out float hitValue)
+{
+  float data0 = v0 * u_valueToData.x + u_valueToData.y;
+  float data1 = v1 * u_valueToData.x + u_valueToData.y;
+  float nearest = 1e30;
+  bool hit = false;
+  hitValue = v1;
+  for (int s = 0; s < u_numberOfIsoValues; ++s)
+  {
+    float iso = u_isoValues[s];
+    if ((data0 - iso) * (data1 - iso) <= 0.0 && data0 != data1 && abs(iso - data0) < nearest)
+    {
+      hit = true;
+      nearest = abs(iso - data0);
+      hitValue = (iso - u_valueToData.y) / u_valueToData.x;
+    }
+  }
+  return hit;
+}
+#endif
+
+#if VDLS_BLEND == VDLS_BLEND_COMPOSITE || VDLS_BLEND == VDLS_BLEND_ISOSURFACE
+// Composite and iso-surface band: the segment's premultiplied colour, front to back ("under")
+// or, composite only, back to front ("over").
+vec4 compositeSegment(Ray ray, vec3 viewDir, inout float evaluated, inout float pickLayer)
+{
+  vec4 acc = vec4(0.0);
+#if VDLS_BLEND == VDLS_BLEND_ISOSURFACE
+  vec3 previousPosition = ray.entry + float(ray.first - 1) * ray.dv;
+  float previous = sampleValue(previousPosition);
+  bool havePrevious = ray.first > 0 && !isnan(previous) && !cropped(previousPosition);
+  evaluated += 1.0;
+#endif
+#if VDLS_BACK_TO_FRONT && VDLS_BLEND == VDLS_BLEND_COMPOSITE
+  for (int k = ray.end - 1; k >= ray.first; --k)
+#else
+  for (int k = ray.first; k < ray.end; ++k)
+#endif
+  {
+    vec3 p = ray.entry + float(k) * ray.dv; // direct positions: no drift over layers
+    float v;
+    bool fetched = fetchValue(p, ray.dv, k, v);
+    evaluated += fetched ? 1.0 : 0.0;
+    if (!fetched || isnan(v))
+    {
+#if VDLS_BLEND == VDLS_BLEND_ISOSURFACE
+      havePrevious = false;
+#endif
+      continue;
+    }
+#if VDLS_BLEND == VDLS_BLEND_ISOSURFACE
+    // Iso-surface: a hit where the segment between two samples crosses an iso value.
+    float hitValue;
+    bool hit = havePrevious && crossesIso(previous, v, hitValue);
+    previous = v;
+    havePrevious = true;
+    if (!hit)
+    {
+      continue;
+    }
+    vec4 c = sampleColor(hitValue, p, viewDir);
+#else
+    vec4 c = sampleColor(v, p, viewDir);
+#endif
+    if (c.a <= 0.0)
+    {
+      continue;
+    }
+#if VDLS_BACK_TO_FRONT && VDLS_BLEND == VDLS_BLEND_COMPOSITE
+    acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
+#else
+    acc += (1.0 - acc.a) * vec4(c.rgb * c.a, c.a);
+#if VDLS_PICK
+    if (pickLayer < 0.0 && acc.a > VDLS_PICK_ALPHA)
+    {
+      pickLayer = float(k);
+    }
+#endif
+#if VDLS_TERMINATION
+    if (g_opacitySoFar + (1.0 - g_opacitySoFar) * acc.a >= u_terminationAlpha)
+    {
+      break;
+    }
+#endif
+#endif
+  }
+  return acc;
+}
+
+#elif VDLS_BLEND == VDLS_BLEND_MAXIMUM || VDLS_BLEND == VDLS_BLEND_MINIMUM
+// Maximum / minimum intensity: the extreme value; the resolve pass classifies it.
+vec4 extremeSegment(Ray ray, inout float evaluated, inout float pickLayer)
+{
+#if VDLS_BLEND == VDLS_BLEND_MAXIMUM
+  float extreme = -VDLS_NO_VALUE;
+#else
+  float extreme = VDLS_NO_VALUE;
+#endif
+  for (int k = ray.first; k < ray.end; ++k)
+  {
+    vec3 p = ray.entry + float(k) * ray.dv;
+    float v = sampleValue(p);
+#if VDLS_BLEND == VDLS_BLEND_MAXIMUM
+    bool better = v > extreme;
+#else
+    bool better = v < extreme;
+#endif
+    if (!isnan(v) && !cropped(p) && better)
+    {
+      extreme = v;
+      pickLayer = float(k);
+    }
+  }
+  evaluated += float(ray.end - ray.first); // every layer of the segment is read
+  return vec4(extreme);
+}
+
+#elif VDLS_BLEND == VDLS_BLEND_AVERAGE || VDLS_BLEND == VDLS_BLEND_ADDITIVE
+// Sums over the normalised value s (VTK's convention), blended additively across passes.
+// Average: (sum of opacity x s, number of samples in the range), or with the paper's
+// plain mean (sum of s, number of samples). Additive: sum of opacity x s.
+vec4 sumSegment(Ray ray, inout float evaluated, inout float pickLayer)
+{
+  vec4 sum = vec4(0.0);
+  for (int k = ray.first; k < ray.end; ++k)
+  {
+    vec3 p = ray.entry + float(k) * ray.dv;
+    float v = sampleValue(p);
+    if (isnan(v) || cropped(p))
+    {
+      continue;
+    }
+    float sn = v * u_valueToTable.x + u_valueToTable.y;
+    float opacity = opacityOf(v);
+    if (pickLayer < 0.0 && opacity > 0.0)
+    {
+      pickLayer = float(k);
+    }
+#if VDLS_BLEND == VDLS_BLEND_AVERAGE
+    float data = v * u_valueToData.x + u_valueToData.y;
+    if (data >= u_averageRange[0] && data <= u_averageRange[1])
+    {
+#if VDLS_PLAIN_MEAN
+      sum += vec4(sn, 1.0, 0.0, 0.0);
+#else
+      sum += vec4(opacity * sn, 1.0, 0.0, 0.0);
+#endif
+    }
+#else
+    sum += vec4(opacity * sn, 1.0, 0.0, 0.0);
+#endif
+  }
+  evaluated += float(ray.end - ray.first); // every layer of the segment is read
+  return sum;
+}
+
+#elif VDLS_BLEND == VDLS_BLEND_SLICE
+// Slice (VTK's, with a vtkPlane): the classified (and shaded) colour where the ray meets the
+// plane, if that point is inside the volume, kept by cropping and in front of the geometry
+// (on the ray's samples, to within a step). No gradient opacity, as VTK.
+vec4 sliceSample(Ray ray, vec3 viewDir, inout float evaluated, inout float pickLayer)
+{
+  float denom = dot(u_slicePlane.xyz, ray.dv);
+  if (abs(denom) <= 1e-7 * length(u_slicePlane.xyz) * length(ray.dv))
+  {
+    return vec4(0.0); // the ray runs along the plane
+  }
+  float t = -(dot(u_slicePlane.xyz, ray.entry) + u_slicePlane.w) / denom;
+  vec3 p = ray.entry + t * ray.dv;
+  if (t < -1.0 || t > float(ray.n) || any(lessThan(p, vec3(0.0))) ||
+    any(greaterThan(p, u_maxIndex)) || cropped(p))
+  {
+    return vec4(0.0);
+  }
+  float v = sampleValue(p);
+  evaluated += 1.0;
+  if (isnan(v))
+  {
+    return vec4(0.0);
+  }
+  vec4 c = sampleColor(v, p, viewDir);
+  if (c.a > VDLS_PICK_ALPHA)
+  {
+    pickLayer = t;
+  }
+  return vec4(c.rgb * c.a, c.a);
+}
+#endif
+
 void main()
 {
   if (texCoord.x < -1.0)
@@ -209,236 +535,47 @@ void main()
   }
   ivec2 px = ivec2(gl_FragCoord.xy);
 #if VDLS_TERMINATION
-  float opacitySoFar = texelFetch(u_opacitySoFar, px, 0).r;
-  if (opacitySoFar >= u_terminationAlpha)
+  g_opacitySoFar = texelFetch(u_opacitySoFar, px, 0).r;
+  if (g_opacitySoFar >= u_terminationAlpha)
   {
     discard;
   }
 #endif
   vec4 dv = texelFetch(u_delta, px, 0);
-  int n = int(dv.w);
+  Ray ray;
+  ray.n = int(dv.w);
   // Early outside-volume test: this ray has no sample on these layers.
-  if (u_firstLayer >= n)
+  if (u_firstLayer >= ray.n)
   {
     discard;
   }
-  vec3 entry = texelFetch(u_entry, px, 0).xyz;
-  int end = min(n, u_firstLayer + u_layerCount);
+  ray.entry = texelFetch(u_entry, px, 0).xyz;
+  ray.dv = dv.xyz;
+  ray.first = u_firstLayer;
+  ray.end = min(ray.n, u_firstLayer + u_layerCount);
   float evaluated = 0.0; // samples fetched by this fragment
-#if VDLS_BRICKS
-  vec3 occupiedBrick = vec3(-1.0);
-#endif
+  float pickLayer = -1.0;
 #if VDLS_SHADE
   // The direction to the eye from the ray's entry, as VTK's ray caster takes it (also for
   // parallel projection); headlights shine along it.
-  vec3 entryView = u_indexToView * entry + u_indexToViewOrigin;
-  vec3 viewDir = length(entryView) > 0.0 ? -normalize(entryView) : -normalize(u_indexToView * dv.xyz);
-#endif
-
-#if VDLS_BLEND == 0 || VDLS_BLEND == 5
-  vec4 acc = vec4(0.0);
-#if VDLS_BLEND == 5
-  vec3 previousPosition = entry + float(u_firstLayer - 1) * dv.xyz;
-  float previous = sampleValue(previousPosition);
-  bool havePrevious = u_firstLayer > 0 && !isnan(previous) && !cropped(previousPosition);
-  evaluated += 1.0;
-#endif
-#if VDLS_BACK_TO_FRONT && VDLS_BLEND == 0
-  for (int k = end - 1; k >= u_firstLayer; --k)
+  vec3 entryView = u_indexToView * ray.entry + u_indexToViewOrigin;
+  vec3 viewDir =
+    length(entryView) > 0.0 ? -normalize(entryView) : -normalize(u_indexToView * ray.dv);
 #else
-  for (int k = u_firstLayer; k < end; ++k)
+  vec3 viewDir = vec3(0.0);
 #endif
-  {
-    vec3 p = entry + float(k) * dv.xyz; // direct positions: no drift over layers
-#if VDLS_REGION_TEST
-    if (cropped(p))
-    {
-#if VDLS_BLEND == 5
-      havePrevious = false;
+#if VDLS_BLEND == VDLS_BLEND_COMPOSITE || VDLS_BLEND == VDLS_BLEND_ISOSURFACE
+  gl_FragData[0] = compositeSegment(ray, viewDir, evaluated, pickLayer);
+#elif VDLS_BLEND == VDLS_BLEND_MAXIMUM || VDLS_BLEND == VDLS_BLEND_MINIMUM
+  gl_FragData[0] = extremeSegment(ray, evaluated, pickLayer);
+#elif VDLS_BLEND == VDLS_BLEND_AVERAGE || VDLS_BLEND == VDLS_BLEND_ADDITIVE
+  gl_FragData[0] = sumSegment(ray, evaluated, pickLayer);
+#elif VDLS_BLEND == VDLS_BLEND_SLICE
+  gl_FragData[0] = sliceSample(ray, viewDir, evaluated, pickLayer);
 #endif
-      continue;
-    }
-#endif
-#if VDLS_ATLAS && VDLS_BLEND == 0
-    // Value and gradient from the brick's page; an empty page is skipped to its faces.
-    vec3 q = clamp(p, vec3(0.0), u_maxIndex);
-    vec3 brick = floor(q / u_brickSize);
-    vec4 page = texelFetch(u_pages, ivec3(brick), 0);
-    if (page.x < 0.0)
-    {
-      k += layersToLeave(p, dv.xyz, brick);
-      continue;
-    }
-    // Slot -> atlas cell (the +0.5 keeps exact integers exact under inexact division).
-    float row = floor((page.x + 0.5) / u_atlasGrid.x);
-    float layer = floor((page.x + 0.5) / (u_atlasGrid.x * u_atlasGrid.y));
-    vec3 cell = vec3(page.x - row * u_atlasGrid.x, row - layer * u_atlasGrid.y, layer);
-    vec4 texel = texture(
-      u_atlas, (cell * (u_brickSize + 1.0) + (q - brick * u_brickSize) + 0.5) * u_invAtlasDims);
-    float v = texel.r * u_atlasValueScale;
-#elif VDLS_BRICKS && VDLS_BLEND == 0
-    // In-ray empty-space skipping: a sample in an empty brick is exactly transparent, and so
-    // are the following ones up to the brick's faces.
-    vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
-    if (brick != occupiedBrick && texelFetch(u_occupancy, ivec3(brick), 0).r < 0.5)
-    {
-      k += layersToLeave(p, dv.xyz, brick);
-      continue;
-    }
-    occupiedBrick = brick; // looked up once per brick the ray enters
-    float v = sampleValue(p);
+#if VDLS_PICK
+  gl_FragData[1] = vec4(pickLayer + 1.0);
 #else
-    float v = sampleValue(p);
-#endif
-    evaluated += 1.0;
-    if (isnan(v))
-    {
-#if VDLS_BLEND == 5
-      havePrevious = false;
-#endif
-      continue;
-    }
-#if VDLS_BLEND == 5
-    // Iso-surface: a hit where the segment between two samples crosses an iso value.
-    bool hit = false;
-    float hitValue = v;
-    if (havePrevious)
-    {
-      float data0 = previous * u_valueToData.x + u_valueToData.y;
-      float data1 = v * u_valueToData.x + u_valueToData.y;
-      // The first surface the segment meets: of the iso values it crosses, the one
-      // nearest to where it starts (whatever their order).
-      float nearest = 1e30;
-      for (int s = 0; s < u_numberOfIsoValues; ++s)
-      {
-        float iso = u_isoValues[s];
-        if ((data0 - iso) * (data1 - iso) <= 0.0 && data0 != data1 &&
-          abs(iso - data0) < nearest)
-        {
-          hit = true;
-          nearest = abs(iso - data0);
-          hitValue = (iso - u_valueToData.y) / u_valueToData.x;
-        }
-      }
-    }
-    previous = v;
-    havePrevious = true;
-    if (!hit)
-    {
-      continue;
-    }
-    vec4 c = classify(hitValue);
-#else
-    vec4 c = classify(v);
-#endif
-#if !VDLS_GRADIENT_OPACITY
-    if (c.a <= 0.0)
-    {
-      continue;
-    }
-#endif
-#if VDLS_ATLAS && VDLS_BLEND == 0
-#if VDLS_ATLAS_PACKED
-    // Bytes on the brick's scale: d = 2 g = (byte - z) k / 255, page = z + 256 k.
-    vec3 scaleK = floor(page.yzw / 256.0);
-    vec3 zeroByte = page.yzw - 256.0 * scaleK;
-    vec3 gIndex = (texel.gba * scaleK - zeroByte * scaleK / 255.0) / 510.0;
-    // A zero decodes to float rounding noise (~1e-9); the smallest true value an
-    // interpolated byte gives is 1/256 of a byte, over 7.7e-6: keep zero a zero (no normal).
-    gIndex *= step(vec3(1e-6), abs(gIndex));
-#else
-    vec3 gIndex = texel.gba * u_atlasValueScale;
-#endif
-#elif VDLS_GRADIENT_OPACITY || VDLS_SHADE
-    vec3 gIndex = gradientIndex(p);
-#endif
-#if VDLS_GRADIENT_OPACITY
-    // VTK's convention: the gradient in the image's own space (without the vtkVolume
-    // matrix), in data units, times the mean |spacing| (folded into u_gradientRange.x).
-    float gLength = length(u_gradientToPhysical * gIndex) * abs(u_valueToData.x);
-    c.a *= texture(u_gradientOpacityTable,
-      vec2((gLength - u_gradientRange.y) * u_gradientRange.x, 0.5)).r;
-#endif
-    if (c.a <= 0.0)
-    {
-      continue;
-    }
-#if VDLS_SHADE
-    // Direction only: the sign of the data scale decides which way "dense" is.
-#if VDLS_POSITIONAL
-    vec3 pView = u_indexToView * p + u_indexToViewOrigin;
-#else
-    vec3 pView = vec3(0.0);
-#endif
-    c.rgb = shade(c.rgb, u_gradientToView * gIndex * sign(u_valueToData.x), viewDir, pView);
-#endif
-#if VDLS_BACK_TO_FRONT && VDLS_BLEND == 0
-    acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
-#else
-    acc += (1.0 - acc.a) * vec4(c.rgb * c.a, c.a);
-#if VDLS_TERMINATION
-    if (opacitySoFar + (1.0 - opacitySoFar) * acc.a >= u_terminationAlpha)
-    {
-      break;
-    }
-#endif
-#endif
-  }
-  gl_FragData[0] = acc;
   gl_FragData[1] = vec4(evaluated);
-
-#elif VDLS_BLEND == 1 || VDLS_BLEND == 2
-  // Maximum / minimum intensity: the extreme value; the resolve pass classifies it.
-#if VDLS_BLEND == 1
-  float extreme = -1e30;
-#else
-  float extreme = 1e30;
-#endif
-  for (int k = u_firstLayer; k < end; ++k)
-  {
-    vec3 p = entry + float(k) * dv.xyz;
-    float v = sampleValue(p);
-    if (!isnan(v) && !cropped(p))
-    {
-#if VDLS_BLEND == 1
-      extreme = max(extreme, v);
-#else
-      extreme = min(extreme, v);
-#endif
-    }
-  }
-  gl_FragData[0] = vec4(extreme);
-  gl_FragData[1] = vec4(float(end - u_firstLayer)); // every layer of the segment is read
-
-#elif VDLS_BLEND == 3 || VDLS_BLEND == 4
-  // Sums over the normalised value s (VTK's convention), blended additively across passes.
-  // Average: (sum of opacity x s, number of samples in the range), or with the paper's
-  // plain mean (sum of s, number of samples). Additive: sum of opacity x s.
-  vec4 sum = vec4(0.0);
-  for (int k = u_firstLayer; k < end; ++k)
-  {
-    vec3 p = entry + float(k) * dv.xyz;
-    float v = sampleValue(p);
-    if (isnan(v) || cropped(p))
-    {
-      continue;
-    }
-    float sn = v * u_valueToTable.x + u_valueToTable.y;
-#if VDLS_BLEND == 3
-    float data = v * u_valueToData.x + u_valueToData.y;
-    if (data >= u_averageRange[0] && data <= u_averageRange[1])
-    {
-#if VDLS_PLAIN_MEAN
-      sum += vec4(sn, 1.0, 0.0, 0.0);
-#else
-      sum += vec4(opacityOf(v) * sn, 1.0, 0.0, 0.0);
-#endif
-    }
-#else
-    sum += vec4(opacityOf(v) * sn, 1.0, 0.0, 0.0);
-#endif
-  }
-  gl_FragData[0] = sum;
-  gl_FragData[1] = vec4(float(end - u_firstLayer)); // every layer of the segment is read
 #endif
 }

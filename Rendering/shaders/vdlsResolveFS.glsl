@@ -9,20 +9,66 @@ uniform vec4 u_viewport;
 uniform sampler2D u_colorTable;
 uniform vec2 u_valueToTable;
 uniform vec2 u_finalColor; // window, level (VTK's FinalColorWindow / Level)
+#if VDLS_PICK
+// Hardware selection: where the volume shows (alpha past VDLS_PICK_ALPHA), the pass's id
+// instead of the colour: the selector's colour (prop, composite, process passes), or the
+// cell id (+1) of the picked sample's cell (low or high 24 bits), as vtkHardwareSelector
+// reads them.
+uniform int u_pickMode;      // VDLS_PICK_COLOR, VDLS_PICK_CELL_LOW or VDLS_PICK_CELL_HIGH
+uniform vec3 u_pickColor;
+uniform sampler2D u_pickLayers; // 1 + the picked sample's layer per ray, 0: none
+uniform sampler2D u_entry;
+uniform sampler2D u_delta;
+uniform vec3 u_cellDims; // cells per axis (at least 1)
+
+vec4 pickId(vec4 color)
+{
+  if (color.a <= VDLS_PICK_ALPHA)
+  {
+    discard;
+  }
+  if (u_pickMode == VDLS_PICK_COLOR)
+  {
+    return vec4(u_pickColor, 1.0);
+  }
+  ivec2 size = textureSize(u_pickLayers, 0);
+  ivec2 texel = clamp(ivec2((gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw * vec2(size)),
+    ivec2(0), size - 1);
+  float layer = texelFetch(u_pickLayers, texel, 0).r - 1.0;
+  if (layer < 0.0)
+  {
+    discard;
+  }
+  vec3 p = texelFetch(u_entry, texel, 0).xyz + layer * texelFetch(u_delta, texel, 0).xyz;
+  uvec3 cell = uvec3(clamp(ivec3(floor(p)), ivec3(0), ivec3(u_cellDims) - 1));
+  uvec3 dims = uvec3(ivec3(u_cellDims));
+  uint id = cell.x + dims.x * (cell.y + dims.y * cell.z) + 1u;
+  if (u_pickMode == VDLS_PICK_CELL_HIGH)
+  {
+    id = id >> 24u;
+  }
+  return vec4(uvec3(id, id >> 8u, id >> 16u) & uvec3(255u), 255.0) / 255.0;
+}
+#else
+vec4 pickId(vec4 color)
+{
+  return color;
+}
+#endif
 
 vec4 finalColor(vec4 c)
 {
   return vec4(c.rgb / u_finalColor.x + (0.5 - u_finalColor.y / u_finalColor.x) * c.a, c.a);
 }
 
-void main()
+vec4 resolve()
 {
   vec4 acc = texture(u_accumulation, (gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw);
-#if VDLS_BLEND == 0 || VDLS_BLEND == 5
-  gl_FragData[0] = finalColor(acc);
-#elif VDLS_BLEND == 1 || VDLS_BLEND == 2
+#if VDLS_BLEND == VDLS_BLEND_COMPOSITE || VDLS_BLEND == VDLS_BLEND_ISOSURFACE || VDLS_BLEND == VDLS_BLEND_SLICE
+  return finalColor(acc);
+#elif VDLS_BLEND == VDLS_BLEND_MAXIMUM || VDLS_BLEND == VDLS_BLEND_MINIMUM
   // The extreme values are filtered by hand over the rays that have one: a filtered read
-  // mixes the "no sample" marker (+-1e30) into its neighbours by any weight, even the
+  // mixes the "no sample" marker (+-VDLS_NO_VALUE) into its neighbours by any weight, even the
   // rounding off a texel centre, which classifies as the largest or smallest value.
   vec2 size = vec2(textureSize(u_accumulation, 0));
   vec2 pos = (gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw * size - 0.5;
@@ -37,7 +83,7 @@ void main()
       ivec2 texel = clamp(ivec2(base) + ivec2(i, j), ivec2(0), ivec2(size) - 1);
       float v = texelFetch(u_accumulation, texel, 0).r;
       float w = (i == 0 ? 1.0 - f.x : f.x) * (j == 0 ? 1.0 - f.y : f.y);
-      if (abs(v) < 1e29 && w > 1e-6)
+      if (abs(v) < 0.1 * VDLS_NO_VALUE && w > 1e-6)
       {
         sum += w * v;
         weight += w;
@@ -50,20 +96,25 @@ void main()
   }
   acc.r = sum / weight;
   vec4 c = texture(u_colorTable, vec2(acc.r * u_valueToTable.x + u_valueToTable.y, 0.5));
-  gl_FragData[0] = finalColor(vec4(c.rgb * c.a, c.a));
-#elif VDLS_BLEND == 3
+  return finalColor(vec4(c.rgb * c.a, c.a));
+#elif VDLS_BLEND == VDLS_BLEND_AVERAGE
   // Mean of the sums: grey, opaque (as VTK).
   if (acc.g <= 0.0)
   {
     discard;
   }
   float mean = clamp(acc.r / acc.g, 0.0, 1.0);
-  gl_FragData[0] = finalColor(vec4(vec3(mean), 1.0));
-#elif VDLS_BLEND == 4
+  return finalColor(vec4(vec3(mean), 1.0));
+#elif VDLS_BLEND == VDLS_BLEND_ADDITIVE
   if (acc.g <= 0.0)
   {
     discard; // no ray through the volume here
   }
-  gl_FragData[0] = finalColor(vec4(vec3(clamp(acc.r, 0.0, 1.0)), 1.0));
+  return finalColor(vec4(vec3(clamp(acc.r, 0.0, 1.0)), 1.0));
 #endif
+}
+
+void main()
+{
+  gl_FragData[0] = pickId(resolve());
 }
