@@ -7,6 +7,7 @@ set(private_classes
   vdlsFloatTexture
   vdlsUnhonouredSettings
   vtkVDLSObjectFactory
+  vtkVDLSPeelingFallback
   vtkVDLSGradientAtlasTexture
   vtkVDLSLayerPass
   vtkVDLSRaySetupPass

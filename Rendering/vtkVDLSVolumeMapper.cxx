@@ -10,6 +10,7 @@
 #include "vtkVDLSGradientAtlasTexture.h"
 #include "vtkVDLSLayerPass.h"
 #include "vtkVDLSObjectFactory.h"
+#include "vtkVDLSPeelingFallback.h"
 #include "vtkVDLSRaySetupPass.h"
 #include "vtkVDLSTransferFunctionTable.h"
 #include "vtkVDLSVolumeTexture.h"
@@ -19,6 +20,8 @@
 #include "vtkCommand.h"
 #include "vtkContourValues.h"
 #include "vtkDataArray.h"
+#include "vtkDataObject.h"
+#include "vtkHardwareSelector.h"
 #include "vtkHomoRegionFilter.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -42,6 +45,7 @@
 #include "vtkTextureObject.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
+#include "vtkWeakPointer.h"
 #include "vtk_glew.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -115,6 +119,8 @@ int ToLayerBlend(int vtkBlend)
       return vtkVDLSLayerPass::ISOSURFACE;
     case vtkVolumeMapper::COMPOSITE_BLEND:
       return vtkVDLSLayerPass::COMPOSITE;
+    case vtkVolumeMapper::SLICE_BLEND:
+      return vtkVDLSLayerPass::SLICE;
     default:
       return -1;
   }
@@ -184,6 +190,7 @@ vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
   : Volume(vtkSmartPointer<vtkVDLSVolumeTexture>::New())
   , RaySetup(vtkSmartPointer<vtkVDLSRaySetupPass>::New())
   , Layers(vtkSmartPointer<vtkVDLSLayerPass>::New())
+  , PeelingFallback(vtkSmartPointer<vtkVDLSPeelingFallback>::New())
   , Table(vtkSmartPointer<vtkVDLSTransferFunctionTable>::New())
   , GradientAtlas(vtkSmartPointer<vtkVDLSGradientAtlasTexture>::New())
 {
@@ -353,24 +360,37 @@ bool vtkVDLSVolumeMapper::CheckSettings(vtkRenderer* ren, vtkVolume* vol)
     vdlsErrorOnce("Several inputs (vtkMultiVolume) are not supported; nothing is drawn.");
     return false;
   }
-  if (ren->GetSelector())
+  vtkHardwareSelector* selector = ren->GetSelector();
+  if (selector && selector->GetFieldAssociation() != vtkDataObject::FIELD_ASSOCIATION_CELLS)
   {
-    // A hardware-selection pass reads colours as ids: drawing the volume there would give
-    // the selector garbage (hundreds of bogus nodes).
-    this->WarnOnce("HardwareSelection",
-      "Hardware selection (vtkHardwareSelector) is not supported: the volume is left out of "
-      "selection passes, so it is never selected.");
+    // VTK's mapper picks volumes by cells only (and draws its colours into point passes).
+    this->WarnOnce("HardwareSelection/points",
+      "Hardware selection of points: a volume is selected by its cells only (as with VTK's "
+      "mapper); it is left out of point selections.");
     return false;
   }
   vtkInformation* keys = vol->GetPropertyKeys();
-  if (keys && keys->Has(vtkOpenGLRenderPass::RenderPasses()))
+  if (keys && keys->Has(vtkOpenGLRenderPass::RenderPasses()) &&
+    !this->PeelingFallback->InLateDraw())
   {
     // VTK's dual depth peeling draws the volume inside its peeling loop (the only render
     // pass that attaches itself to volumes), through vtkOpenGLGPUVolumeRayCastMapper's own
-    // protocol: whatever VDLS drew there would be lost.
-    vdlsErrorOnce("UseDepthPeelingForVolumes (with translucent geometry) is not supported: "
-                  "the volume is not drawn; turn the renderer's UseDepthPeelingForVolumes off "
-                  "to draw it after the translucent geometry.");
+    // shader replacements: VDLS draws it after the translucent geometry instead.
+    this->WarnOnce("UseDepthPeelingForVolumes",
+      "UseDepthPeelingForVolumes: VDLS does not take part in VTK's dual depth peeling; the "
+      "volume is drawn after the translucent geometry (as with the renderer's "
+      "UseDepthPeelingForVolumes off), so translucent surfaces in front of it or inside it "
+      "show behind it.");
+    vtkWeakPointer<vtkRenderer> r = ren;
+    vtkWeakPointer<vtkVolume> v = vol;
+    this->PeelingFallback->Attach(ren,
+      [this, r, v]()
+      {
+        if (r && v)
+        {
+          this->Render(r, v);
+        }
+      });
     return false;
   }
   // Warnings: what is drawn instead is said, once per setting.
@@ -795,12 +815,28 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     this->ErrorsGiven.clear();
     this->ErrorKey = errorKey;
   }
+  vtkHardwareSelector* selector = ren ? ren->GetSelector() : nullptr;
+  if (selector)
+  {
+    selector->BeginRenderProp();
+  }
   Frame f;
   if (this->SetUpFrame(ren, vol, f) && this->SetUpClipping(f) && this->SetUpHull(vol, f) &&
     this->SetUpRays(ren, f) && this->SetUpAccelerations(f))
   {
     this->SetUpShading(ren, f);
+    this->SetUpPicking(selector, f);
     this->DrawLayerPasses(f);
+  }
+  if (selector)
+  {
+    if (selector->GetCurrentPass() >= vtkHardwareSelector::POINT_ID_LOW24 && f.Input)
+    {
+      // The most ids this volume can give (as VTK: its number of points, a bound on cells).
+      selector->UpdateMaximumPointId(f.Input->GetNumberOfPoints());
+      selector->UpdateMaximumCellId(f.Input->GetNumberOfPoints());
+    }
+    selector->EndRenderProp();
   }
   this->TimeToDraw =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -858,9 +894,14 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   f.Blend = ToLayerBlend(this->BlendMode);
   if (f.Blend < 0)
   {
-    vdlsErrorOnce("Blend mode " << this->BlendMode
-                                << " is not supported (the slice blend mode is not); nothing "
-                                   "is drawn.");
+    vdlsErrorOnce("Blend mode " << this->BlendMode << " is not a blend mode; nothing is drawn.");
+    return false;
+  }
+  if (f.Blend == vtkVDLSLayerPass::SLICE &&
+    !vtkPlane::SafeDownCast(vol->GetProperty() ? vol->GetProperty()->GetSliceFunction() : nullptr))
+  {
+    vdlsErrorOnce("The slice blend mode needs a vtkPlane as the volume property's "
+                  "SliceFunction (as VTK's mapper); nothing is drawn.");
     return false;
   }
   f.Context = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
@@ -1079,7 +1120,8 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   s.BlendMode = blend;
   s.BackToFront = this->TraversalOrder == BACK_TO_FRONT;
   s.Shade = prop->GetShade(0) &&
-    (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE);
+    (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE ||
+      blend == vtkVDLSLayerPass::SLICE);
   s.GradientOpacity = this->GradientOpacityTable != nullptr &&
     (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE);
   s.PlainMean = this->PlainMean;
@@ -1297,10 +1339,61 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
       s.IsoValues.push_back(static_cast<float>(iso->GetValue(i)));
     }
   }
+  for (int a = 0; a < 3; ++a)
+  {
+    s.MaxIndex[a] = static_cast<float>(f.Dims[a] - 1);
+  }
+  if (f.Blend == vtkVDLSLayerPass::SLICE)
+  {
+    // The plane (world space, as VTK's) in index space: n.x + w = 0 with x = M p gives
+    // (M^T (n, w)).(p, 1) = 0; scaled to a unit normal, so far origins keep their precision.
+    auto* plane = vtkPlane::SafeDownCast(prop->GetSliceFunction());
+    glm::dvec3 origin, normal;
+    plane->GetOrigin(&origin[0]);
+    plane->GetNormal(&normal[0]);
+    glm::dvec4 index =
+      glm::transpose(f.IndexToWorld) * glm::dvec4(normal, -glm::dot(normal, origin));
+    const double length = glm::length(glm::dvec3(index));
+    index = length > 0.0 ? index / length : glm::dvec4(0.0, 0.0, 1.0, 1e30);
+    for (int c = 0; c < 4; ++c)
+    {
+      s.SlicePlane[c] = static_cast<float>(index[c]);
+    }
+  }
   if (f.Blend == vtkVDLSLayerPass::AVERAGE)
   {
     s.AverageRange[0] = static_cast<float>(std::max(-1e30, this->AverageIPScalarRange[0]));
     s.AverageRange[1] = static_cast<float>(std::min(1e30, this->AverageIPScalarRange[1]));
+  }
+}
+
+void vtkVDLSVolumeMapper::SetUpPicking(vtkHardwareSelector* selector, Frame& f)
+{
+  vtkVDLSLayerPass::Settings& s = f.Settings;
+  s.PickMode = vtkVDLSLayerPass::PICK_NONE;
+  if (!selector)
+  {
+    return;
+  }
+  // As VTK's mapper: the selector's colour in the prop, composite and process passes, the
+  // cell's id in the cell passes, where the ray's opacity passes 3/255; here the cell is the
+  // one of the sample where it does (VTK's is the one where its ray stops).
+  switch (selector->GetCurrentPass())
+  {
+    case vtkHardwareSelector::CELL_ID_LOW24:
+      s.PickMode = vtkVDLSLayerPass::PICK_CELL_LOW;
+      break;
+    case vtkHardwareSelector::CELL_ID_HIGH24:
+      s.PickMode = vtkVDLSLayerPass::PICK_CELL_HIGH;
+      break;
+    default:
+      s.PickMode = vtkVDLSLayerPass::PICK_COLOR;
+      selector->GetPropColorValue(s.PickColor);
+      break;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    s.CellDims[a] = static_cast<float>(std::max(1, f.Dims[a] - 1));
   }
 }
 
@@ -1314,8 +1407,11 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
   }
   this->Layers->Clear();
   const std::array<int, 4>& rect = f.Rect;
-  const int lpp = this->LayersPerPass;
   const int total = f.Layers;
+  // A selection pass records each ray's picked sample in one segment; a slice is one sample.
+  const bool oneSegment =
+    s.PickMode != vtkVDLSLayerPass::PICK_NONE || f.Blend == vtkVDLSLayerPass::SLICE;
+  const int lpp = oneSegment ? std::max(1, total) : this->LayersPerPass;
   const int rw = rect[2] - rect[0], rh = rect[3] - rect[1];
   // Per-ray sample counts still to be evaluated; early ray termination zeroes them.
   std::vector<float> live = f.Counts;
@@ -1391,7 +1487,9 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
   }
   // Exact when the context can count per ray (OpenGL 4.0); else the samples scheduled,
   // an upper bound when rays stop inside their segments.
-  const double counted = this->Layers->CountEvaluatedSamples(rect.data());
+  const double counted = s.PickMode == vtkVDLSLayerPass::PICK_NONE
+    ? this->Layers->CountEvaluatedSamples(rect.data())
+    : -1.0; // the second target holds the picked layers
   this->NumberOfSamplesLastRender = counted >= 0.0 ? counted : scheduled;
   this->Layers->Resolve(f.Viewport, this->RaySetup);
   glFinish();

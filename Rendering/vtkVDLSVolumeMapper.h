@@ -46,6 +46,7 @@
 
 class vtkColorTransferFunction;
 class vtkHomoRegionFilter;
+class vtkHardwareSelector;
 class vtkPiecewiseFunction;
 namespace vdls
 {
@@ -56,6 +57,7 @@ class vtkOpenGLRenderWindow;
 class vtkTextureObject;
 class vtkVDLSLayerPass;
 class vtkVDLSGradientAtlasTexture;
+class vtkVDLSPeelingFallback;
 class vtkVDLSRaySetupPass;
 class vtkVDLSTransferFunctionTable;
 class vtkVDLSVolumeTexture;
@@ -361,6 +363,7 @@ protected:
   bool SetUpRays(vtkRenderer* ren, Frame& f);
   bool SetUpAccelerations(Frame& f);
   void SetUpShading(vtkRenderer* ren, Frame& f);
+  void SetUpPicking(vtkHardwareSelector* selector, Frame& f);
   void DrawLayerPasses(Frame& f);
   ///@}
 
@@ -424,6 +427,7 @@ private:
   vtkSmartPointer<vtkVDLSVolumeTexture> Volume;
   vtkSmartPointer<vtkVDLSRaySetupPass> RaySetup;
   vtkSmartPointer<vtkVDLSLayerPass> Layers;
+  vtkSmartPointer<vtkVDLSPeelingFallback> PeelingFallback;
   vtkSmartPointer<vtkVDLSTransferFunctionTable> Table;
   vtkSmartPointer<vtkTextureObject> ColorTable;
   vtkSmartPointer<vtkColorTransferFunction> GrayColor;
