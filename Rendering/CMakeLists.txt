@@ -9,6 +9,7 @@ set(private_classes
   vtkVDLSObjectFactory
   vtkVDLSPeelingFallback
   vtkVDLSGradientAtlasTexture
+  vtkVDLSImageTarget
   vtkVDLSLayerPass
   vtkVDLSRaySetupPass
   vtkVDLSVolumeTexture)
@@ -18,6 +19,7 @@ set(nowrap_classes
   vdlsBrickMap
   vdlsGradientAtlas
   vdlsRayFrame
+  vdlsReduction
   vdlsScreenQuadtree
   vdlsVolumeClip)
 

@@ -2,8 +2,6 @@
 
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkImageData.h"
-#include "vtkLight.h"
-#include "vtkLightCollection.h"
 #include "vtkPlaneCollection.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProperty.h"
@@ -18,12 +16,6 @@ std::vector<UnhonouredSetting> FindUnhonouredSettings(
 {
   std::vector<UnhonouredSetting> out;
   vtkVolumeProperty* prop = vol->GetProperty();
-  if (mapper->GetRenderToImage())
-  {
-    out.push_back({ "RenderToImage",
-      "RenderToImage is not supported: the volume is drawn into the render window, and "
-      "GetColorImage/GetDepthImage return nothing." });
-  }
   if (mapper->GetUseDepthPass())
   {
     out.push_back({ "UseDepthPass",
@@ -54,14 +46,6 @@ std::vector<UnhonouredSetting> FindUnhonouredSettings(
     out.push_back({ "RangeType",
       "ColorRangeType/ScalarOpacityRangeType/GradientOpacityRangeType NATIVE is not "
       "supported: the transfer functions are tabulated over the scalar range (SCALAR)." });
-  }
-  if (mapper->GetMinimumImageSampleDistance() != 1.0f ||
-    mapper->GetMaximumImageSampleDistance() != 10.0f)
-  {
-    out.push_back({ "Min/MaximumImageSampleDistance",
-      "MinimumImageSampleDistance/MaximumImageSampleDistance (the bounds of VTK's coarser image "
-      "during interaction) are not supported: the image is always sampled at "
-      "ImageSampleDistance." });
   }
   if (prop->GetShade(0) &&
     (mapper->GetGlobalIlluminationReach() != 0.0f ||
@@ -99,33 +83,6 @@ std::vector<UnhonouredSetting> FindUnhonouredSettings(
     out.push_back({ "Blanking",
       "Blanking (hidden points or cells in the vtkGhostType arrays, vtkUniformGrid blanking) "
       "is not supported: hidden points and cells are drawn." });
-  }
-  // VTK's "default lighting" is one switched-on headlight of intensity 1; with any other set
-  // of lights its mapper takes the ambient term as Ambient x the sum of the lights'
-  // AmbientColor, not x the sample's colour.
-  int lights = 0;
-  bool defaultLighting = false;
-  bool ambientColor = false;
-  vtkCollectionSimpleIterator lit;
-  ren->GetLights()->InitTraversal(lit);
-  while (vtkLight* light = ren->GetLights()->GetNextLight(lit))
-  {
-    if (!light->GetSwitch())
-    {
-      continue;
-    }
-    defaultLighting =
-      ++lights == 1 && light->LightTypeIsHeadlight() && light->GetIntensity() == 1.0;
-    const double* ac = light->GetAmbientColor();
-    ambientColor = ambientColor || ac[0] != 0.0 || ac[1] != 0.0 || ac[2] != 0.0;
-  }
-  if (prop->GetShade(0) && lights > 0 && !defaultLighting &&
-    (ambientColor || prop->GetAmbient(0) != 0.0))
-  {
-    out.push_back({ "AmbientColor",
-      "The ambient term of vtkGPUVolumeRayCastMapper with these lights (Ambient x the lights' "
-      "AmbientColor) is not supported: it is Ambient x the sample's colour, as VTK's with one "
-      "headlight." });
   }
   return out;
 }

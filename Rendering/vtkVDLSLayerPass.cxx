@@ -51,13 +51,30 @@ std::string Constants()
   {
     d << "#define VDLS_" << n.first << " " << n.second << "\n";
   }
+  d << "#define VDLS_DIRECTIONAL_LIGHT " << P::DIRECTIONAL_LIGHT << "\n"
+    << "#define VDLS_HEADLIGHT " << P::HEADLIGHT << "\n"
+    << "#define VDLS_POSITIONAL_LIGHT " << P::POSITIONAL_LIGHT << "\n";
   d << "#define VDLS_PICK_ALPHA " << P::PickAlpha << "\n"
     << "#define VDLS_NO_VALUE " << P::NoValue << "\n";
   return d.str();
 }
 
+// The lights' kinds as a GLSL array constructor (compile-time: the light loop unrolls).
+std::string LightKinds(const std::vector<int>& kinds)
+{
+  std::ostringstream d;
+  d << "int[VDLS_LIGHT_SLOTS](";
+  for (size_t l = 0; l < std::max<size_t>(1, kinds.size()); ++l)
+  {
+    d << (l ? ", " : "") << (l < kinds.size() ? kinds[l] : 0);
+  }
+  d << ")";
+  return d.str();
+}
+
 std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
 {
+  const bool pick = s.PickMode != vtkVDLSLayerPass::PICK_NONE;
   std::ostringstream d;
   d << Constants() << "#define VDLS_BLEND " << s.BlendMode << "\n"
     << "#define VDLS_BACK_TO_FRONT " << (s.BackToFront ? 1 : 0) << "\n"
@@ -73,11 +90,15 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_LIGHT_SLOTS " << std::max(1, s.NumberOfLights) << "\n"
     << "#define VDLS_ISO_SLOTS " << std::max(1, s.NumberOfIsoValues) << "\n"
     << "#define VDLS_REGION_TEST " << (s.RegionTest ? 1 : 0) << "\n"
-    << "#define VDLS_HEADLIGHTS " << s.HeadlightMask << "\n"
-    << "#define VDLS_POSITIONAL " << s.PositionalMask << "\n"
+    << "#define VDLS_POSITIONAL " << (s.Positional ? 1 : 0) << "\n"
+    << "#define VDLS_LIGHT_KINDS " << LightKinds(s.LightKinds) << "\n"
     << "#define VDLS_SPECULAR " << (s.Specular ? 1 : 0) << "\n"
     << "#define VDLS_TWO_SIDED " << (s.TwoSided ? 1 : 0) << "\n"
-    << "#define VDLS_PICK " << (s.PickMode != vtkVDLSLayerPass::PICK_NONE ? 1 : 0) << "\n";
+    << "#define VDLS_PICK " << (pick ? 1 : 0) << "\n"
+    << "#define VDLS_DEPTH_IMAGE " << (s.DepthImage && !pick ? 1 : 0) << "\n"
+    << "#define VDLS_RECORD " << (pick || s.DepthImage ? 1 : 0) << "\n"
+    << "#define VDLS_RECORD_ALPHA " << std::scientific << std::setprecision(9)
+    << (pick ? vtkVDLSLayerPass::PickAlpha : 0.0f) << "\n";
   return d.str();
 }
 
@@ -278,7 +299,7 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     p->SetUniform3fv("u_lightDirection", s.NumberOfLights, s.LightDirection.data());
     p->SetUniform3fv("u_lightDiffuse", s.NumberOfLights, s.LightDiffuse.data());
     p->SetUniform3fv("u_lightSpecular", s.NumberOfLights, s.LightSpecular.data());
-    if (s.PositionalMask)
+    if (s.Positional)
     {
       p->SetUniform3fv("u_lightPosition", s.NumberOfLights, s.LightPosition.data());
       p->SetUniform3fv("u_lightSpotAxis", s.NumberOfLights, s.LightSpotAxis.data());
@@ -479,11 +500,21 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
   p->SetUniform2f("u_valueToTable", this->Current.ValueToTable);
   p->SetUniform2f("u_finalColor", this->Current.FinalColor);
   const int pick = this->Current.PickMode;
+  const bool depthImage = this->Current.DepthImage && pick == PICK_NONE;
+  const bool picked = pick != PICK_NONE || depthImage; // reads the picked samples
   if (pick != PICK_NONE)
   {
     p->SetUniformi("u_pickMode", pick);
     p->SetUniform3f("u_pickColor", this->Current.PickColor);
     p->SetUniform3f("u_cellDims", this->Current.CellDims);
+  }
+  if (depthImage)
+  {
+    p->SetUniformMatrix4x4("u_indexToClip", const_cast<float*>(this->Current.IndexToClip));
+    p->SetUniformi("u_clampDepthToBackface", this->Current.ClampDepthToBackface ? 1 : 0);
+  }
+  if (picked)
+  {
     for (auto t : { std::make_pair("u_pickLayers", this->Counts.Get()),
            std::make_pair("u_entry", proxy->GetEntryTexture()),
            std::make_pair("u_delta", proxy->GetDeltaTexture()) })
@@ -508,10 +539,18 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
   state->vtkglBlendEquation(GL_FUNC_ADD);
   // Premultiplied colour over the image; the window's alpha accumulates coverage.
   state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  if (depthImage)
+  {
+    glDisablei(GL_BLEND, 1); // the depth is written, not blended
+  }
   proxy->DrawProxy(p);
+  if (depthImage)
+  {
+    glEnablei(GL_BLEND, 1); // as the state cache knows it
+  }
   this->Accumulation->Deactivate();
   this->Current.ColorTable->Deactivate();
-  if (pick != PICK_NONE)
+  if (picked)
   {
     for (vtkTextureObject* t :
       { this->Counts.Get(), proxy->GetEntryTexture(), proxy->GetDeltaTexture() })

@@ -57,6 +57,14 @@ public:
     PICK_CELL_HIGH = 3 ///< its high 24 bits
   };
 
+  /** How a light shines: along the ray, from a direction, or from a position. */
+  enum LightKind
+  {
+    DIRECTIONAL_LIGHT = 0,
+    HEADLIGHT = 1,
+    POSITIONAL_LIGHT = 2
+  };
+
   /** The opacity past which a ray picks the volume (VTK's: 3 / 255). */
   static constexpr float PickAlpha = 3.0f / 255.0f;
   /** The "no value" marker of the maximum and minimum targets. */
@@ -96,12 +104,12 @@ public:
     float Ambient[3] = { 1, 1, 1 };
     float Ka = 0, Kd = 1, Ks = 0, SpecularPower = 1;
     int NumberOfLights = 0;
-    int HeadlightMask = 0; ///< bit l: light l is a headlight (shines along the ray)
     bool Specular = false; ///< some light adds a specular term (Ks and its colour nonzero)
     std::vector<float> LightDirection; ///< 3 per light
     std::vector<float> LightDiffuse;
     std::vector<float> LightSpecular;
-    int PositionalMask = 0;              ///< bit l: light l is positional (the five below are used)
+    std::vector<int> LightKinds;         ///< per light: a LightKind
+    bool Positional = false;             ///< some light is positional (the five below are used)
     std::vector<float> LightPosition;    ///< 3 per light, view space
     std::vector<float> LightSpotAxis;    ///< 3 per light, view space
     std::vector<float> LightAttenuation; ///< 3 per light
@@ -123,6 +131,14 @@ public:
     int PickMode = PICK_NONE;
     float PickColor[3] = { 0, 0, 0 };
     float CellDims[3] = { 1, 1, 1 }; ///< cells per axis (at least 1), for PICK_CELL_*
+    /**
+     * RenderToImage: the resolve also writes the window depth of each ray's first visible
+     * sample to a second target (1 where none, or with ClampDepthToBackface its last
+     * sample's), through IndexToClip (column-major).
+     */
+    bool DepthImage = false;
+    bool ClampDepthToBackface = false;
+    float IndexToClip[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
   };
 
   /**

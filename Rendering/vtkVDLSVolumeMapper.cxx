@@ -4,10 +4,12 @@
 #include "vdlsFloatTexture.h"
 #include "vdlsHomoRegions.h"
 #include "vdlsRayFrame.h"
+#include "vdlsReduction.h"
 #include "vdlsScreenQuadtree.h"
 #include "vdlsUnhonouredSettings.h"
 #include "vdlsVolumeClip.h"
 #include "vtkVDLSGradientAtlasTexture.h"
+#include "vtkVDLSImageTarget.h"
 #include "vtkVDLSLayerPass.h"
 #include "vtkVDLSObjectFactory.h"
 #include "vtkVDLSPeelingFallback.h"
@@ -73,10 +75,17 @@ vtkStandardNewMacro(vtkVDLSVolumeMapper);
 
 namespace
 {
-// Limits of one frame's shader arrays (uniforms), well inside OpenGL 3.2's guaranteed 1024
-// fragment uniform components; VTK's own mapper takes 8 planes and 6 lights.
+// Limits of one frame's shader arrays (uniforms). Clipping planes: well inside OpenGL 3.2's
+// guaranteed 1024 fragment uniform components (VTK's own mapper takes 8). Lights: as many
+// as the context's fragment uniforms hold (VTK's mapper has no limit of its own), each
+// light taking at most 32 components, with 256 for the other uniforms.
 constexpr int MaximumClippingPlanes = 128;
-constexpr int MaximumLights = 31; // headlight bits of one int
+int MaximumLights()
+{
+  GLint components = 1024;
+  glGetIntegerv(GL_MAX_FRAGMENT_UNIFORM_COMPONENTS, &components);
+  return std::max(1, (static_cast<int>(components) - 256) / 32);
+}
 
 // Whether the near plane's rectangle (the four corners of NDC z = -1, in index space) meets
 // `b`, padded by `pad`: the eye is then inside, or at the face of, the box.
@@ -191,6 +200,7 @@ vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
   , RaySetup(vtkSmartPointer<vtkVDLSRaySetupPass>::New())
   , Layers(vtkSmartPointer<vtkVDLSLayerPass>::New())
   , PeelingFallback(vtkSmartPointer<vtkVDLSPeelingFallback>::New())
+  , ImageTarget(vtkSmartPointer<vtkVDLSImageTarget>::New())
   , Table(vtkSmartPointer<vtkVDLSTransferFunctionTable>::New())
   , GradientAtlas(vtkSmartPointer<vtkVDLSGradientAtlasTexture>::New())
 {
@@ -422,16 +432,14 @@ void vtkVDLSVolumeMapper::GetReductionRatio(double ratio[3])
   ratio[0] = ratio[1] = ratio[2] = 1.0;
 }
 
-void vtkVDLSVolumeMapper::GetDepthImage(vtkImageData*)
+void vtkVDLSVolumeMapper::GetDepthImage(vtkImageData* output)
 {
-  this->WarnOnce(
-    "GetDepthImage", "GetDepthImage: RenderToImage is not supported; the image is left untouched.");
+  this->ImageTarget->GetDepthImage(output);
 }
 
-void vtkVDLSVolumeMapper::GetColorImage(vtkImageData*)
+void vtkVDLSVolumeMapper::GetColorImage(vtkImageData* output)
 {
-  this->WarnOnce(
-    "GetColorImage", "GetColorImage: RenderToImage is not supported; the image is left untouched.");
+  this->ImageTarget->GetColorImage(output);
 }
 
 vtkColorTransferFunction* vtkVDLSVolumeMapper::GrayToColor(vtkPiecewiseFunction* gray)
@@ -825,7 +833,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     this->SetUpRays(ren, f) && this->SetUpAccelerations(f))
   {
     this->SetUpShading(ren, f);
-    this->SetUpPicking(selector, f);
+    this->SetUpOutput(selector, f);
     this->DrawLayerPasses(f);
   }
   if (selector)
@@ -840,6 +848,10 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   this->TimeToDraw =
     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // As VTK's mapper: the times of the last interactive and still frames.
+  (vol && vol->GetAllocatedRenderTime() < 1.0 ? this->SmallTimeToDraw : this->BigTimeToDraw) =
+    this->TimeToDraw;
+  this->LastRenderTime = this->TimeToDraw;
   this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
 }
 
@@ -955,15 +967,28 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   {
     return false;
   }
+  // Interaction: the renderer's time budget for the volume decides how coarse this frame is.
+  const double isd = this->ImageSampleDistance > 0.0f ? this->ImageSampleDistance : 1.0;
+  vdls::Reduction reduction;
+  reduction.ImageSampleDistance = isd;
+  if (this->AutoAdjustSampleDistances)
+  {
+    this->ReductionFraction = vdls::NextReductionFraction(this->ReductionFraction,
+      vol->GetAllocatedRenderTime(), this->LastRenderTime, this->LastRenderCost);
+    reduction = vdls::ChooseReduction(this->ReductionFraction, isd,
+      this->MinimumImageSampleDistance, this->MaximumImageSampleDistance);
+  }
+  this->LastRenderCost = reduction.Cost(isd);
+  this->ImageSampleDistanceLastRender = reduction.ImageSampleDistance;
+  f.SampleDistance *= reduction.SampleDistanceFactor;
   this->SampleDistanceLastRender = f.SampleDistance;
   if (!this->UpdateTables(f.Context, vol, f.SampleDistance))
   {
     return false;
   }
 
-  const double isd = this->ImageSampleDistance > 0.0f ? this->ImageSampleDistance : 1.0;
-  f.Width = std::max(1, static_cast<int>(vp[2] / isd + 0.5));
-  f.Height = std::max(1, static_cast<int>(vp[3] / isd + 0.5));
+  f.Width = std::max(1, static_cast<int>(vp[2] / reduction.ImageSampleDistance + 0.5));
+  f.Height = std::max(1, static_cast<int>(vp[3] / reduction.ImageSampleDistance + 0.5));
   f.Rect = f.Rays.ProjectBox(f.Box, f.Width, f.Height);
   if (f.Rect[2] <= f.Rect[0] || f.Rect[3] <= f.Rect[1])
   {
@@ -1256,6 +1281,32 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
   s.Ks = static_cast<float>(prop->GetSpecular(0));
   s.SpecularPower = static_cast<float>(prop->GetSpecularPower(0));
   s.TwoSided = ren->GetTwoSidedLighting() ? 1 : 0;
+  // Ambient light: white for VTK's default lighting (one switched-on headlight of intensity
+  // 1; VTK ignores its ambient colour), else the sum of the lights' ambient colours x their
+  // intensities, reflected by the sample's colour (VTK's mapper adds it uncoloured there).
+  {
+    std::vector<vtkLight*> on;
+    vtkCollectionSimpleIterator it;
+    ren->GetLights()->InitTraversal(it);
+    while (vtkLight* light = ren->GetLights()->GetNextLight(it))
+    {
+      if (light->GetSwitch())
+      {
+        on.push_back(light);
+      }
+    }
+    const bool defaultLighting = on.empty() ||
+      (on.size() == 1 && on[0]->LightTypeIsHeadlight() && on[0]->GetIntensity() == 1.0);
+    for (int c = 0; c < 3; ++c)
+    {
+      double sum = 0.0;
+      for (vtkLight* light : on)
+      {
+        sum += light->GetIntensity() * light->GetAmbientColor()[c];
+      }
+      s.Ambient[c] = static_cast<float>(defaultLighting ? 1.0 : sum);
+    }
+  }
 
   // Lights: headlights shine along each ray (their direction is the ray's, set per ray in
   // the shader, marked by a zero vector); other lights are directional, in view space.
@@ -1265,6 +1316,10 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
   {
     v->clear();
   }
+  s.LightKinds.clear();
+  s.NumberOfLights = 0;
+  s.Positional = false;
+  const int maximumLights = MaximumLights();
   vtkCollectionSimpleIterator lit;
   ren->GetLights()->InitTraversal(lit);
   while (vtkLight* light = ren->GetLights()->GetNextLight(lit))
@@ -1273,19 +1328,21 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
     {
       continue;
     }
-    if (s.NumberOfLights >= MaximumLights)
+    if (s.NumberOfLights >= maximumLights)
     {
       this->WarnOnce("lights",
-        "The renderer has more than " + std::to_string(MaximumLights) +
-          " lights switched on; the volume is shaded with the first " +
-          std::to_string(MaximumLights) + ".");
+        "The renderer has more than " + std::to_string(maximumLights) +
+          " lights switched on, more than this context's fragment uniforms hold; the volume "
+          "is shaded with the first " +
+          std::to_string(maximumLights) + ".");
       break;
     }
-    const int l = s.NumberOfLights++;
+    s.NumberOfLights++;
+    int kind = vtkVDLSLayerPass::DIRECTIONAL_LIGHT;
     glm::dvec3 dir(0.0);
     if (light->LightTypeIsHeadlight())
     {
-      s.HeadlightMask |= 1 << l;
+      kind = vtkVDLSLayerPass::HEADLIGHT;
     }
     else
     {
@@ -1298,7 +1355,8 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
     glm::dvec3 position(0.0), axis(0.0, 0.0, -1.0);
     if (light->GetPositional())
     {
-      s.PositionalMask |= 1 << l;
+      kind = vtkVDLSLayerPass::POSITIONAL_LIGHT;
+      s.Positional = true;
       double p[3], fp[3];
       light->GetTransformedPosition(p);
       light->GetTransformedFocalPoint(fp);
@@ -1311,6 +1369,7 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
     s.LightConeCos.push_back(
       cone <= 90.0 ? static_cast<float>(std::cos(vtkMath::RadiansFromDegrees(cone))) : -2.0f);
     s.LightExponent.push_back(static_cast<float>(light->GetExponent()));
+    s.LightKinds.push_back(kind);
     const double* k = light->GetAttenuationValues();
     for (int c = 0; c < 3; ++c)
     {
@@ -1367,10 +1426,23 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
   }
 }
 
-void vtkVDLSVolumeMapper::SetUpPicking(vtkHardwareSelector* selector, Frame& f)
+void vtkVDLSVolumeMapper::SetUpOutput(vtkHardwareSelector* selector, Frame& f)
 {
   vtkVDLSLayerPass::Settings& s = f.Settings;
   s.PickMode = vtkVDLSLayerPass::PICK_NONE;
+  // RenderToImage: into the colour and depth images instead of the window (not while
+  // selecting: the selector reads the window).
+  s.DepthImage = this->RenderToImage && !selector;
+  if (s.DepthImage)
+  {
+    s.ClampDepthToBackface = this->ClampDepthToBackface != 0;
+    const glm::dmat4 indexToClip = f.ViewToClip * f.WorldToView * f.IndexToWorld;
+    const double* m = glm::value_ptr(indexToClip);
+    for (int i = 0; i < 16; ++i)
+    {
+      s.IndexToClip[i] = static_cast<float>(m[i]);
+    }
+  }
   if (!selector)
   {
     return;
@@ -1410,7 +1482,7 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
   const int total = f.Layers;
   // A selection pass records each ray's picked sample in one segment; a slice is one sample.
   const bool oneSegment =
-    s.PickMode != vtkVDLSLayerPass::PICK_NONE || f.Blend == vtkVDLSLayerPass::SLICE;
+    s.PickMode != vtkVDLSLayerPass::PICK_NONE || s.DepthImage || f.Blend == vtkVDLSLayerPass::SLICE;
   const int lpp = oneSegment ? std::max(1, total) : this->LayersPerPass;
   const int rw = rect[2] - rect[0], rh = rect[3] - rect[1];
   // Per-ray sample counts still to be evaluated; early ray termination zeroes them.
@@ -1487,11 +1559,33 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
   }
   // Exact when the context can count per ray (OpenGL 4.0); else the samples scheduled,
   // an upper bound when rays stop inside their segments.
-  const double counted = s.PickMode == vtkVDLSLayerPass::PICK_NONE
+  const double counted = s.PickMode == vtkVDLSLayerPass::PICK_NONE && !s.DepthImage
     ? this->Layers->CountEvaluatedSamples(rect.data())
     : -1.0; // the second target holds the picked layers
   this->NumberOfSamplesLastRender = counted >= 0.0 ? counted : scheduled;
-  this->Layers->Resolve(f.Viewport, this->RaySetup);
+  if (s.DepthImage)
+  {
+    int type = this->DepthImageScalarType;
+    if (type != VTK_FLOAT && type != VTK_UNSIGNED_SHORT && type != VTK_UNSIGNED_CHAR)
+    {
+      this->WarnOnce("DepthImageScalarType",
+        "DepthImageScalarType " + std::to_string(type) +
+          " is not float, unsigned short or unsigned char: the depth image is float.");
+      type = VTK_FLOAT;
+    }
+    if (!this->ImageTarget->Begin(f.Context, f.Width, f.Height, type))
+    {
+      vdlsErrorOnce("RenderToImage: cannot make the colour and depth images.");
+      return;
+    }
+    const int whole[4] = { 0, 0, f.Width, f.Height };
+    this->Layers->Resolve(whole, this->RaySetup);
+    this->ImageTarget->End();
+  }
+  else
+  {
+    this->Layers->Resolve(f.Viewport, this->RaySetup);
+  }
   glFinish();
 }
 
@@ -1501,6 +1595,7 @@ void vtkVDLSVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   this->GradientAtlas->ReleaseGraphicsResources(window);
   this->RaySetup->ReleaseGraphicsResources(window);
   this->Layers->ReleaseGraphicsResources(window);
+  this->ImageTarget->ReleaseGraphicsResources(window);
   for (auto* t : { &this->ColorTable, &this->GradientOpacityTable, &this->Depth, &this->Occupancy })
   {
     if (*t)
@@ -1538,6 +1633,7 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "QuadtreeLeafSize: " << this->QuadtreeLeafSize << "\n";
   os << indent << "QuadtreeMergeThreshold: " << this->QuadtreeMergeThreshold << "\n";
   os << indent << "SampleDistanceLastRender: " << this->SampleDistanceLastRender << "\n";
+  os << indent << "ImageSampleDistanceLastRender: " << this->ImageSampleDistanceLastRender << "\n";
   os << indent << "NumberOfSamplesLastRender: " << this->NumberOfSamplesLastRender << "\n";
   os << indent << "NumberOfPassesLastRender: " << this->NumberOfPassesLastRender << "\n";
   os << indent << "NumberOfLayersLastRender: " << this->NumberOfLayersLastRender << "\n";

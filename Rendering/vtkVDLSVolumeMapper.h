@@ -57,6 +57,7 @@ class vtkOpenGLRenderWindow;
 class vtkTextureObject;
 class vtkVDLSLayerPass;
 class vtkVDLSGradientAtlasTexture;
+class vtkVDLSImageTarget;
 class vtkVDLSPeelingFallback;
 class vtkVDLSRaySetupPass;
 class vtkVDLSTransferFunctionTable;
@@ -88,11 +89,19 @@ public:
    */
   int IsRenderSupported(vtkRenderWindow* window, vtkVolumeProperty* property) override;
 
-  /** Always (1, 1, 1): the volume is never resampled to fit a memory budget. */
+  /**
+   * Always (1, 1, 1): the volume is never resampled to fit a memory budget (VTK's meaning:
+   * vtkSmartVolumeMapper resamples the data when it is not 1). The interactive reduction is
+   * in ImageSampleDistanceLastRender and SampleDistanceLastRender.
+   */
   void GetReductionRatio(double ratio[3]) override;
 
   ///@{
-  /** RenderToImage is not supported: these warn and leave the image untouched. */
+  /**
+   * RenderToImage (as VTK's mapper): the last render's colour (RGBA, unsigned char, over
+   * transparent white) and depth (DepthImageScalarType; 1 where no sample shows, or with
+   * ClampDepthToBackface where the ray leaves the volume) images, of the rays' grid size.
+   */
   void GetDepthImage(vtkImageData*) override;
   void GetColorImage(vtkImageData*) override;
   ///@}
@@ -277,6 +286,16 @@ public:
   vtkGetMacro(NumberOfPassesLastRender, int);
   vtkGetMacro(NumberOfLayersLastRender, int);
   vtkGetMacro(SampleDistanceLastRender, double);
+  ///@}
+
+  ///@{
+  /**
+   * The image sample distance of the last render: ImageSampleDistance, or with
+   * AutoAdjustSampleDistances on the coarser one that the renderer's time budget asked for
+   * (between MinimumImageSampleDistance and MaximumImageSampleDistance; past the largest, the
+   * sample distance grows too: see SampleDistanceLastRender).
+   */
+  vtkGetMacro(ImageSampleDistanceLastRender, double);
   double GetTextureBytes() const;
   /**
    * Bytes of the textures that hold the volume itself (scalar texture, gradient atlas and
@@ -363,11 +382,15 @@ protected:
   bool SetUpRays(vtkRenderer* ren, Frame& f);
   bool SetUpAccelerations(Frame& f);
   void SetUpShading(vtkRenderer* ren, Frame& f);
-  void SetUpPicking(vtkHardwareSelector* selector, Frame& f);
+  void SetUpOutput(vtkHardwareSelector* selector, Frame& f);
   void DrawLayerPasses(Frame& f);
   ///@}
 
   double SampleDistanceLastRender = 0;
+  double ImageSampleDistanceLastRender = 1;
+  double ReductionFraction = 1; ///< of a full-quality frame's time that fits the budget
+  double LastRenderCost = 1;    ///< the last frame's predicted time relative to full quality
+  double LastRenderTime = 0;
   int LayersPerPass = 128;
   int TraversalOrder = FRONT_TO_BACK;
   bool PlainMean = false;
@@ -428,6 +451,7 @@ private:
   vtkSmartPointer<vtkVDLSRaySetupPass> RaySetup;
   vtkSmartPointer<vtkVDLSLayerPass> Layers;
   vtkSmartPointer<vtkVDLSPeelingFallback> PeelingFallback;
+  vtkSmartPointer<vtkVDLSImageTarget> ImageTarget;
   vtkSmartPointer<vtkVDLSTransferFunctionTable> Table;
   vtkSmartPointer<vtkTextureObject> ColorTable;
   vtkSmartPointer<vtkColorTransferFunction> GrayColor;

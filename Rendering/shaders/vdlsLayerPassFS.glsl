@@ -19,11 +19,11 @@
 // VDLS_ATLAS_PACKED: its gradients are bytes on a per-brick scale (Byte8).
 // VDLS_REGION_TEST: cropping that is not a box: samples outside the kept regions are
 // skipped (box-shaped cropping and clipping planes are cut by the ray set-up instead).
-// VDLS_PICK: a hardware-selection pass: the second output holds 1 + the layer of the ray's
-// picked sample (0: none) instead of the sample count: the first sample at which the ray's
-// opacity passes VDLS_PICK_ALPHA (composite, iso-surface, slice), the extreme's sample
-// (maximum, minimum), the first sample with some opacity (average, additive). The mapper
-// then draws each ray as one segment.
+// VDLS_RECORD (hardware selection, RenderToImage's depth): the second output holds 1 + the
+// layer of the ray's picked sample (0: none) instead of the sample count: the first sample
+// at which the ray's opacity passes VDLS_RECORD_ALPHA (composite, iso-surface, slice), the
+// extreme's sample (maximum, minimum), the first sample with some opacity (average,
+// additive). The mapper then draws each ray as one segment.
 
 in vec2 texCoord;
 uniform sampler2D u_entry;
@@ -169,12 +169,13 @@ vec3 gradientIndex(vec3 p)
 #endif
 
 #if VDLS_SHADE
-// VDLS_LIGHTS lights (compile-time, so the loop unrolls); bit l of VDLS_HEADLIGHTS marks a
-// headlight, which shines along the ray, bit l of VDLS_POSITIONAL a positional light (VTK's
-// model: from its position to the sample, attenuated by 1 / (a0 + a1 d + a2 d^2), and within
-// its cone (angle <= 90) by the cosine to its axis to the power of its exponent). VDLS_SPECULAR
-// is 0 when no light can add a specular term (ks or every specular colour zero),
-// VDLS_TWO_SIDED follows the renderer. pView: the sample's view-space position.
+// VDLS_LIGHTS lights (compile-time, so the loop unrolls), of the kinds VDLS_LIGHT_KINDS: a
+// headlight shines along the ray, a positional light (VTK's model) from its position to the
+// sample, attenuated by 1 / (a0 + a1 d + a2 d^2), and within its cone (angle <= 90) by the
+// cosine to its axis to the power of its exponent; the others from their direction.
+// VDLS_SPECULAR is 0 when no light can add a specular term (ks or every specular colour
+// zero), VDLS_TWO_SIDED follows the renderer. pView: the sample's view-space position.
+const int lightKind[VDLS_LIGHT_SLOTS] = VDLS_LIGHT_KINDS;
 vec3 shade(vec3 color, vec3 gView, vec3 viewDir, vec3 pView)
 {
   float len2 = dot(gView, gView);
@@ -187,10 +188,10 @@ vec3 shade(vec3 color, vec3 gView, vec3 viewDir, vec3 pView)
   vec3 normal = -gView * inversesqrt(len2);
   for (int l = 0; l < VDLS_LIGHTS; ++l)
   {
-    vec3 ldir = ((VDLS_HEADLIGHTS >> l) & 1) != 0 ? viewDir : u_lightDirection[l];
+    vec3 ldir = lightKind[l] == VDLS_HEADLIGHT ? viewDir : u_lightDirection[l];
     float attenuation = 1.0;
 #if VDLS_POSITIONAL
-    if (((VDLS_POSITIONAL >> l) & 1) != 0)
+    if (lightKind[l] == VDLS_POSITIONAL_LIGHT)
     {
       vec3 toLight = u_lightPosition[l] - pView;
       float d = length(toLight);
@@ -410,8 +411,8 @@ vec4 compositeSegment(Ray ray, vec3 viewDir, inout float evaluated, inout float 
     acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
 #else
     acc += (1.0 - acc.a) * vec4(c.rgb * c.a, c.a);
-#if VDLS_PICK
-    if (pickLayer < 0.0 && acc.a > VDLS_PICK_ALPHA)
+#if VDLS_RECORD
+    if (pickLayer < 0.0 && acc.a > VDLS_RECORD_ALPHA)
     {
       pickLayer = float(k);
     }
@@ -519,7 +520,7 @@ vec4 sliceSample(Ray ray, vec3 viewDir, inout float evaluated, inout float pickL
     return vec4(0.0);
   }
   vec4 c = sampleColor(v, p, viewDir);
-  if (c.a > VDLS_PICK_ALPHA)
+  if (c.a > VDLS_RECORD_ALPHA)
   {
     pickLayer = t;
   }
@@ -573,7 +574,7 @@ void main()
 #elif VDLS_BLEND == VDLS_BLEND_SLICE
   gl_FragData[0] = sliceSample(ray, viewDir, evaluated, pickLayer);
 #endif
-#if VDLS_PICK
+#if VDLS_RECORD
   gl_FragData[1] = vec4(pickLayer + 1.0);
 #else
   gl_FragData[1] = vec4(evaluated);

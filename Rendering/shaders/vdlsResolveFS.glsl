@@ -9,6 +9,23 @@ uniform vec4 u_viewport;
 uniform sampler2D u_colorTable;
 uniform vec2 u_valueToTable;
 uniform vec2 u_finalColor; // window, level (VTK's FinalColorWindow / Level)
+#if VDLS_PICK || VDLS_DEPTH_IMAGE
+uniform sampler2D u_pickLayers; // 1 + the picked sample's layer per ray, 0: none
+uniform sampler2D u_entry;
+uniform sampler2D u_delta;
+
+// The ray's texel under this fragment, and its picked sample in index space (false: none).
+bool pickedSample(out ivec2 texel, out vec3 p)
+{
+  ivec2 size = textureSize(u_pickLayers, 0);
+  texel = clamp(ivec2((gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw * vec2(size)),
+    ivec2(0), size - 1);
+  float layer = texelFetch(u_pickLayers, texel, 0).r - 1.0;
+  p = texelFetch(u_entry, texel, 0).xyz + max(layer, 0.0) * texelFetch(u_delta, texel, 0).xyz;
+  return layer >= 0.0;
+}
+#endif
+
 #if VDLS_PICK
 // Hardware selection: where the volume shows (alpha past VDLS_PICK_ALPHA), the pass's id
 // instead of the colour: the selector's colour (prop, composite, process passes), or the
@@ -16,9 +33,6 @@ uniform vec2 u_finalColor; // window, level (VTK's FinalColorWindow / Level)
 // reads them.
 uniform int u_pickMode;      // VDLS_PICK_COLOR, VDLS_PICK_CELL_LOW or VDLS_PICK_CELL_HIGH
 uniform vec3 u_pickColor;
-uniform sampler2D u_pickLayers; // 1 + the picked sample's layer per ray, 0: none
-uniform sampler2D u_entry;
-uniform sampler2D u_delta;
 uniform vec3 u_cellDims; // cells per axis (at least 1)
 
 vec4 pickId(vec4 color)
@@ -31,15 +45,12 @@ vec4 pickId(vec4 color)
   {
     return vec4(u_pickColor, 1.0);
   }
-  ivec2 size = textureSize(u_pickLayers, 0);
-  ivec2 texel = clamp(ivec2((gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw * vec2(size)),
-    ivec2(0), size - 1);
-  float layer = texelFetch(u_pickLayers, texel, 0).r - 1.0;
-  if (layer < 0.0)
+  ivec2 texel;
+  vec3 p;
+  if (!pickedSample(texel, p))
   {
     discard;
   }
-  vec3 p = texelFetch(u_entry, texel, 0).xyz + layer * texelFetch(u_delta, texel, 0).xyz;
   uvec3 cell = uvec3(clamp(ivec3(floor(p)), ivec3(0), ivec3(u_cellDims) - 1));
   uvec3 dims = uvec3(ivec3(u_cellDims));
   uint id = cell.x + dims.x * (cell.y + dims.y * cell.z) + 1u;
@@ -53,6 +64,31 @@ vec4 pickId(vec4 color)
 vec4 pickId(vec4 color)
 {
   return color;
+}
+#endif
+
+#if VDLS_DEPTH_IMAGE
+// RenderToImage's depth (VTK's convention): the window depth of the ray's first sample with
+// some opacity; 1 where there is none, or with ClampDepthToBackface the depth of its last
+// sample (where it leaves the volume, to within a step).
+uniform mat4 u_indexToClip;
+uniform int u_clampDepthToBackface;
+
+float depthImage()
+{
+  ivec2 texel;
+  vec3 p;
+  if (!pickedSample(texel, p))
+  {
+    if (u_clampDepthToBackface == 0)
+    {
+      return 1.0;
+    }
+    vec4 dv = texelFetch(u_delta, texel, 0);
+    p = texelFetch(u_entry, texel, 0).xyz + max(dv.w - 1.0, 0.0) * dv.xyz;
+  }
+  vec4 clip = u_indexToClip * vec4(p, 1.0);
+  return clamp(0.5 * clip.z / clip.w + 0.5, 0.0, 1.0);
 }
 #endif
 
@@ -117,4 +153,7 @@ vec4 resolve()
 void main()
 {
   gl_FragData[0] = pickId(resolve());
+#if VDLS_DEPTH_IMAGE
+  gl_FragData[1] = vec4(depthImage());
+#endif
 }

@@ -40,7 +40,8 @@ and for clipping and cropping those of vtkGPUVolumeRayCastMapper's documentation
   window does);
 * shading (composite, ShadeOn): gradient by central differences one voxel apart of the
   interpolated field, taken to view space with the inverse transpose; normal = -gradient;
-  Phong with ambient ka c, diffuse kd max(n.l, 0) c Ld, specular ks max(r.v, 0)^p Ls,
+  Phong with ambient ka A c (A white for VTK's default lighting, one headlight of intensity
+  1, else the sum of the lights' ambient colours x intensities), diffuse kd max(n.l, 0) c Ld, specular ks max(r.v, 0)^p Ls,
   r = 2 (n.l) n - l; v is the direction from the ray's first sample to the eye position,
   as VTK takes it (so also in parallel projection), and a headlight shines along v (midpoint
   placement: from the entry; the mapper with space leaping takes its first sample after the
@@ -392,6 +393,17 @@ class Scene:
                                 k * np.array(light.GetSpecularColor()), spot))
         if not self.lights and renderer.GetAutomaticLightCreation():
             self.lights.append((np.zeros(3), np.ones(3), np.ones(3), None))  # VTK's default
+        # Ambient light: white for VTK's default lighting (one switched-on headlight of
+        # intensity 1, whose ambient colour VTK ignores), else the sum of the lights'
+        # ambient colours times their intensities; reflected as ka x ambient x the colour
+        # (VTK's mapper leaves out the colour with such lights).
+        on = [l for l in (lights.GetItemAsObject(i) for i in range(lights.GetNumberOfItems()))
+              if l.GetSwitch()]
+        if not on or (len(on) == 1 and on[0].LightTypeIsHeadlight() and
+                      on[0].GetIntensity() == 1.0):
+            self.ambient = np.ones(3)
+        else:
+            self.ambient = sum(l.GetIntensity() * np.array(l.GetAmbientColor()) for l in on)
         self.two_sided = bool(renderer.GetTwoSidedLighting())
         self.background = np.array(renderer.GetBackground(), dtype=np.float64)
 
@@ -535,7 +547,7 @@ class Scene:
             length = np.linalg.norm(g, axis=1)
             valid = length > 0  # False for NaN too: ambient only, as the shader
             normal = np.where(valid[:, None], -g / np.where(valid, length, 1.0)[:, None], 0.0)
-        result = self.ka * rgb
+        result = self.ka * self.ambient * rgb
         for direction, diffuse, specular, spot in self.lights:
             ldir = view_dir if not np.any(direction) else np.broadcast_to(direction, rgb.shape)
             attenuation = np.ones(len(rgb))

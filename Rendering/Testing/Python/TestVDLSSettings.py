@@ -46,21 +46,10 @@ def label_mask(m, v, r, w):
     m.SetMaskInput(mask)
 
 
-def light_kit(m, v, r, w):
-    v.GetProperty().SetAmbient(0.2)
-    kit = vtk.vtkLightKit()
-    kit.AddLightsToRenderer(r)
-
-
-def ambient_light(m, v, r, w):
-    light = vtk.vtkLight()
-    light.SetAmbientColor(0.3, 0.3, 0.3)
-    r.AddLight(light)
-
-
 def many_lights(m, v, r, w):
+    """More lights than any context's fragment uniforms hold (32 components each)."""
     v.GetProperty().SetAmbient(0.0)
-    for i in range(40):
+    for i in range(2100):
         light = vtk.vtkLight()
         light.SetPosition(i, 10, 30)
         light.SetIntensity(0.02)
@@ -99,7 +88,6 @@ def translucent_sphere(m, v, r, w):
 
 # (setting named in the message, how to set it)
 warned = (
-    ("RenderToImage", lambda m, v, r, w: m.RenderToImageOn()),
     ("UseDepthPass", lambda m, v, r, w: m.UseDepthPassOn()),
     ("MaskInput", label_mask),
     ("Transfer2DYAxisArray", lambda m, v, r, w: m.SetTransfer2DYAxisArray("Gradient")),
@@ -107,8 +95,6 @@ warned = (
     ("ColorRangeType", lambda m, v, r, w: m.SetColorRangeType(m.NATIVE)),
     ("ScalarOpacityRangeType", lambda m, v, r, w: m.SetScalarOpacityRangeType(m.NATIVE)),
     ("GradientOpacityRangeType", lambda m, v, r, w: m.SetGradientOpacityRangeType(m.NATIVE)),
-    ("MinimumImageSampleDistance", lambda m, v, r, w: m.SetMinimumImageSampleDistance(2)),
-    ("MaximumImageSampleDistance", lambda m, v, r, w: m.SetMaximumImageSampleDistance(4)),
     ("GlobalIlluminationReach", lambda m, v, r, w: m.SetGlobalIlluminationReach(0.5)),
     ("VolumetricScatteringBlending",
      lambda m, v, r, w: m.SetVolumetricScatteringBlending(1.0)),
@@ -121,8 +107,6 @@ warned = (
         "//VTK::Base::Dec", True, "//VTK::Base::Dec\n// replaced", False)),
     ("ShaderProperty", lambda m, v, r, w: v.GetShaderProperty().SetFragmentShaderCode(
         "void main() {}")),
-    ("AmbientColor", ambient_light),
-    ("AmbientColor", light_kit),
     ("lights", many_lights),
 )
 print("settings that are not honoured: one warning each, naming the setting")
@@ -148,10 +132,10 @@ def peeled(volumes, translucent=True):
 
 
 warnings, errors, mapper = messages(peeled(True), renders=3)
-check(len(errors) == 1 and "UseDepthPeelingForVolumes" in errors[0] and
-      mapper.GetNumberOfSamplesLastRender() == 0,
-      "with translucent geometry: one error over three renders, naming it, nothing drawn: %s"
-      % " | ".join(map(body, errors))[:170])
+check(len(warnings) == 1 and "UseDepthPeelingForVolumes" in warnings[0] and not errors and
+      mapper.GetNumberOfSamplesLastRender() > 0,
+      "with translucent geometry: one warning over three renders, naming it, the volume drawn "
+      "(after the translucent geometry): %s" % " | ".join(map(body, warnings))[:170])
 warnings, errors, mapper = messages(peeled(False))
 check(not errors and not warnings and mapper.GetNumberOfSamplesLastRender() > 0,
       "with UseDepthPeelingForVolumes off: drawn after the translucent geometry, no message")
@@ -162,16 +146,6 @@ check(not errors and not warnings and mapper.GetNumberOfSamplesLastRender() > 0,
 print("errors are given once until something changes")
 warnings, errors, mapper = messages(lambda m, v, r, w: m.SetBlendModeToSlice(), renders=3)
 check(len(errors) == 1, "three renders of a slice blend: %d error(s)" % len(errors))
-
-print("RenderToImage's images")
-warnings, errors, mapper = messages(lambda m, v, r, w: None)
-check(len(warnings) == 0, "no warning before they are asked for")
-image = vtk.vtkImageData()
-mapper.GetColorImage(image)
-mapper.GetDepthImage(image)
-mapper.GetColorImage(image)
-check(len(warnings) == 2 and "GetColorImage" in warnings[0] and "GetDepthImage" in warnings[1],
-      "GetColorImage / GetDepthImage warn once each: %s" % " | ".join(map(body, warnings))[:200])
 
 print("settings where drawing anyway would mislead: an error, nothing drawn")
 
@@ -310,7 +284,7 @@ p = t.psnr(far, directional)
 check(p >= 45.0, "a far positional light without a cone is the directional light from there "
       "(%.2f dB)" % p)
 
-print("hardware selection: the volume is left out, with a warning")
+print("hardware selection of points: the volume is left out, with a warning")
 
 
 def selection_scene(m, v, r, w):
@@ -326,11 +300,11 @@ win.Render()
 selector = vtk.vtkHardwareSelector()
 selector.SetRenderer(ren)
 selector.SetArea(0, 0, 47, 47)
-selector.SetFieldAssociation(vtk.vtkDataObject.FIELD_ASSOCIATION_CELLS)
+selector.SetFieldAssociation(vtk.vtkDataObject.FIELD_ASSOCIATION_POINTS)
 selection = selector.Select()
 nodes = selection.GetNumberOfNodes()
-check(nodes == 1 and len(sel_warnings) == 1 and "Hardware selection" in sel_warnings[0],
-      "a cell selection over the volume and a sphere gives %d node(s) (the sphere's), "
+check(nodes == 1 and len(sel_warnings) == 1 and "selection of points" in sel_warnings[0],
+      "a point selection over the volume and a sphere gives %d node(s) (the sphere's), "
       "warning: %s" % (nodes, " | ".join(map(body, sel_warnings))[:150]))
 win.Render()
 check(sel_mapper.GetNumberOfSamplesLastRender() > 0, "the volume is drawn again after it")
