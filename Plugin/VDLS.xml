@@ -159,6 +159,22 @@
           bytes on a per-brick scale (on), or 8 bytes, exact (off).
         </Documentation>
       </IntVectorProperty>
+      <!-- ParaView's SliceFunction without its proxy-list domain: the display's SliceFunction
+           (the "Volume" subproxy's) reaches this subproxy through ShareProperties, and a
+           proxy property with a proxy-list domain on both sides is copied as a copy of the
+           source's plane into this side's own list (which nobody fills: no plane, and
+           later edits of the display's plane would not follow). Without the domain this
+           side takes the display's plane itself, as the volume property of "Volume" does. -->
+      <ProxyProperty name="SliceFunction" command="SetSliceFunction" override="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="implicit_functions"/>
+        </ProxyGroupDomain>
+        <Documentation>
+          The slice plane of the slice blend mode, set on the volume property (where
+          vtkGPUVolumeRayCastMapper and vtkVDLSVolumeMapper read it): the display's
+          SliceFunction, shared with "Volume".
+        </Documentation>
+      </ProxyProperty>
       <!-- End of VDLSVolumeRepresentation -->
     </RepresentationProxy>
 
@@ -189,6 +205,91 @@
           </PropertyGroup>
         </ExposedProperties>
       </SubProxy>
+      <!-- ParaView's "Styling" group (PVRepresentationBase) and its "Volume Rendering" and
+           "Cropping Parameters" groups (UniformGridRepresentation), the same in ParaView 5.11
+           and 5.13, with "VDLS Volume" treated as "Volume": surface styling hidden, the
+           volume controls shown. The properties are ParaView's own (the volume ones exposed
+           from its VolumeRepresentation subproxy, which shares them with the VDLS one
+           above), so Python and state files keep display.BlendMode, display.Shade, ... for
+           both representations; no property is added. The panel (pqProxyWidget) puts each
+           property in the last group that lists it: these groups take the place of
+           ParaView's for every representation type, so each control keeps one widget.
+           "Lighting" (and 5.13's "Texturing") is left as ParaView has it, shown for "VDLS
+           Volume": it differs between 5.11 and 5.13, and its Ambient, Diffuse, Specular and
+           SpecularPower shade the volume. -->
+      <PropertyGroup label="Styling">
+        <Property name="Opacity"/>
+        <Property name="PointSize"/>
+        <Property name="LineWidth"/>
+        <Property name="RenderLinesAsTubes"/>
+        <Property name="RenderPointsAsSpheres"/>
+        <Hints>
+          <!-- Surface styling: hidden for the volumes. -->
+          <PropertyWidgetDecorator type="CompositeDecorator">
+            <Expression type="and">
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="Representation" value="Volume" inverse="1"/>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="Representation" value="VDLS Volume" inverse="1"/>
+            </Expression>
+          </PropertyWidgetDecorator>
+        </Hints>
+      </PropertyGroup>
+      <PropertyGroup label="Volume Rendering">
+        <Property name="ScalarOpacityUnitDistance"/>
+        <Property name="ScalarOpacityFunction"/>
+        <Property name="TransferFunction2D"/>
+        <Property name="UseSeparateOpacityArray"/>
+        <Property name="OpacityArrayName"/>
+        <Property name="OpacityComponent"/>
+        <Property name="UseTransfer2D"/>
+        <Property name="UseGradientForTransfer2D"/>
+        <Property name="ColorArray2Name"/>
+        <Property name="ColorArray2Component"/>
+        <Property name="VolumeRenderingMode"/>
+        <Property name="Shade"/>
+        <Property name="GlobalIlluminationReach"/>
+        <Property name="VolumetricScatteringBlending"/>
+        <Property name="VolumeAnisotropy"/>
+        <Property name="InterpolationType"/>
+        <Property name="BlendMode"/>
+        <Property name="IsosurfaceValues"/>
+        <Property name="SliceFunction"/>
+        <Property name="UseCropping"/>
+        <Hints>
+          <PropertyWidgetDecorator type="CompositeDecorator">
+            <Expression type="or">
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="Representation" value="Volume"/>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="Representation" value="NVIDIA IndeX"/>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="Representation" value="VDLS Volume"/>
+            </Expression>
+          </PropertyWidgetDecorator>
+        </Hints>
+      </PropertyGroup>
+      <PropertyGroup label="Cropping Parameters" panel_widget="InteractiveBox">
+        <Property function="Position" name="CroppingOrigin"/>
+        <Property function="Scale" name="CroppingScale"/>
+        <Property function="Input" name="DummyInput"/>
+        <Hints>
+          <PropertyWidgetDecorator type="CompositeDecorator">
+            <Expression type="and">
+              <Expression type="or">
+                <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                  property="Representation" value="Volume"/>
+                <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                  property="Representation" value="NVIDIA IndeX"/>
+                <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                  property="Representation" value="VDLS Volume"/>
+              </Expression>
+              <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                property="UseCropping" value="1"/>
+            </Expression>
+          </PropertyWidgetDecorator>
+        </Hints>
+      </PropertyGroup>
     </Extension>
   </ProxyGroup>
 </ServerManagerConfiguration>

@@ -67,6 +67,38 @@ void vtkVDLSVolumeRepresentation::RestoreVolumePeeling()
   }
 }
 
+void vtkVDLSVolumeRepresentation::SetGlobalIlluminationReach(float reach)
+{
+  this->GetVDLSMapper()->SetGlobalIlluminationReach(reach);
+  this->Modified();
+}
+
+void vtkVDLSVolumeRepresentation::SetVolumetricScatteringBlending(float blending)
+{
+  this->GetVDLSMapper()->SetVolumetricScatteringBlending(blending);
+  this->Modified();
+}
+
+void vtkVDLSVolumeRepresentation::SetRequestedRenderMode(int mode)
+{
+  this->RequestedRenderMode = mode;
+  if (mode != 0 && mode != 2 && !this->RenderModeWarned)
+  {
+    this->RenderModeWarned = true;
+    vtkWarningMacro("VolumeRenderingMode " << mode
+                                           << " has no effect on \"VDLS Volume\": it is always "
+                                              "drawn by vtkVDLSVolumeMapper on the GPU.");
+  }
+}
+
+void vtkVDLSVolumeRepresentation::UpdateMapperParameters()
+{
+  this->Superclass::UpdateMapperParameters();
+  const bool yArray =
+    this->UseTransfer2D && !this->UseGradientForTransfer2D && !this->ColorArray2Name.empty();
+  this->GetVDLSMapper()->SetTransfer2DYAxisArray(yArray ? this->ColorArray2Name.c_str() : nullptr);
+}
+
 vtkVDLSVolumeMapper* vtkVDLSVolumeRepresentation::GetVDLSMapper()
 {
   return vtkVDLSVolumeMapper::SafeDownCast(this->VolumeMapper);
@@ -100,5 +132,6 @@ void vtkVDLSVolumeRepresentation::SetCompactGradients(int on)
 void vtkVDLSVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
+  os << indent << "RequestedRenderMode: " << this->RequestedRenderMode << "\n";
   os << indent << "VDLSMapper: " << this->GetVDLSMapper() << "\n";
 }

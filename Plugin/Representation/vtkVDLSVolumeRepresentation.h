@@ -22,9 +22,15 @@
  * and switches it back on when it is hidden or removed, if it was on before.
  *
  * Only one-component point scalars of a vtkImageData are drawn (the mapper's limits:
- * no cell data, no multi-component or 2D transfer functions). The base class's crop box
- * (Cropping, CroppingOrigin, CroppingScale) reaches the mapper, which crops as VTK's does;
- * its render-mode setting has no effect (there is one mapper).
+ * no cell data, no multi-component or 2D transfer functions). The rest of ParaView's "Volume
+ * Rendering" settings reach the mapper as they reach VTK's for "Volume": blend mode, iso
+ * values, shading, scalar opacity unit distance, the crop box (Cropping, CroppingOrigin,
+ * CroppingScale; the mapper crops as VTK's does) and the slice function (on the volume
+ * property, where vtkGPUVolumeRayCastMapper reads it). The base class gives the global
+ * illumination settings and the 2D transfer function's Y-axis array only to ParaView's own
+ * mappers; this class gives them to vtkVDLSVolumeMapper, which warns once that it does not
+ * draw them. The render mode has no effect (there is one mapper): a mode other than Smart or
+ * GPU Based gets a one-time warning.
  */
 #ifndef vtkVDLSVolumeRepresentation_h
 #define vtkVDLSVolumeRepresentation_h
@@ -56,6 +62,20 @@ public:
   void SetCompactGradients(int on);
   ///@}
 
+  ///@{
+  /**
+   * ParaView's settings that vtkImageVolumeRepresentation forwards only to
+   * vtkSmartVolumeMapper and vtkMultiBlockVolumeMapper: GlobalIlluminationReach and
+   * VolumetricScatteringBlending go to vtkVDLSVolumeMapper (which names them in a warning when
+   * it draws a shaded volume without them); VolumeRenderingMode (0 Smart, 1 Ray Cast Only,
+   * 2 GPU Based, 3 OSPRay Based) chooses nothing, and a mode other than 0 or 2 is reported
+   * once.
+   */
+  void SetGlobalIlluminationReach(float reach);
+  void SetVolumetricScatteringBlending(float blending);
+  void SetRequestedRenderMode(int mode);
+  ///@}
+
   /**
    * The mapper, for its statistics (samples, passes, time of the last render).
    */
@@ -71,10 +91,18 @@ protected:
 
   bool RemoveFromView(vtkView* view) override;
 
+  /**
+   * The base class's, and with UseTransfer2D the 2D transfer function's Y-axis array (the
+   * second colour array) for vtkVDLSVolumeMapper, as the base class does for its own mapper.
+   */
+  void UpdateMapperParameters() override;
+
   /** Gives back the renderer's depth peeling for volumes, if this representation took it. */
   void RestoreVolumePeeling();
 
   vtkWeakPointer<vtkRenderer> PeelingRenderer;
+  int RequestedRenderMode = 0;
+  bool RenderModeWarned = false;
 
 private:
   vtkVDLSVolumeRepresentation(const vtkVDLSVolumeRepresentation&) = delete;

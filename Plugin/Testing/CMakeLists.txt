@@ -77,3 +77,7 @@ if (TEST VDLSPlugin.VolumeRepresentationMPI)
 endif ()
 
 vdls_add_plugin_test(VDLSPlugin.ParaViewDropIn 1 TestVDLSParaViewDropIn.py)
+
+# ParaView's "Volume Rendering" group shown for "VDLS Volume" (the panel's decorators,
+# evaluated on the proxies) and its settings reaching vtkVDLSVolumeMapper.
+vdls_add_plugin_test(VDLSPlugin.VolumeRenderingGroup 1 TestVDLSVolumeRenderingGroup.py)
