@@ -12,6 +12,8 @@ vdls_packages=(
   libtiff-dev libfreetype-dev libglew-dev libgl2ps-dev libxml2-dev zlib1g-dev libutfcpp-dev
   libx11-dev libxt-dev libgl-dev
   xvfb xauth x11-utils libgl1-mesa-dri libosmesa6-dev
+  # scripts/paraview-panel-screenshot.sh: drives the GUI, grabs the window.
+  xdotool python3-pil
   clang-format
   python3-numpy python3-scipy python3-matplotlib
 )
