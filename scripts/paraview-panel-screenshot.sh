@@ -10,7 +10,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build="${1:-$root/build}"
-out="${2:-$root/docs/images/paraview-vdls-volume-panel.png}"
+out="${2:-$root/Documents/images/paraview-vdls-volume-panel.png}"
 plugin=$(ls "$build"/lib/paraview-*/plugins/VDLS/VDLS.so 2>/dev/null | head -1)
 [ -n "$plugin" ] || { echo "no VDLS.so under $build/lib (build first)" >&2; exit 1; }
 width=1400
