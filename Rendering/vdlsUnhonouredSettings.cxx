@@ -39,14 +39,6 @@ std::vector<UnhonouredSetting> FindUnhonouredSettings(
       "TransferFunctionMode 2D is not supported: the volume is drawn with the 1D colour and "
       "scalar opacity functions." });
   }
-  if (mapper->GetColorRangeType() != vtkGPUVolumeRayCastMapper::SCALAR ||
-    mapper->GetScalarOpacityRangeType() != vtkGPUVolumeRayCastMapper::SCALAR ||
-    mapper->GetGradientOpacityRangeType() != vtkGPUVolumeRayCastMapper::SCALAR)
-  {
-    out.push_back({ "RangeType",
-      "ColorRangeType/ScalarOpacityRangeType/GradientOpacityRangeType NATIVE is not "
-      "supported: the transfer functions are tabulated over the scalar range (SCALAR)." });
-  }
   if (prop->GetShade(0) &&
     (mapper->GetGlobalIlluminationReach() != 0.0f ||
       mapper->GetVolumetricScatteringBlending() != 0.0f || prop->GetScatteringAnisotropy() != 0.0f))

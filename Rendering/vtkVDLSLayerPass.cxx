@@ -2,6 +2,7 @@
 
 #include "vdlsFloatTexture.h"
 
+#include "vtkCommand.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLBufferObject.h"
 #include "vtkOpenGLFramebufferObject.h"
@@ -361,6 +362,8 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
   this->Context->GetShaderCache()->ReadyShaderProgram(this->LayerQuad->Program);
   vtkShaderProgram* p = this->LayerQuad->Program;
   this->SetLayerUniforms(p);
+  // Users' own uniforms (as VTK's mapper: the program in the call data), after ours.
+  this->InvokeEvent(vtkCommand::UpdateShaderEvent, p);
   entry->Activate();
   delta->Activate();
   p->SetUniformi("u_entry", entry->GetTextureUnit());

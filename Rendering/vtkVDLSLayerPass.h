@@ -152,7 +152,9 @@ public:
 
   /**
    * Draws layers [first, first + count) for the rays of `rects` (pixel rectangles of the
-   * target, {x0, y0, x1, y1} each), reading the ray buffers `entry` and `delta`.
+   * target, {x0, y0, x1, y1} each), reading the ray buffers `entry` and `delta`. Invokes
+   * vtkCommand::UpdateShaderEvent with the layer-pass vtkShaderProgram after setting its
+   * uniforms.
    */
   void DrawLayers(int first, int count, const int* rects, int numberOfRects,
     vtkTextureObject* entry, vtkTextureObject* delta);

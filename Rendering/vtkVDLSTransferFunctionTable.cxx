@@ -40,15 +40,27 @@ bool vtkVDLSTransferFunctionTable::Build(vtkColorTransferFunction* color,
   }
   const int n = this->NumberOfEntries;
   this->Table.assign(static_cast<size_t>(n) * 4, 1.0f);
+  // NATIVE range types: the functions read within their own ranges.
+  double colorRange[2] = { -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double opacityRange[2] = { -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  if (color && this->NativeColorRange && color->GetSize() > 0)
+  {
+    color->GetRange(colorRange);
+  }
+  if (opacity && this->NativeOpacityRange && opacity->GetSize() > 0)
+  {
+    opacity->GetRange(opacityRange);
+  }
   for (int e = 0; e < n; ++e)
   {
     const double v = this->GetEntryValue(e);
     double rgb[3] = { 1.0, 1.0, 1.0 };
     if (color)
     {
-      color->GetColor(v, rgb);
+      color->GetColor(std::min(colorRange[1], std::max(colorRange[0], v)), rgb);
     }
-    double a = opacity ? opacity->GetValue(v) : 1.0;
+    double a =
+      opacity ? opacity->GetValue(std::min(opacityRange[1], std::max(opacityRange[0], v))) : 1.0;
     if (correction == Exponential)
     {
       a = CorrectOpacity(a, sampleDistance, unitDistance);
@@ -72,5 +84,7 @@ void vtkVDLSTransferFunctionTable::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfEntries: " << this->NumberOfEntries << "\n";
   os << indent << "Range: " << this->Range[0] << ", " << this->Range[1] << "\n";
+  os << indent << "NativeColorRange: " << this->NativeColorRange << "\n";
+  os << indent << "NativeOpacityRange: " << this->NativeOpacityRange << "\n";
   os << indent << "Table size: " << this->Table.size() << "\n";
 }

@@ -45,6 +45,19 @@ public:
   vtkGetVector2Macro(Range, double);
   ///@}
 
+  ///@{
+  /**
+   * vtkGPUVolumeRayCastMapper's NATIVE range types: the colour (or opacity) function is
+   * read at the value clamped to the function's own range, as a table over that range reads
+   * it (off, SCALAR: at the value itself, so a function without clamping is zero beyond its
+   * range).
+   */
+  vtkSetMacro(NativeColorRange, bool);
+  vtkGetMacro(NativeColorRange, bool);
+  vtkSetMacro(NativeOpacityRange, bool);
+  vtkGetMacro(NativeOpacityRange, bool);
+  ///@}
+
   /**
    * Samples the functions into the table. `color` may be null (white); `opacity` may be
    * null (opaque). When `sampleDistance` and `unitDistance` are both positive, opacity is
@@ -81,6 +94,8 @@ protected:
 
   int NumberOfEntries = 1024;
   double Range[2] = { 0.0, 1.0 };
+  bool NativeColorRange = false;
+  bool NativeOpacityRange = false;
   std::vector<float> Table;
 
 private:

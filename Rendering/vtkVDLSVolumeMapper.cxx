@@ -204,9 +204,17 @@ vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
   , Table(vtkSmartPointer<vtkVDLSTransferFunctionTable>::New())
   , GradientAtlas(vtkSmartPointer<vtkVDLSGradientAtlasTexture>::New())
 {
+  // UpdateShaderEvent comes from the mapper, as from VTK's, with the layer-pass program.
+  this->Layers->AddObserver(
+    vtkCommand::UpdateShaderEvent, this, &vtkVDLSVolumeMapper::ForwardShaderEvent);
 }
 
 vtkVDLSVolumeMapper::~vtkVDLSVolumeMapper() = default;
+
+void vtkVDLSVolumeMapper::ForwardShaderEvent(vtkObject*, unsigned long event, void* program)
+{
+  this->InvokeEvent(event, program);
+}
 
 void vtkVDLSVolumeMapper::OverrideGPUVolumeRayCastMapper(bool on)
 {
@@ -495,6 +503,9 @@ bool vtkVDLSVolumeMapper::UpdateTables(
   key.Range[1] = hi;
   key.Interpolation = prop->GetInterpolationType();
   key.GradientOpacity = gradientOpacity;
+  key.RangeTypes = (this->ColorRangeType == NATIVE ? 1 : 0) +
+    (this->ScalarOpacityRangeType == NATIVE ? 2 : 0) +
+    (this->GradientOpacityRangeType == NATIVE ? 4 : 0);
   if (this->ColorTable && this->ColorTable->GetContext() == context &&
     mtime <= this->TableBuildTime && key == this->TablesBuiltFor)
   {
@@ -512,6 +523,8 @@ bool vtkVDLSVolumeMapper::UpdateTables(
   }
   this->Table->SetNumberOfEntries(entries);
   this->Table->SetRange(lo, hi);
+  this->Table->SetNativeColorRange(this->ColorRangeType == NATIVE);
+  this->Table->SetNativeOpacityRange(this->ScalarOpacityRangeType == NATIVE);
   int correction = vtkVDLSTransferFunctionTable::None;
   if (this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND)
   {
@@ -533,12 +546,23 @@ bool vtkVDLSVolumeMapper::UpdateTables(
   UploadTable(this->ColorTable, context, this->Table->GetTable(), linear, opacityOnly ? 3 : -1);
   if (gradient)
   {
-    // VTK's gradient opacity table spans [0, a quarter of the scalar range].
-    this->GradientTableRange = 0.25 * (hi - lo);
+    // VTK's gradient opacity table spans [0, a quarter of the scalar range] (SCALAR), or
+    // the function's own range (NATIVE).
+    this->GradientTableRange[0] = 0.0;
+    this->GradientTableRange[1] = 0.25 * (hi - lo);
+    if (this->GradientOpacityRangeType == NATIVE && gradient->GetSize() > 0)
+    {
+      gradient->GetRange(this->GradientTableRange);
+      if (!(this->GradientTableRange[1] > this->GradientTableRange[0]))
+      {
+        this->GradientTableRange[1] = this->GradientTableRange[0] + 1e-6;
+      }
+    }
+    const double* gr = this->GradientTableRange;
     std::vector<float> go(4 * 1024, 1.0f);
     for (int e = 0; e < 1024; ++e)
     {
-      go[4 * e] = static_cast<float>(gradient->GetValue(this->GradientTableRange * e / 1023.0));
+      go[4 * e] = static_cast<float>(gradient->GetValue(gr[0] + (gr[1] - gr[0]) * e / 1023.0));
     }
     UploadTable(this->GradientOpacityTable, context, go, linear, 0);
   }
@@ -582,13 +606,24 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
   key.Budget = this->SpaceLeapingBoxBudget;
   key.ValueScale[0] = valueScale[0];
   key.ValueScale[1] = valueScale[1];
+  key.NativeOpacity = this->ScalarOpacityRangeType == NATIVE;
   if (mtime <= this->BoxesTime && key == this->VisibleBoxesKey)
   {
     return true;
   }
-  // Visibility as the shader classifies: the data value through the same scaling.
+  // Visibility as the shader classifies: the data value through the same scaling, and
+  // within the function's own range for the NATIVE range type (as the table reads it).
+  double range[2] = { -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  if (opacity && key.NativeOpacity && opacity->GetSize() > 0)
+  {
+    opacity->GetRange(range);
+  }
   const std::vector<std::uint8_t> visible = vdls::ComputeVisibleRegions(*regions,
-    [&](double v) { return opacity ? opacity->GetValue(v * valueScale[0] + valueScale[1]) : 1.0; });
+    [&](double v)
+    {
+      const double x = std::min(range[1], std::max(range[0], v * valueScale[0] + valueScale[1]));
+      return opacity ? opacity->GetValue(x) : 1.0;
+    });
   const vdls::VisibleBoxSet boxes =
     vdls::ComputeVisibleBoxes(*regions, visible, this->SpaceLeapingBoxBudget);
   const int* e = regions->VolumeExtent.data();
@@ -785,12 +820,13 @@ bool vtkVDLSVolumeMapper::TableKey::operator==(const TableKey& o) const
 {
   return SampleDistance == o.SampleDistance && BlendMode == o.BlendMode && Range[0] == o.Range[0] &&
     Range[1] == o.Range[1] && Interpolation == o.Interpolation &&
-    GradientOpacity == o.GradientOpacity;
+    GradientOpacity == o.GradientOpacity && RangeTypes == o.RangeTypes;
 }
 
 bool vtkVDLSVolumeMapper::BoxesKey::operator==(const BoxesKey& o) const
 {
-  return Budget == o.Budget && ValueScale[0] == o.ValueScale[0] && ValueScale[1] == o.ValueScale[1];
+  return Budget == o.Budget && ValueScale[0] == o.ValueScale[0] &&
+    ValueScale[1] == o.ValueScale[1] && NativeOpacity == o.NativeOpacity;
 }
 
 bool vtkVDLSVolumeMapper::OccupancyKey::operator==(const OccupancyKey& o) const
@@ -1265,8 +1301,10 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
   // Gradient opacity is measured in the image's own physical space (VTK's convention).
   const glm::dmat3 physical(f.IndexToPhysical);
   ToFloat3x3(glm::transpose(glm::inverse(physical)), s.GradientToPhysical);
-  s.GradientRange[0] = static_cast<float>(meanSpacing / this->GradientTableRange);
-  s.GradientRange[1] = 0.0f;
+  // Table coordinate (|g| mean spacing - r0) / (r1 - r0) = (|g| - y) x.
+  const double* gr = this->GradientTableRange;
+  s.GradientRange[0] = static_cast<float>(meanSpacing / (gr[1] - gr[0]));
+  s.GradientRange[1] = static_cast<float>(gr[0] / meanSpacing);
   ToFloat3x3(f.Rays.GradientIndexToView, s.GradientToView);
   ToFloat3x3(f.Rays.IndexToViewLinear, s.IndexToView);
   const glm::dvec4 origin = f.Rays.WorldToView * f.Rays.IndexToWorld * glm::dvec4(0, 0, 0, 1);

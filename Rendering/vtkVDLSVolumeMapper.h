@@ -382,6 +382,7 @@ protected:
   bool SetUpRays(vtkRenderer* ren, Frame& f);
   bool SetUpAccelerations(Frame& f);
   void SetUpShading(vtkRenderer* ren, Frame& f);
+  void ForwardShaderEvent(vtkObject* caller, unsigned long event, void* program);
   void SetUpOutput(vtkHardwareSelector* selector, Frame& f);
   void DrawLayerPasses(Frame& f);
   ///@}
@@ -430,6 +431,7 @@ private:
     double Range[2] = { 0, 0 };
     int Interpolation = -1;
     bool GradientOpacity = false;
+    int RangeTypes = 0; ///< colour + 2 scalar opacity + 4 gradient opacity (NATIVE: 1)
     bool operator==(const TableKey& o) const;
   };
   /** What the visible homo-region boxes were merged for. */
@@ -437,6 +439,7 @@ private:
   {
     int Budget = 0;
     double ValueScale[2] = { 0, 0 };
+    bool NativeOpacity = false; ///< ScalarOpacityRangeType NATIVE
     bool operator==(const BoxesKey& o) const;
   };
   /** What the brick occupancy texture was classified for. */
@@ -476,7 +479,7 @@ private:
   vtkSmartPointer<vtkVDLSGradientAtlasTexture> GradientAtlas;
   vtkMTimeType TableBuildTime = 0;
   TableKey TablesBuiltFor;
-  double GradientTableRange = 1;
+  double GradientTableRange[2] = { 0, 1 }; ///< |g| x mean spacing over the table
 };
 
 #endif

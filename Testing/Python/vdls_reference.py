@@ -52,7 +52,9 @@ and for clipping and cropping those of vtkGPUVolumeRayCastMapper's documentation
   with a cone of 90 degrees or less, zero outside it and cos^exponent to its axis inside
   (VTK's model); other lights are directional; two-sided lighting flips n.l; result clamped to [0, 1]. A zero or
   non-finite gradient gives the ambient term only;
-* gradient opacity: multiplies a by G(min(|g| * mean |spacing|, (hi - lo) / 4)), |g| the
+* gradient opacity: multiplies a by G(clamp(|g| * mean |spacing|, r0, r1)), [r0, r1] =
+  [0, (hi - lo) / 4] (the mapper's GradientOpacityRangeType SCALAR) or G's own range
+  (NATIVE; NATIVE scalar opacity reads the function within its range likewise), |g| the
   gradient magnitude in the image's physical space (index -> physical: direction and
   spacing, not the vtkVolume's matrix), as VTK's GPU mapper: a gradient per mean voxel, so
   that neither the vtkVolume matrix nor the sign of a spacing changes the image;
@@ -172,8 +174,9 @@ def _dense_points(lo, hi, nodes):
     return np.unique(np.concatenate(pts))
 
 
-def piecewise(f, lo, hi):
-    """vtkPiecewiseFunction -> Function1D with one component."""
+def piecewise(f, lo, hi, native=False):
+    """vtkPiecewiseFunction -> Function1D with one component. `native` (the mapper's NATIVE
+    range type): read within the function's own range, as if it clamped."""
     n = f.GetSize()
     if n == 0:
         return Function1D([], np.zeros((0, 1)))
@@ -182,7 +185,7 @@ def piecewise(f, lo, hi):
         node = [0.0] * 4
         f.GetNodeValue(i, node)
         nodes[i] = node
-    clamp = bool(f.GetClamping())
+    clamp = bool(f.GetClamping()) or native
     outside = None if clamp else [0.0]
     plain = np.all(np.abs(nodes[:, 2] - 0.5) < 1e-12) and np.all(nodes[:, 3] == 0.0)
     if plain:
@@ -276,7 +279,7 @@ class Scene:
         image = mapper.GetInput()
         prop = volume.GetProperty()
         self.blend = mapper.GetBlendMode()
-        if self.blend not in (0, 1, 2, 3, 4):
+        if self.blend not in (0, 1, 2, 3, 4, 6):
             raise NotImplementedError("blend mode %d" % self.blend)
         if hasattr(mapper, "GetImageSampleDistance") and mapper.GetImageSampleDistance() != 1:
             raise NotImplementedError("ImageSampleDistance != 1")
@@ -306,13 +309,29 @@ class Scene:
             self.color = Function1D(g.xs, np.repeat(np.clip(g.ys, 0, 1), 3, axis=1))
         else:
             self.color = color(prop.GetRGBTransferFunction(0), lo, hi)
-        self.opacity = piecewise(prop.GetScalarOpacity(0), lo, hi)
+        mapper = volume.GetMapper()
+        native = getattr(mapper, "NATIVE", 1)
+        range_type = lambda name: getattr(mapper, "Get%sRangeType" % name, lambda: 0)()
+        self.opacity = piecewise(prop.GetScalarOpacity(0), lo, hi,
+                                 native=range_type("ScalarOpacity") == native)
         self.unit = prop.GetScalarOpacityUnitDistance(0)
         composite = self.blend == 0
         self.gradient_opacity = None
         if composite and prop.HasGradientOpacity(0):
-            self.gradient_opacity = piecewise(prop.GetGradientOpacity(0), 0.0, 0.25 * (hi - lo))
-        self.shade = composite and bool(prop.GetShade(0))
+            # VTK: the table spans [0, a quarter of the scalar range] (SCALAR) or the
+            # function's own range (NATIVE); |g| is clamped to it.
+            g = prop.GetGradientOpacity(0)
+            self.gradient_range = (0.0, 0.25 * (hi - lo))
+            if range_type("GradientOpacity") == native and g.GetSize() > 0:
+                self.gradient_range = tuple(g.GetRange())
+            self.gradient_opacity = piecewise(g, *self.gradient_range)
+        self.shade = self.blend in (0, 6) and bool(prop.GetShade(0))
+        self.slice_plane = None
+        if self.blend == 6:
+            plane = prop.GetSliceFunction()
+            if plane is None or not plane.IsA("vtkPlane"):
+                raise ValueError("the slice blend mode needs a vtkPlane")
+            self.slice_plane = (np.array(plane.GetOrigin()), np.array(plane.GetNormal()))
         self.ka, self.kd = prop.GetAmbient(0), prop.GetDiffuse(0)
         self.ks, self.power = prop.GetSpecular(0), prop.GetSpecularPower(0)
         if interpolation is None:
@@ -530,7 +549,7 @@ class Scene:
             with np.errstate(invalid="ignore"):
                 gw = np.linalg.norm(grad @ self.gradient_to_physical.T, axis=1) * \
                     self.mean_spacing
-            gw = np.minimum(np.where(np.isfinite(gw), gw, 0.0), 0.25 * (self.hi - self.lo))
+            gw = np.clip(np.where(np.isfinite(gw), gw, 0.0), *self.gradient_range)
             a = a * self.gradient_opacity(gw)[:, 0]
         if self.blend == 0:
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -584,6 +603,8 @@ class Scene:
         if placement not in ("midpoint", "mapper"):
             raise ValueError(placement)
         a, d, t_entry, t_exit, wpt = self.rays()
+        if self.blend == 6:
+            return self._slice(a, d, t_entry, t_exit)
         n_pix = len(a)
         h = float(sample_distance)
         c_lo, c_hi = self.clip_interval(a, d)
@@ -654,6 +675,39 @@ class Scene:
             idx = rays[c0:c0 + chunk]
             out[idx] = self._march(idx, a, d, t_entry, wpt, (base, koff, step, count), view,
                                    crop_samples, segment, termination)
+        return 255.0 * out.reshape(self.height, self.width, 3)
+
+    def _slice(self, a, d, t_entry, t_exit):
+        """Slice blend mode: the classified (and shaded) sample where each ray meets the
+        plane, if that point is in the volume (and kept by clipping and cropping): opacity
+        uncorrected, no gradient opacity (VTK's)."""
+        origin, normal = self.slice_plane
+        m = self.index_to_world[:3, :3].T @ normal  # the plane in index space: m.q + c = 0
+        c = float(normal @ (self.index_to_world[:3, 3] - origin))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = -(a @ m + c) / (d @ m)
+        c_lo, c_hi = self.clip_interval(a, d)
+        ok = np.isfinite(t) & (t >= np.maximum(t_entry, c_lo)) & (t <= np.minimum(t_exit, c_hi))
+        ok &= not self.crop_nothing
+        q = a + np.where(ok, t, 0.0)[:, None] * d
+        if self.crop is not None:
+            ok &= self.crop_keep(q)
+        out = np.tile(self.background, (len(a), 1))
+        idx = np.nonzero(ok)[0]
+        s = self.field(q[idx])
+        entry_view = (a[idx] + t_entry[idx, None] * d[idx]) @ self.index_to_view_affine[:3, :3].T \
+            + self.index_to_view_affine[:3, 3]
+        along = d[idx] @ self.index_to_view.T
+        norm = np.linalg.norm(entry_view, axis=1)
+        view_dir = np.where((norm > 0)[:, None], -entry_view / np.where(norm > 0, norm, 1.0)[:, None],
+                            -along / np.linalg.norm(along, axis=1)[:, None])
+        p_view = q[idx] @ self.index_to_view_affine[:3, :3].T + self.index_to_view_affine[:3, 3]
+        rgb, alpha = self._classify(s[:, 0], None, view_dir, s[:, 1:4] if s.shape[1] > 1 else None,
+                                    p_view)
+        rgb = rgb * alpha[:, None] / self.final_window + \
+            (0.5 - self.final_level / self.final_window) * alpha[:, None]
+        out[idx] = np.clip(np.clip(rgb, 0.0, 1.0) + (1.0 - alpha[:, None]) * self.background,
+                           0.0, 1.0)
         return 255.0 * out.reshape(self.height, self.width, 3)
 
     def _march(self, idx, a, d, t_entry, wpt, pieces, view, crop_samples, segment,

@@ -16,3 +16,9 @@ vdls_add_python_test(VDLSRendering.TestVDLSOverride
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSOverride.py")
 vdls_add_python_test(VDLSRendering.TestVDLSSettings
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSSettings.py")
+vdls_add_python_test(VDLSRendering.TestVDLSLights
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSLights.py")
+vdls_add_python_test(VDLSRendering.TestVDLSPicking
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSPicking.py")
+vdls_add_python_test(VDLSRendering.TestVDLSImages
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSImages.py")
