@@ -2,8 +2,6 @@
 
 #include "vtkInformation.h"
 #include "vtkObjectFactory.h"
-#include "vtkPVRenderView.h"
-#include "vtkRenderer.h"
 #include "vtkVDLSVolumeMapper.h"
 
 vtkStandardNewMacro(vtkVDLSVolumeRepresentation);
@@ -16,56 +14,7 @@ vtkVDLSVolumeRepresentation::vtkVDLSVolumeRepresentation()
   this->VolumeMapper = vtkSmartPointer<vtkVDLSVolumeMapper>::New();
 }
 
-vtkVDLSVolumeRepresentation::~vtkVDLSVolumeRepresentation()
-{
-  this->RestoreVolumePeeling();
-}
-
-int vtkVDLSVolumeRepresentation::ProcessViewRequest(
-  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
-{
-  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
-  {
-    return 0;
-  }
-  if (request_type == vtkPVView::REQUEST_RENDER())
-  {
-    // Volumes peeled with translucent geometry are drawn by the peeling pass's own protocol,
-    // which only vtkOpenGLGPUVolumeRayCastMapper speaks: draw after the translucent pass.
-    auto* view = vtkPVRenderView::SafeDownCast(this->GetView());
-    vtkRenderer* renderer = view ? view->GetRenderer() : nullptr;
-    if (renderer && renderer->GetUseDepthPeelingForVolumes())
-    {
-      renderer->SetUseDepthPeelingForVolumes(false);
-      this->PeelingRenderer = renderer;
-    }
-  }
-  return 1;
-}
-
-void vtkVDLSVolumeRepresentation::SetVisibility(bool visible)
-{
-  if (!visible)
-  {
-    this->RestoreVolumePeeling();
-  }
-  this->Superclass::SetVisibility(visible);
-}
-
-bool vtkVDLSVolumeRepresentation::RemoveFromView(vtkView* view)
-{
-  this->RestoreVolumePeeling();
-  return this->Superclass::RemoveFromView(view);
-}
-
-void vtkVDLSVolumeRepresentation::RestoreVolumePeeling()
-{
-  if (this->PeelingRenderer)
-  {
-    this->PeelingRenderer->SetUseDepthPeelingForVolumes(true);
-    this->PeelingRenderer = nullptr;
-  }
-}
+vtkVDLSVolumeRepresentation::~vtkVDLSVolumeRepresentation() = default;
 
 void vtkVDLSVolumeRepresentation::SetGlobalIlluminationReach(float reach)
 {

@@ -15,11 +15,9 @@
  * boxes touch without overlapping.
  *
  * Translucent geometry: ParaView peels volumes together with translucent surfaces
- * (vtkDualDepthPeelingPass, the view's DepthPeelingForVolumes), which only VTK's GPU ray
- * caster takes part in; this mapper drawn inside it leaves no trace. So while a VDLS Volume
- * is visible in a view, it switches the view renderer's UseDepthPeelingForVolumes off (the
- * volume is then drawn after the translucent geometry, as VTK does with that setting off)
- * and switches it back on when it is hidden or removed, if it was on before.
+ * (vtkDualDepthPeelingPass, the view's DepthPeelingForVolumes), a protocol of VTK's GPU ray
+ * caster; vtkVDLSVolumeMapper then draws the volume after the translucent geometry, with a
+ * one-time warning (see vtkVDLSPeelingFallback), and the view's setting stays as it is.
  *
  * Only one-component point scalars of a vtkImageData are drawn (the mapper's limits:
  * no cell data, no multi-component or 2D transfer functions). The rest of ParaView's "Volume
@@ -37,9 +35,7 @@
 
 #include "VDLSVolumeRepresentationModule.h" // For export macro
 #include "vtkImageVolumeRepresentation.h"
-#include "vtkWeakPointer.h" // For the renderer whose volume peeling is off
 
-class vtkRenderer;
 class vtkVDLSVolumeMapper;
 
 class VDLSVOLUMEREPRESENTATION_EXPORT vtkVDLSVolumeRepresentation
@@ -81,15 +77,9 @@ public:
    */
   vtkVDLSVolumeMapper* GetVDLSMapper();
 
-  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
-    vtkInformation* outInfo) override;
-  void SetVisibility(bool visible) override;
-
 protected:
   vtkVDLSVolumeRepresentation();
   ~vtkVDLSVolumeRepresentation() override;
-
-  bool RemoveFromView(vtkView* view) override;
 
   /**
    * The base class's, and with UseTransfer2D the 2D transfer function's Y-axis array (the
@@ -97,10 +87,6 @@ protected:
    */
   void UpdateMapperParameters() override;
 
-  /** Gives back the renderer's depth peeling for volumes, if this representation took it. */
-  void RestoreVolumePeeling();
-
-  vtkWeakPointer<vtkRenderer> PeelingRenderer;
   int RequestedRenderMode = 0;
   bool RenderModeWarned = false;
 

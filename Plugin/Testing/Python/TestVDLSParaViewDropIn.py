@@ -96,4 +96,34 @@ name = lines[-1] if lines else out.stderr[-300:]
 check(name == "vtkVDLSVolumeMapper",
       "VDLS_OVERRIDE_GPU_MAPPER=1 with the plugin loaded: vtkGPUVolumeRayCastMapper() is %s" % name)
 
+print("ParaView's selection")
+
+
+def selected_cells(representation, field="CELL"):
+    """Cells of the wavelet that ParaView's rectangle selection (a hardware selection of the
+    view) picks over the middle of the view."""
+    wavelet, view, display = pt.volume_scene(representation)
+    simple.Render(view)
+    w, h = view.ViewSize
+    rect = [w // 4, h // 4, 3 * w // 4, 3 * h // 4]
+    if field == "CELL":
+        simple.SelectSurfaceCells(Rectangle=rect, View=view)
+    else:
+        simple.SelectSurfacePoints(Rectangle=rect, View=view)
+    extract = simple.ExtractSelection(Input=wavelet)
+    extract.UpdatePipeline()
+    n = extract.GetDataInformation().GetNumberOfCells()
+    simple.ClearSelection(wavelet)
+    for proxy in (extract, display, view, wavelet):
+        simple.Delete(proxy)
+    return n
+
+
+# ParaView 5.11's "Volume" selects none of the volume's cells (its mapper writes no usable
+# ids into ParaView's selection passes); VDLS selects the visible ones, as
+# vtkGPUVolumeRayCastMapper does in plain VTK (TestVDLSPicking).
+ours, theirs = selected_cells("VDLS Volume"), selected_cells("Volume")
+check(ours > 100, "a rectangle cell selection over the volume selects %d of its cells with "
+      "'VDLS Volume' (> 100; %d with ParaView's 'Volume')" % (ours, theirs))
+
 check.finish("OK", fail_with=pt.fail)

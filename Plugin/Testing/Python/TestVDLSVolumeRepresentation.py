@@ -63,9 +63,9 @@ if ranks == 1:
         print("baseline: RMS %.3f (threshold %.1f)" % (rms, BASELINE_RMS))
     except t.ImageMismatch as e:
         failures.append(str(e))
-    # Translucent geometry in the view (ParaView then peels volumes with it, which only
-    # VTK's ray caster supports): the volume must still be drawn, and the view's setting
-    # must come back once the volume is hidden.
+    # Translucent geometry in the view (ParaView then peels volumes with it, a protocol of
+    # VTK's ray caster): the mapper draws the volume after the translucent geometry (with a
+    # one-time warning), leaving the view's setting as it is.
     boxes = HomoRegionBoxes(Input=wavelet, NumberOfBuckets=16,  # noqa: F821 (LoadPlugin)
                             MinimumGeometryVoxelCount=4000)
     box_display = simple.Show(boxes, view)
@@ -79,11 +79,8 @@ if ranks == 1:
     if rms > BOXES_RMS:
         failures.append("the volume is lost behind translucent geometry (RMS %.3f)" % rms)
     renderer = view.GetClientSideObject().GetRenderer()
-    peeling_while_shown = renderer.GetUseDepthPeelingForVolumes()
-    simple.Hide(wavelet, view)
-    simple.Render(view)
-    if peeling_while_shown or not renderer.GetUseDepthPeelingForVolumes():
-        failures.append("volume depth peeling not off while shown / not restored when hidden")
+    if not renderer.GetUseDepthPeelingForVolumes():
+        failures.append("the view's DepthPeelingForVolumes was changed")
     simple.Delete(box_display)
     simple.Delete(boxes)
     # ParaView's own "Volume" of the same scene, for reference.
