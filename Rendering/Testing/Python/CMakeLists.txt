@@ -22,3 +22,5 @@ vdls_add_python_test(VDLSRendering.TestVDLSPicking
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSPicking.py")
 vdls_add_python_test(VDLSRendering.TestVDLSImages
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSImages.py")
+vdls_add_python_test(VDLSRendering.TestVDLSTranslucent
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSTranslucent.py")
