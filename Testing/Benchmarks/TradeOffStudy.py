@@ -7,6 +7,15 @@ sample-distance curve. Writes a markdown table and a Pareto plot (time vs error)
       scripts/xvfb.sh /usr/bin/python3 Testing/Benchmarks/TradeOffStudy.py [--quick]
 
 Times are medians of a few frames on a shared machine: compare them within one run.
+
+It also shows what the interactive reduction (AutoAdjustSampleDistances on, the default)
+picks when the render window's DesiredUpdateRate gives the volume half and a fifth of its
+full-quality frame time (the auto mode's full quality: the volume's spacing, 1 voxel, and
+image sample distance 1), for VDLS and for vtkGPUVolumeRayCastMapper, at the study's camera:
+the chosen image sample distance and sample distance, the settled frame time and the PSNR
+against the same reference ("AutoAdjust" rows; stars on the plot). ``--interactive-only``
+runs just that part (and the default row the times are relative to) and writes
+``tradeoff_interactive.md``, leaving tradeoff.md and tradeoff.png alone.
 """
 
 import argparse
@@ -55,6 +64,114 @@ def measure(mapper, image, reference, size, frames, **scene_kw):
     return seconds, vdls_reference.psnr(picture, reference), err.reshape(-1, 3).max(axis=0)
 
 
+STILL_RATE = 0.0001  # VTK's StillUpdateRate
+BUDGETS = (0.5, 0.2)  # fractions of the auto mapper's full-quality frame time
+SETTLE_FRAMES = 8     # frames at the budget before the timed ones
+
+
+def auto_reduction(mapper, image, reference, size, frames, fraction):
+    """What AutoAdjustSampleDistances picks for a budget of `fraction` of the mapper's own
+    full-quality (still) frame time, at the study's camera. Returns (full seconds, budget
+    seconds, settled seconds, PSNR, worst error, chosen ISD, chosen SD, picks over the
+    settled frames)."""
+    import BenchInteraction  # beside this script: VTK's sample distance from its shader
+    mapper.SetAutoAdjustSampleDistances(1)
+    window, renderer, volume = scenes.make_scene(mapper, image, size=size)
+    reader = None if hasattr(mapper, "GetSampleDistanceLastRender") else \
+        BenchInteraction.UniformReader(mapper, window)
+
+    def timed():
+        t0 = time.perf_counter()
+        window.Modified()
+        window.Render()
+        window.WaitForCompletion()
+        return time.perf_counter() - t0
+
+    def picked():
+        if reader is None:
+            return (mapper.GetImageSampleDistanceLastRender(),
+                    mapper.GetSampleDistanceLastRender())
+        return (1.0, reader.read())
+
+    window.SetDesiredUpdateRate(STILL_RATE)
+    window.Render()  # warm-up
+    full = statistics.median(timed() for _ in range(max(frames, 3)))
+    budget = fraction * full
+    window.SetDesiredUpdateRate(1.0 / budget)  # one prop: it gets all of it
+    for _ in range(SETTLE_FRAMES):
+        timed()
+    times, picks = [], []
+    for _ in range(max(frames, 3)):
+        times.append(timed())
+        picks.append(picked())
+    picture = t.to_numpy(t.capture(window))  # capture renders once more at the budget
+    isd, sd = picked()
+    err = np.abs(picture - reference)
+    return (full, budget, statistics.median(times), vdls_reference.psnr(picture, reference),
+            err.reshape(-1, 3).max(axis=0), isd, sd, sorted(set(picks)))
+
+
+def auto_rows(image, reference, size, frames, base_seconds):
+    """The "AutoAdjust" rows: (mapper, knob, value text, seconds, PSNR, worst) plus a list
+    of details for the section under the table."""
+    rows, details = [], []
+    for name, make in (("VDLS", vdls.vtkVDLSVolumeMapper),
+                       ("VTK GPU", vtk.vtkGPUVolumeRayCastMapper)):
+        for fraction in BUDGETS:
+            progress("%s AutoAdjust budget %g x full" % (name, fraction))
+            m = make()
+            if name == "VTK GPU":
+                m.UseJitteringOff()
+            full, budget, s, q, worst, isd, sd, picks = auto_reduction(
+                m, image, reference, size, frames, fraction)
+            rows.append((name, "AutoAdjust", "%g x full: ISD %g, SD %g" % (fraction, isd, sd),
+                         s, q, worst))
+            details.append("| %s | %g | %.4f | %.4f | %s | %.2f | %.2f | %.2f |" % (
+                name, fraction, full, budget,
+                ", ".join("%g / %g" % p for p in picks), s / full, s / base_seconds, q))
+    return rows, details
+
+
+def auto_section(details):
+    return "\n".join([
+        "## What the interactive reduction picks",
+        "",
+        "AutoAdjustSampleDistances on (the default), the study's camera and reference: the "
+        "render window's DesiredUpdateRate set to give the volume %s of the mapper's own "
+        "full-quality frame time (DesiredUpdateRate %g; the auto mode's full quality is "
+        "the volume spacing, 1 voxel, at image sample distance 1), %d frames to settle, "
+        "then the median of the timed frames. ISD / SD: image sample distance (pixels) "
+        "/ sample distance (voxels) of the timed frames (VTK's read back from its shader; "
+        "it keeps ISD 1). Also in the table above as the AutoAdjust rows and as stars on "
+        "tradeoff.png."
+        % (" and ".join("%g" % f for f in BUDGETS), STILL_RATE, SETTLE_FRAMES),
+        "",
+        "| mapper | budget (x full) | full frame s | budget s | ISD / SD picked | "
+        "time / full | time (rel. to default VDLS) | PSNR dB |",
+        "|---|---:|---:|---:|---|---:|---:|---:|"] + details) + "\n"
+
+
+def interactive_only(args, image, reference):
+    def base_mapper():
+        m = vdls.vtkVDLSVolumeMapper()
+        m.SetAutoAdjustSampleDistances(0)
+        m.SetSampleDistance(0.5)
+        return m
+    base_s, base_q, _ = measure(base_mapper(), image, reference, args.size, args.frames)
+    _, details = auto_rows(image, reference, args.size, args.frames, base_s)
+    progress("done\n")
+    text = "\n".join([
+        "# Speed against accuracy: the interactive reduction only", "",
+        "CT-like phantom %d^3, %dx%d, shaded composite; reference: CPU float64 at %.4g voxel. "
+        "Default VDLS frame (SampleDistance 0.5, AutoAdjustSampleDistances off): %.4f s, "
+        "%.2f dB." % (args.shape, args.size, args.size, args.reference_distance, base_s,
+                      base_q), ""]) + "\n" + auto_section(details)
+    print(text)
+    with open(os.path.join(args.output_dir, "tradeoff_interactive.md"), "w") as f:
+        f.write(text)
+    return 0
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--shape", type=int, default=64)
@@ -64,6 +181,9 @@ def main(argv=None):
                    help="reference sample distance in voxels")
     p.add_argument("--output-dir", default=os.path.join(os.path.dirname(__file__), "results"))
     p.add_argument("--quick", action="store_true")
+    p.add_argument("--interactive-only", action="store_true",
+                   help="only what AutoAdjustSampleDistances picks for two budgets "
+                        "(writes tradeoff_interactive.md)")
     args = p.parse_args(argv)
     if args.quick:
         args.shape, args.size, args.frames = 48, 128, 2
@@ -79,6 +199,8 @@ def main(argv=None):
     ref_seconds = time.perf_counter() - t0
     coarse = vdls_reference.render(ren, vol, sample_distance=2 * args.reference_distance)
     ref_convergence = vdls_reference.psnr(coarse, reference)
+    if args.interactive_only:
+        return interactive_only(args, image, reference)
 
     def vdls_mapper(**settings):
         m = vdls.vtkVDLSVolumeMapper()
@@ -99,7 +221,7 @@ def main(argv=None):
               ("SpaceLeapingBoxBudget", [1, 8, 64, 512]),
               ("HalfFloatAccumulation", [0, 1]),
               ("ImageSampleDistance", [1.0, 1.5, 2.0, 4.0])]
-    total = sum(len(v) for _, v in sweeps) + 6 + 1
+    total = sum(len(v) for _, v in sweeps) + 6 + 1 + 2 * len(BUDGETS)
     done = 0
     for knob, values in sweeps:
         for value in values:
@@ -120,9 +242,11 @@ def main(argv=None):
         m.SetSampleDistance(value)
         s, q, worst = measure(m, image, reference, args.size, args.frames)
         rows.append(("VTK GPU", "SampleDistance", value, s, q, worst))
-    progress("done\n")
-
     base = [r for r in rows if r[0] == "VDLS" and r[1] == "SampleDistance" and r[2] == 0.5][0]
+    progress("[%d/%d] AutoAdjust budgets" % (done + 1, total))
+    more, details = auto_rows(image, reference, args.size, args.frames, base[3])
+    rows += more
+    progress("done\n")
     lines = ["# Speed against accuracy", "",
              "CT-like phantom %d^3, %dx%d, shaded composite; reference: CPU float64 at %.4g "
              "voxel (%.1f s; it differs from the reference at twice that distance by %.1f dB "
@@ -136,7 +260,7 @@ def main(argv=None):
     for m, knob, value, s, q, worst in rows:
         lines.append("| %s | %s | %s | %.2f | %.2f | %d, %d, %d |" % (
             m, knob, value, s / base[3], q, worst[0], worst[1], worst[2]))
-    text = "\n".join(lines) + "\n"
+    text = "\n".join(lines) + "\n\n" + auto_section(details)
     print(text)
     with open(os.path.join(args.output_dir, "tradeoff.md"), "w") as f:
         f.write(text)
@@ -161,6 +285,13 @@ def main(argv=None):
     for x, y, v in vtk_pts + [(r[3] / base[3], r[4], r[2]) for r in rows
                               if r[0] == "VDLS" and r[1] == "SampleDistance"]:
         ax.annotate(str(v), (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
+    for name, style in (("VDLS", "r*"), ("VTK GPU", "k*")):
+        pts = [(r[3] / base[3], r[4], r[2].split(":")[0]) for r in rows
+               if r[0] == name and r[1] == "AutoAdjust"]
+        ax.plot([x for x, _, _ in pts], [y for _, y, _ in pts], style, markersize=13,
+                linestyle="none", label="%s AutoAdjust picks (budget x full)" % name)
+        for x, y, v in pts:
+            ax.annotate(v, (x, y), fontsize=7, xytext=(5, -9), textcoords="offset points")
     ax.set_xscale("log")
     ax.set_xlabel("frame time relative to default VDLS (log)")
     ax.set_ylabel("PSNR against the CPU reference (dB, higher is better)")
