@@ -104,8 +104,15 @@ def auto_reduction(mapper, image, reference, size, frames, fraction):
     for _ in range(max(frames, 3)):
         times.append(timed())
         picks.append(picked())
-    picture = t.to_numpy(t.capture(window))  # capture renders once more at the budget
-    isd, sd = picked()
+    # The last timed frame's picture, without rendering again, and what it was drawn with.
+    grab = vtk.vtkWindowToImageFilter()
+    grab.SetInput(window)
+    grab.SetInputBufferTypeToRGB()
+    grab.ReadFrontBufferOff()
+    grab.ShouldRerenderOff()
+    grab.Update()
+    picture = t.to_numpy(grab.GetOutput())
+    isd, sd = picks[-1]
     err = np.abs(picture - reference)
     return (full, budget, statistics.median(times), vdls_reference.psnr(picture, reference),
             err.reshape(-1, 3).max(axis=0), isd, sd, sorted(set(picks)))
@@ -124,7 +131,8 @@ def auto_rows(image, reference, size, frames, base_seconds):
                 m.UseJitteringOff()
             full, budget, s, q, worst, isd, sd, picks = auto_reduction(
                 m, image, reference, size, frames, fraction)
-            rows.append((name, "AutoAdjust", "%g x full: ISD %g, SD %g" % (fraction, isd, sd),
+            rows.append((name, "AutoAdjust", "%g x full: ISD %g, SD %g (last frame)" % (
+                fraction, isd, sd),
                          s, q, worst))
             details.append("| %s | %g | %.4f | %.4f | %s | %.2f | %.2f | %.2f |" % (
                 name, fraction, full, budget,
@@ -132,7 +140,7 @@ def auto_rows(image, reference, size, frames, base_seconds):
     return rows, details
 
 
-def auto_section(details):
+def auto_section(details, in_study=True):
     return "\n".join([
         "## What the interactive reduction picks",
         "",
@@ -140,11 +148,13 @@ def auto_section(details):
         "render window's DesiredUpdateRate set to give the volume %s of the mapper's own "
         "full-quality frame time (DesiredUpdateRate %g; the auto mode's full quality is "
         "the volume spacing, 1 voxel, at image sample distance 1), %d frames to settle, "
-        "then the median of the timed frames. ISD / SD: image sample distance (pixels) "
-        "/ sample distance (voxels) of the timed frames (VTK's read back from its shader; "
-        "it keeps ISD 1). Also in the table above as the AutoAdjust rows and as stars on "
-        "tradeoff.png."
-        % (" and ".join("%g" % f for f in BUDGETS), STILL_RATE, SETTLE_FRAMES),
+        "then the median of the timed frames; PSNR of the last timed frame. ISD / SD: "
+        "image sample distance (pixels) / sample distance (voxels) of the timed frames (VTK's read back from its shader; "
+        "it keeps ISD 1).%s"
+        % (" and ".join("%g" % f for f in BUDGETS), STILL_RATE, SETTLE_FRAMES,
+           " Also in the table above as the AutoAdjust rows and as stars on tradeoff.png."
+           if in_study else " Time / full is the robust column (each mapper against its "
+           "own still frame of the same run)."),
         "",
         "| mapper | budget (x full) | full frame s | budget s | ISD / SD picked | "
         "time / full | time (rel. to default VDLS) | PSNR dB |",
@@ -165,7 +175,7 @@ def interactive_only(args, image, reference):
         "CT-like phantom %d^3, %dx%d, shaded composite; reference: CPU float64 at %.4g voxel. "
         "Default VDLS frame (SampleDistance 0.5, AutoAdjustSampleDistances off): %.4f s, "
         "%.2f dB." % (args.shape, args.size, args.size, args.reference_distance, base_s,
-                      base_q), ""]) + "\n" + auto_section(details)
+                      base_q), ""]) + "\n" + auto_section(details, in_study=False)
     print(text)
     with open(os.path.join(args.output_dir, "tradeoff_interactive.md"), "w") as f:
         f.write(text)
