@@ -7,6 +7,7 @@ set(private_classes
   vdlsFloatTexture
   vdlsUnhonouredSettings
   vtkVDLSObjectFactory
+  vtkVDLSPeelPass
   vtkVDLSPeelingFallback
   vtkVDLSGradientAtlasTexture
   vtkVDLSImageTarget
@@ -26,6 +27,8 @@ set(nowrap_classes
 set(shader_files
   shaders/vdlsHullFS.glsl
   shaders/vdlsLayerPassFS.glsl
+  shaders/vdlsPeelFS.glsl
+  shaders/vdlsPeelRangeFS.glsl
   shaders/vdlsProxyVS.glsl
   shaders/vdlsRaySetupFS.glsl
   shaders/vdlsResolveFS.glsl)

@@ -1,5 +1,6 @@
 #include "vdlsFloatTexture.h"
 
+#include "vtkOpenGLFramebufferObject.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkTextureObject.h"
 #include "vtk_glew.h"
@@ -24,5 +25,23 @@ vtkSmartPointer<vtkTextureObject> MakeFloatTexture(vtkOpenGLRenderWindow* contex
   const bool ok = data ? t->Create2DFromRaw(width, height, n, VTK_FLOAT, const_cast<float*>(data))
                        : t->Allocate2D(width, height, n, VTK_FLOAT);
   return ok ? t : nullptr;
+}
+
+void ActivateDrawBuffers(vtkOpenGLFramebufferObject* framebuffer, int count, int first)
+{
+  if (count == 1)
+  {
+    framebuffer->ActivateDrawBuffer(first);
+  }
+  else
+  {
+    framebuffer->ActivateDrawBuffers(count);
+  }
+  GLenum buffers[8];
+  for (int i = 0; i < count && i < 8; ++i)
+  {
+    buffers[i] = GL_COLOR_ATTACHMENT0 + first + i;
+  }
+  glDrawBuffers(count, buffers);
 }
 }

@@ -10,6 +10,7 @@
 
 #include "vtkSmartPointer.h" // For the result
 
+class vtkOpenGLFramebufferObject;
 class vtkOpenGLRenderWindow;
 class vtkTextureObject;
 
@@ -22,6 +23,16 @@ namespace vdls
  */
 vtkSmartPointer<vtkTextureObject> MakeFloatTexture(vtkOpenGLRenderWindow* context, int width,
   int height, int components, bool half = false, bool linear = false, const float* data = nullptr);
+
+/**
+ * Draws into the color attachments `first` .. `first + count - 1` of the bound `framebuffer`.
+ * vtkOpenGLFramebufferObject::ActivateDrawBuffers alone can leave a newly bound framebuffer
+ * drawing into its first attachment only: VTK 9.2's state cache refreshes only the first
+ * draw buffer on a bind, keeping the others of the framebuffer bound before (VTK's dual
+ * depth peeling leaves two), and then skips the call as unchanged. This also sets them in
+ * GL, which then matches the cache.
+ */
+void ActivateDrawBuffers(vtkOpenGLFramebufferObject* framebuffer, int count, int first = 0);
 }
 
 #endif

@@ -1,5 +1,6 @@
 #include "vtkVDLSImageTarget.h"
 
+#include "vdlsFloatTexture.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
@@ -51,9 +52,9 @@ bool vtkVDLSImageTarget::Begin(vtkOpenGLRenderWindow* context, int width, int he
   {
     this->ReleaseGraphicsResources(context);
     this->Context = context;
-    this->Color = MakeTarget(context, width, height, 4, VTK_UNSIGNED_CHAR);
-    this->Depth = MakeTarget(context, width, height, 1, depthType);
-    if (!this->Color || !this->Depth)
+    this->Color = MakeTarget(context, width, height, 4, depthType ? VTK_UNSIGNED_CHAR : VTK_FLOAT);
+    this->Depth = depthType ? MakeTarget(context, width, height, 1, depthType) : nullptr;
+    if (!this->Color || (depthType && !this->Depth))
     {
       this->ReleaseGraphicsResources(context);
       return false;
@@ -64,18 +65,24 @@ bool vtkVDLSImageTarget::Begin(vtkOpenGLRenderWindow* context, int width, int he
     context->GetState()->PushFramebufferBindings();
     this->Framebuffer->Bind();
     this->Framebuffer->AddColorAttachment(0, this->Color);
-    this->Framebuffer->AddColorAttachment(1, this->Depth);
+    if (this->Depth)
+    {
+      this->Framebuffer->AddColorAttachment(1, this->Depth);
+    }
     context->GetState()->PopFramebufferBindings();
   }
   vtkOpenGLState* state = context->GetState();
   state->PushFramebufferBindings();
   this->Framebuffer->Bind();
-  this->Framebuffer->ActivateDrawBuffers(2);
+  vdls::ActivateDrawBuffers(this->Framebuffer, this->Depth ? 2 : 1);
   vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
   state->vtkglDisable(GL_SCISSOR_TEST);
-  const float white[4] = { 1, 1, 1, 0 }, far[4] = { 1, 1, 1, 1 };
-  glClearBufferfv(GL_COLOR, 0, white);
-  glClearBufferfv(GL_COLOR, 1, far);
+  const float white[4] = { 1, 1, 1, 0 }, far[4] = { 1, 1, 1, 1 }, none[4] = { 0, 0, 0, 0 };
+  glClearBufferfv(GL_COLOR, 0, this->Depth ? white : none);
+  if (this->Depth)
+  {
+    glClearBufferfv(GL_COLOR, 1, far);
+  }
   return true;
 }
 

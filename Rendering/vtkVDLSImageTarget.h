@@ -7,7 +7,8 @@
  * one-channel depth image of DepthImageScalarType (float, unsigned short or unsigned char),
  * cleared to 1, both of the size of the rays' grid. Begin() binds them for the resolve, End()
  * gives the previous framebuffer back; GetColorImage / GetDepthImage copy them into image
- * data. Not wrapped: an implementation detail of the mapper.
+ * data. Depth peeling uses it too, as a float colour target without depth image, cleared to
+ * transparent black. Not wrapped: an implementation detail of the mapper.
  */
 #ifndef vtkVDLSImageTarget_h
 #define vtkVDLSImageTarget_h
@@ -29,10 +30,14 @@ public:
 
   /**
    * Makes (or keeps) the images at `width` x `height` with a depth image of `depthType`,
-   * clears them and binds them as the draw framebuffer (two targets). False when the context
-   * cannot make them.
+   * clears them and binds them as the draw framebuffer (two targets). With `depthType` 0:
+   * one float colour target (RGBA 32-bit), cleared to 0. False when the context cannot make
+   * them.
    */
   bool Begin(vtkOpenGLRenderWindow* context, int width, int height, int depthType);
+
+  /** The colour target (after Begin()). */
+  vtkTextureObject* GetColorTexture() const { return this->Color; }
   /** Binds the framebuffer that was bound before Begin(). */
   void End();
 

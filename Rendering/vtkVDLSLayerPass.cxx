@@ -248,13 +248,13 @@ void vtkVDLSLayerPass::Clear()
   vtkOpenGLState* state = this->Context->GetState();
   state->PushFramebufferBindings();
   this->Framebuffer->Bind();
-  this->Framebuffer->ActivateDrawBuffers(1);
+  vdls::ActivateDrawBuffers(this->Framebuffer, 1);
   vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
   state->vtkglDisable(GL_SCISSOR_TEST);
   const float big = this->Current.HalfFloat ? 6.0e4f : NoValue;
   const int mode = this->Current.BlendMode;
   const float v = mode == MAXIMUM ? -big : (mode == MINIMUM ? big : 0.0f);
-  this->Framebuffer->ActivateDrawBuffers(2);
+  vdls::ActivateDrawBuffers(this->Framebuffer, 2);
   const float neutral[4] = { v, v, v, v }, zero[4] = { 0, 0, 0, 0 };
   glClearBufferfv(GL_COLOR, 0, neutral);
   glClearBufferfv(GL_COLOR, 1, zero);
@@ -373,7 +373,7 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
 
   state->PushFramebufferBindings();
   this->Framebuffer->Bind();
-  this->Framebuffer->ActivateDrawBuffers(this->CanCount ? 2 : 1);
+  vdls::ActivateDrawBuffers(this->Framebuffer, this->CanCount ? 2 : 1);
   vtkOpenGLState::ScopedglViewport viewport(state);
   vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
   vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);

@@ -127,6 +127,13 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
     program->SetUniform4fv(
       "u_clipPlanes", static_cast<int>(this->ClipPlanes.size()), planes.data());
   }
+  program->SetUniformi("u_useRange", this->Range ? 1 : 0);
+  if (this->Range)
+  {
+    this->Range->Activate();
+    program->SetUniformi("u_range", this->Range->GetTextureUnit());
+    program->SetUniformi("u_rangeHalf", this->RangeHalf);
+  }
   program->SetUniformi("u_useDepth", depth || this->MultisampleDepth ? 1 : 0);
   if (depth)
   {
@@ -147,7 +154,7 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
 
   state->PushFramebufferBindings();
   this->Framebuffer->Bind();
-  this->Framebuffer->ActivateDrawBuffers(2);
+  vdls::ActivateDrawBuffers(this->Framebuffer, 2);
   vtkOpenGLState::ScopedglViewport viewport(state);
   vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
   vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
@@ -160,6 +167,10 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
   state->vtkglClear(GL_COLOR_BUFFER_BIT);
   this->DrawProxy(program);
   state->PopFramebufferBindings();
+  if (this->Range)
+  {
+    this->Range->Deactivate();
+  }
   if (depth)
   {
     depth->Deactivate();
@@ -292,16 +303,16 @@ bool vtkVDLSRaySetupPass::RenderHull(vtkOpenGLRenderWindow* context, int width, 
   state->vtkglEnable(GL_BLEND);
   state->vtkglBlendFunc(GL_ONE, GL_ONE);
   const float one[4] = { 1, 1, 1, 1 }, zero[4] = { 0, 0, 0, 0 };
-  this->HullFramebuffer->ActivateDrawBuffers(2);
+  vdls::ActivateDrawBuffers(this->HullFramebuffer, 2);
   glClearBufferfv(GL_COLOR, 0, one);
   glClearBufferfv(GL_COLOR, 1, zero);
   if (!this->EyeInside)
   {
-    this->HullFramebuffer->ActivateDrawBuffer(0);
+    vdls::ActivateDrawBuffers(this->HullFramebuffer, 1, 0);
     state->vtkglBlendEquation(GL_MIN);
     this->Draw(this->Hull, program, false); // front faces: nearest entry
   }
-  this->HullFramebuffer->ActivateDrawBuffer(1);
+  vdls::ActivateDrawBuffers(this->HullFramebuffer, 1, 1);
   state->vtkglBlendEquation(GL_MAX);
   this->Draw(this->Hull, program, true); // back faces: farthest exit
   state->vtkglBlendEquation(GL_FUNC_ADD);

@@ -55,6 +55,17 @@ public:
    */
   void SetClipPlanes(const std::vector<glm::dvec4>& planes) { this->ClipPlanes = planes; }
 
+  /**
+   * Depth peeling: the next Render() casts each ray only over the window depths
+   * [start, end) of `range` (a texture of the rays' grid: front interval in x, y, back
+   * interval in z, w), the front one (`half` 0) or the back one (1); null: the whole ray.
+   */
+  void SetDepthRange(vtkTextureObject* range, int half)
+  {
+    this->Range = range;
+    this->RangeHalf = half;
+  }
+
   /** Jittered first samples (VTK's UseJittering). */
   void SetJittering(bool on) { this->Jittering = on; }
 
@@ -95,6 +106,8 @@ private:
   void operator=(const vtkVDLSRaySetupPass&) = delete;
 
   vtkSmartPointer<vtkOpenGLFramebufferObject> Framebuffer;
+  vtkTextureObject* Range = nullptr;
+  int RangeHalf = 0;
   vtkSmartPointer<vtkTextureObject> Entry;
   vtkSmartPointer<vtkTextureObject> Delta;
   vdls::Box ProxyBox{ { 0, 0, 0, 0, 0, 0 } };

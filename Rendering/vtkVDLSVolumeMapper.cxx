@@ -12,6 +12,7 @@
 #include "vtkVDLSImageTarget.h"
 #include "vtkVDLSLayerPass.h"
 #include "vtkVDLSObjectFactory.h"
+#include "vtkVDLSPeelPass.h"
 #include "vtkVDLSPeelingFallback.h"
 #include "vtkVDLSRaySetupPass.h"
 #include "vtkVDLSTransferFunctionTable.h"
@@ -27,6 +28,7 @@
 #include "vtkHomoRegionFilter.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationObjectBaseVectorKey.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkMath.h"
@@ -195,12 +197,48 @@ void UploadTable(vtkSmartPointer<vtkTextureObject>& tex, vtkOpenGLRenderWindow* 
 }
 }
 
+struct vtkVDLSVolumeMapper::Frame
+{
+  vtkImageData* Input = nullptr;
+  vtkDataArray* Scalars = nullptr;
+  vtkOpenGLRenderWindow* Context = nullptr;
+  vtkVolumeProperty* Property = nullptr;
+  int Blend = vtkVDLSLayerPass::COMPOSITE;
+  int Viewport[4] = { 0, 0, 0, 0 };
+  int Extent[6] = { 0, 0, 0, 0, 0, 0 };
+  int Dims[3] = { 0, 0, 0 };
+  glm::dmat4 VolumeMatrix{ 1.0 };
+  glm::dmat4 IndexToPhysical{ 1.0 }; ///< the image's own index -> physical (no extent shift)
+  glm::dmat4 IndexToWorld{ 1.0 };    ///< index space (extent start at 0) -> world
+  glm::dmat4 WorldToView{ 1.0 };
+  glm::dmat4 ViewToClip{ 1.0 };
+  vdls::Box Box{ { 0, 0, 0, 0, 0, 0 } };
+  vdls::RayFrame Rays;
+  double SampleDistance = 1.0;
+  double ValueScale[2] = { 1.0, 0.0 }; ///< VTK's integer normalisation, when asked
+  int Width = 1;
+  int Height = 1;
+  std::array<int, 4> Rect{ { 0, 0, 0, 0 } };
+  int MaxSamples = 1;
+  vdls::VolumeClip Clip;
+  std::vector<vdls::Box> Hull;
+  bool EyeInside = false;
+  std::vector<float> Counts; ///< per ray of Rect, row by row
+  int Layers = 0;
+  vtkVDLSLayerPass::Settings Settings;
+  int PeelStage = 0;                           ///< vtkVDLSPeelPass::Stage, inside depth peeling
+  vtkOpenGLRenderPass* PeelingPass = nullptr;  ///< the dual depth peeling pass
+  vtkVDLSImageTarget* ResolveTarget = nullptr; ///< resolve here instead of the framebuffer
+};
+
+
 vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
   : Volume(vtkSmartPointer<vtkVDLSVolumeTexture>::New())
   , RaySetup(vtkSmartPointer<vtkVDLSRaySetupPass>::New())
   , Layers(vtkSmartPointer<vtkVDLSLayerPass>::New())
   , PeelingFallback(vtkSmartPointer<vtkVDLSPeelingFallback>::New())
   , ImageTarget(vtkSmartPointer<vtkVDLSImageTarget>::New())
+  , Peel(vtkSmartPointer<vtkVDLSPeelPass>::New())
   , Table(vtkSmartPointer<vtkVDLSTransferFunctionTable>::New())
   , GradientAtlas(vtkSmartPointer<vtkVDLSGradientAtlasTexture>::New())
 {
@@ -370,7 +408,7 @@ void vtkVDLSVolumeMapper::WarnOnce(const std::string& setting, const std::string
   }
 }
 
-bool vtkVDLSVolumeMapper::CheckSettings(vtkRenderer* ren, vtkVolume* vol)
+bool vtkVDLSVolumeMapper::CheckSettings(vtkRenderer* ren, vtkVolume* vol, Frame& f)
 {
   // Errors: drawing anyway would show a different thing than asked for.
   if (this->GetInputCount() > 1 || vtkMultiVolume::SafeDownCast(vol))
@@ -392,11 +430,39 @@ bool vtkVDLSVolumeMapper::CheckSettings(vtkRenderer* ren, vtkVolume* vol)
     !this->PeelingFallback->InLateDraw())
   {
     // VTK's dual depth peeling draws the volume inside its peeling loop (the only render
-    // pass that attaches itself to volumes), through vtkOpenGLGPUVolumeRayCastMapper's own
-    // shader replacements: VDLS draws it after the translucent geometry instead.
+    // pass that attaches itself to volumes). Composite and iso-surface take part in it, as
+    // VTK's mapper does (vtkVDLSPeelPass); the other blend modes cannot be split into
+    // depth intervals, nor selection passes and RenderToImage: drawn after the translucent
+    // geometry instead.
+    const int blend = ToLayerBlend(this->BlendMode);
+    if ((blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE) &&
+      !this->RenderToImage && !ren->GetSelector())
+    {
+      vtkInformationObjectBaseVectorKey* passes = vtkOpenGLRenderPass::RenderPasses();
+      for (int i = 0; i < passes->Length(keys); ++i)
+      {
+        auto* pass = vtkOpenGLRenderPass::SafeDownCast(passes->Get(keys, i));
+        const int stage = vtkVDLSPeelPass::FindStage(pass, this, vol);
+        if (stage != vtkVDLSPeelPass::NONE)
+        {
+          f.PeelingPass = pass;
+          f.PeelStage = stage;
+          break;
+        }
+      }
+      if (f.PeelStage != vtkVDLSPeelPass::NONE)
+      {
+        for (const vdls::UnhonouredSetting& u : vdls::FindUnhonouredSettings(this, ren, vol))
+        {
+          this->WarnOnce(u.Setting, u.Message);
+        }
+        return true;
+      }
+    }
     this->WarnOnce("UseDepthPeelingForVolumes",
-      "UseDepthPeelingForVolumes: VDLS does not take part in VTK's dual depth peeling; the "
-      "volume is drawn after the translucent geometry (as with the renderer's "
+      "UseDepthPeelingForVolumes: this volume cannot take part in VTK's dual depth peeling "
+      "(only composite and iso-surface blending do, outside selection and RenderToImage); "
+      "it is drawn after the translucent geometry (as with the renderer's "
       "UseDepthPeelingForVolumes off), so translucent surfaces in front of it or inside it "
       "show behind it.");
     vtkWeakPointer<vtkRenderer> r = ren;
@@ -785,36 +851,6 @@ vtkTextureObject* vtkVDLSVolumeMapper::CaptureDepth(
   return this->Depth;
 }
 
-struct vtkVDLSVolumeMapper::Frame
-{
-  vtkImageData* Input = nullptr;
-  vtkDataArray* Scalars = nullptr;
-  vtkOpenGLRenderWindow* Context = nullptr;
-  vtkVolumeProperty* Property = nullptr;
-  int Blend = vtkVDLSLayerPass::COMPOSITE;
-  int Viewport[4] = { 0, 0, 0, 0 };
-  int Extent[6] = { 0, 0, 0, 0, 0, 0 };
-  int Dims[3] = { 0, 0, 0 };
-  glm::dmat4 VolumeMatrix{ 1.0 };
-  glm::dmat4 IndexToPhysical{ 1.0 }; ///< the image's own index -> physical (no extent shift)
-  glm::dmat4 IndexToWorld{ 1.0 };    ///< index space (extent start at 0) -> world
-  glm::dmat4 WorldToView{ 1.0 };
-  glm::dmat4 ViewToClip{ 1.0 };
-  vdls::Box Box{ { 0, 0, 0, 0, 0, 0 } };
-  vdls::RayFrame Rays;
-  double SampleDistance = 1.0;
-  double ValueScale[2] = { 1.0, 0.0 }; ///< VTK's integer normalisation, when asked
-  int Width = 1;
-  int Height = 1;
-  std::array<int, 4> Rect{ { 0, 0, 0, 0 } };
-  int MaxSamples = 1;
-  vdls::VolumeClip Clip;
-  std::vector<vdls::Box> Hull;
-  bool EyeInside = false;
-  std::vector<float> Counts; ///< per ray of Rect, row by row
-  int Layers = 0;
-  vtkVDLSLayerPass::Settings Settings;
-};
 
 bool vtkVDLSVolumeMapper::TableKey::operator==(const TableKey& o) const
 {
@@ -865,12 +901,18 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     selector->BeginRenderProp();
   }
   Frame f;
-  if (this->SetUpFrame(ren, vol, f) && this->SetUpClipping(f) && this->SetUpHull(vol, f) &&
-    this->SetUpRays(ren, f) && this->SetUpAccelerations(f))
+  if (this->SetUpFrame(ren, vol, f) && this->SetUpClipping(f) && this->SetUpHull(vol, f))
   {
-    this->SetUpShading(ren, f);
-    this->SetUpOutput(selector, f);
-    this->DrawLayerPasses(f);
+    if (f.PeelStage != vtkVDLSPeelPass::NONE)
+    {
+      this->DrawPeelStage(ren, vol, f);
+    }
+    else if (this->SetUpRays(ren, f) && this->SetUpAccelerations(f))
+    {
+      this->SetUpShading(ren, f);
+      this->SetUpOutput(selector, f);
+      this->DrawLayerPasses(f);
+    }
   }
   if (selector)
   {
@@ -959,7 +1001,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
     return false;
   }
   f.Property = vol->GetProperty();
-  if (!this->CheckSettings(ren, vol))
+  if (!this->CheckSettings(ren, vol, f))
   {
     return false;
   }
@@ -1139,7 +1181,9 @@ bool vtkVDLSVolumeMapper::SetUpRays(vtkRenderer* ren, Frame& f)
 {
   this->RaySetup->SetHullBoxes(f.Hull, f.EyeInside);
   this->NumberOfProxyBoxesLastRender = static_cast<int>(f.Hull.size());
-  vtkTextureObject* depth = this->CaptureDepth(ren, f.Context, f.Viewport);
+  // (Inside depth peeling the intervals of the peeling pass bound the rays instead.)
+  vtkTextureObject* depth =
+    f.PeelStage == vtkVDLSPeelPass::NONE ? this->CaptureDepth(ren, f.Context, f.Viewport) : nullptr;
   // Rays of an eye inside the volume start where VTK's start: on the near plane pushed
   // inward by a thousandth of the clipping range (relative, so scale does not matter).
   double range[2];
@@ -1507,6 +1551,60 @@ void vtkVDLSVolumeMapper::SetUpOutput(vtkHardwareSelector* selector, Frame& f)
   }
 }
 
+void vtkVDLSVolumeMapper::DrawPeelStage(vtkRenderer* ren, vtkVolume* vol, Frame& f)
+{
+  // The peeling pass's blending of its targets: the layer passes set their own.
+  GLint equation[2] = { GL_FUNC_ADD, GL_FUNC_ADD }, func[4] = { GL_ONE, GL_ZERO, GL_ONE, GL_ZERO };
+  glGetIntegerv(GL_BLEND_EQUATION_RGB, &equation[0]);
+  glGetIntegerv(GL_BLEND_EQUATION_ALPHA, &equation[1]);
+  glGetIntegerv(GL_BLEND_SRC_RGB, &func[0]);
+  glGetIntegerv(GL_BLEND_DST_RGB, &func[1]);
+  glGetIntegerv(GL_BLEND_SRC_ALPHA, &func[2]);
+  glGetIntegerv(GL_BLEND_DST_ALPHA, &func[3]);
+  const bool blending = glIsEnabled(GL_BLEND) == GL_TRUE;
+  const int stage = f.PeelStage;
+  if (!this->Peel->RenderRanges(f.Context, f.PeelingPass, this, vol, stage, f.Width, f.Height))
+  {
+    vdlsErrorOnce("Depth peeling: the depth-interval pass failed (shader or float target).");
+    return;
+  }
+  // VTK's cast over each interval (the back one only before alpha blending).
+  for (int half = 0; half < 2; ++half)
+  {
+    f.ResolveTarget = this->Peel->GetTarget(half);
+    this->RaySetup->SetDepthRange(this->Peel->GetRanges(), half);
+    const bool cast = (stage != vtkVDLSPeelPass::ALPHA_BLENDING || half == 0) &&
+      this->SetUpRays(ren, f) && this->SetUpAccelerations(f);
+    if (cast)
+    {
+      this->SetUpShading(ren, f);
+      this->SetUpOutput(nullptr, f);
+      this->DrawLayerPasses(f);
+    }
+    else if (f.ResolveTarget->Begin(f.Context, f.Viewport[2], f.Viewport[3], 0))
+    {
+      f.ResolveTarget->End(); // nothing on these rays
+    }
+  }
+  this->RaySetup->SetDepthRange(nullptr, 0);
+  f.ResolveTarget = nullptr;
+  vtkOpenGLState* state = f.Context->GetState();
+  state->vtkglBlendEquationSeparate(equation[0], equation[1]);
+  state->vtkglBlendFuncSeparate(func[0], func[1], func[2], func[3]);
+  if (blending)
+  {
+    state->vtkglEnable(GL_BLEND);
+  }
+  else
+  {
+    state->vtkglDisable(GL_BLEND);
+  }
+  if (!this->Peel->Output(f.Context, f.PeelingPass, this, vol, stage, this->RaySetup))
+  {
+    vdlsErrorOnce("Depth peeling: the output pass failed (shader compilation).");
+  }
+}
+
 void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
 {
   const vtkVDLSLayerPass::Settings& s = f.Settings;
@@ -1601,7 +1699,19 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
     ? this->Layers->CountEvaluatedSamples(rect.data())
     : -1.0; // the second target holds the picked layers
   this->NumberOfSamplesLastRender = counted >= 0.0 ? counted : scheduled;
-  if (s.DepthImage)
+  if (f.ResolveTarget)
+  {
+    // Depth peeling: one cast's premultiplied colour, for vtkVDLSPeelPass::Output().
+    const int whole[4] = { 0, 0, f.Viewport[2], f.Viewport[3] };
+    if (!f.ResolveTarget->Begin(f.Context, whole[2], whole[3], 0))
+    {
+      vdlsErrorOnce("Depth peeling: cannot make the float targets of the ray casts.");
+      return;
+    }
+    this->Layers->Resolve(whole, this->RaySetup);
+    f.ResolveTarget->End();
+  }
+  else if (s.DepthImage)
   {
     int type = this->DepthImageScalarType;
     if (type != VTK_FLOAT && type != VTK_UNSIGNED_SHORT && type != VTK_UNSIGNED_CHAR)
@@ -1634,6 +1744,7 @@ void vtkVDLSVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   this->RaySetup->ReleaseGraphicsResources(window);
   this->Layers->ReleaseGraphicsResources(window);
   this->ImageTarget->ReleaseGraphicsResources(window);
+  this->Peel->ReleaseGraphicsResources(window);
   for (auto* t : { &this->ColorTable, &this->GradientOpacityTable, &this->Depth, &this->Occupancy })
   {
     if (*t)

@@ -58,6 +58,7 @@ class vtkTextureObject;
 class vtkVDLSLayerPass;
 class vtkVDLSGradientAtlasTexture;
 class vtkVDLSImageTarget;
+class vtkVDLSPeelPass;
 class vtkVDLSPeelingFallback;
 class vtkVDLSRaySetupPass;
 class vtkVDLSTransferFunctionTable;
@@ -333,11 +334,6 @@ protected:
   /** Checks the input; returns the scalars to render, or null after an error. */
   vtkDataArray* ValidateScalars(vtkImageData* input);
 
-  /**
-   * Warns once per setting of the mapper, volume, property and renderer that is not
-   * honoured; returns false (after an error) where drawing anyway would mislead.
-   */
-  bool CheckSettings(vtkRenderer* ren, vtkVolume* vol);
 
   /** A vtkWarningMacro naming `setting`, once per mapper and setting. */
   void WarnOnce(const std::string& setting, const std::string& message);
@@ -373,6 +369,13 @@ protected:
 
   /** What one frame computes once and its steps share (defined in the .cxx). */
   struct Frame;
+  /**
+   * Warns once per setting of the mapper, volume, property and renderer that is not
+   * honoured; returns false (after an error) where drawing anyway would mislead. Inside
+   * VTK's dual depth peeling it finds the peeling stage (into `f`), or draws the volume
+   * after the translucent geometry where it cannot take part.
+   */
+  bool CheckSettings(vtkRenderer* ren, vtkVolume* vol, Frame& f);
 
   ///@{
   /** The steps of Render(), in order. Each returns false when nothing is to be drawn. */
@@ -383,6 +386,7 @@ protected:
   bool SetUpAccelerations(Frame& f);
   void SetUpShading(vtkRenderer* ren, Frame& f);
   void ForwardShaderEvent(vtkObject* caller, unsigned long event, void* program);
+  void DrawPeelStage(vtkRenderer* ren, vtkVolume* vol, Frame& f);
   void SetUpOutput(vtkHardwareSelector* selector, Frame& f);
   void DrawLayerPasses(Frame& f);
   ///@}
@@ -455,6 +459,7 @@ private:
   vtkSmartPointer<vtkVDLSLayerPass> Layers;
   vtkSmartPointer<vtkVDLSPeelingFallback> PeelingFallback;
   vtkSmartPointer<vtkVDLSImageTarget> ImageTarget;
+  vtkSmartPointer<vtkVDLSPeelPass> Peel;
   vtkSmartPointer<vtkVDLSTransferFunctionTable> Table;
   vtkSmartPointer<vtkTextureObject> ColorTable;
   vtkSmartPointer<vtkColorTransferFunction> GrayColor;

@@ -15,9 +15,8 @@
  * boxes touch without overlapping.
  *
  * Translucent geometry: ParaView peels volumes together with translucent surfaces
- * (vtkDualDepthPeelingPass, the view's DepthPeelingForVolumes), a protocol of VTK's GPU ray
- * caster; vtkVDLSVolumeMapper then draws the volume after the translucent geometry, with a
- * one-time warning (see vtkVDLSPeelingFallback), and the view's setting stays as it is.
+ * (vtkDualDepthPeelingPass, the view's DepthPeelingForVolumes); vtkVDLSVolumeMapper takes
+ * part in it as VTK's GPU ray caster does (see vtkVDLSPeelPass).
  *
  * Only one-component point scalars of a vtkImageData are drawn (the mapper's limits:
  * no cell data, no multi-component or 2D transfer functions). The rest of ParaView's "Volume

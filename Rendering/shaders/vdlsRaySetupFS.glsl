@@ -34,6 +34,12 @@ uniform int u_useHull;
 uniform int u_hullFromNear;
 uniform sampler2D u_hullEntry;
 uniform sampler2D u_hullExit;
+// Depth peeling: each ray cast only over the window depths [start, end) that VTK's peeling
+// stage gives it (u_range: front interval in xy, back interval in zw; u_rangeHalf picks
+// one), on the same lattice, so that consecutive intervals share no sample and miss none.
+uniform int u_useRange;
+uniform int u_rangeHalf;
+uniform sampler2D u_range;
 // Clipping planes and box-shaped cropping: index-space half-spaces dot(xyz, p) + w >= 0.
 // Their intersection with the ray is one interval; samples outside it are dropped, the
 // others stay where they were (the lattice is the volume's, not the planes').
@@ -99,6 +105,26 @@ void main()
   {
     // A per-pixel hash in [0, 1): the lattice starts that fraction of a step past the entry.
     jitter = fract(sin(dot(gl_FragCoord.xy, vec2(12.9898, 78.233))) * 43758.5453) - 1.0;
+  }
+  if (u_useRange != 0 && kLast >= kFirst)
+  {
+    vec4 r = texture(u_range, uv);
+    vec2 z = u_rangeHalf == 0 ? r.xy : r.zw;
+    if (z.x < z.y)
+    {
+      float stepT = u_sampleDistance / worldLength;
+      vec3 pStart = unproject(ndc, z.x * 2.0 - 1.0);
+      vec3 pEnd = unproject(ndc, z.y * 2.0 - 1.0);
+      float tS = dot(pStart - a, dir) / dot(dir, dir);
+      float tE = dot(pEnd - a, dir) / dot(dir, dir);
+      kFirst = max(kFirst, ceil((tS - tEntry) / stepT - jitter));
+      kLast = min(kLast, ceil((tE - tEntry) / stepT - jitter) - 1.0);
+    }
+    else
+    {
+      kLast = 0.0;
+      kFirst = 1.0;
+    }
   }
 #if VDLS_CLIP_PLANES > 0
   if (kLast >= kFirst)

@@ -63,9 +63,8 @@ if ranks == 1:
         print("baseline: RMS %.3f (threshold %.1f)" % (rms, BASELINE_RMS))
     except t.ImageMismatch as e:
         failures.append(str(e))
-    # Translucent geometry in the view (ParaView then peels volumes with it, a protocol of
-    # VTK's ray caster): the mapper draws the volume after the translucent geometry (with a
-    # one-time warning), leaving the view's setting as it is.
+    # Translucent geometry in the view (ParaView then peels volumes with it): the mapper
+    # takes part in the peeling, leaving the view's setting as it is.
     boxes = HomoRegionBoxes(Input=wavelet, NumberOfBuckets=16,  # noqa: F821 (LoadPlugin)
                             MinimumGeometryVoxelCount=4000)
     box_display = simple.Show(boxes, view)

@@ -129,10 +129,22 @@ def peeled(volumes, translucent=True):
 
 
 warnings, errors, mapper = messages(peeled(True), renders=3)
+check(not warnings and not errors,
+      "with translucent geometry: drawn inside VTK's peeling, no message (the pictures: "
+      "TestVDLSTranslucent)")
+
+
+def peeled_maximum(m, v, r, w):
+    peeled(True)(m, v, r, w)
+    m.SetBlendModeToMaximumIntensity()
+
+
+warnings, errors, mapper = messages(peeled_maximum, renders=3)
 check(len(warnings) == 1 and "UseDepthPeelingForVolumes" in warnings[0] and not errors and
       mapper.GetNumberOfSamplesLastRender() > 0,
-      "with translucent geometry: one warning over three renders, naming it, the volume drawn "
-      "(after the translucent geometry): %s" % " | ".join(map(body, warnings))[:170])
+      "maximum intensity with translucent geometry: one warning over three renders, naming it, "
+      "the volume drawn (after the translucent geometry): %s"
+      % " | ".join(map(body, warnings))[:170])
 warnings, errors, mapper = messages(peeled(False))
 check(not errors and not warnings and mapper.GetNumberOfSamplesLastRender() > 0,
       "with UseDepthPeelingForVolumes off: drawn after the translucent geometry, no message")
