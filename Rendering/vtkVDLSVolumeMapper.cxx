@@ -239,6 +239,7 @@ vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
   , PeelingFallback(vtkSmartPointer<vtkVDLSPeelingFallback>::New())
   , ImageTarget(vtkSmartPointer<vtkVDLSImageTarget>::New())
   , Peel(vtkSmartPointer<vtkVDLSPeelPass>::New())
+  , Timing(new vdls::ReductionModel)
   , Table(vtkSmartPointer<vtkVDLSTransferFunctionTable>::New())
   , GradientAtlas(vtkSmartPointer<vtkVDLSGradientAtlasTexture>::New())
 {
@@ -929,7 +930,15 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // As VTK's mapper: the times of the last interactive and still frames.
   (vol && vol->GetAllocatedRenderTime() < 1.0 ? this->SmallTimeToDraw : this->BigTimeToDraw) =
     this->TimeToDraw;
-  this->LastRenderTime = this->TimeToDraw;
+  if (f.Layers > 0 && f.PeelStage == 0 && !selector)
+  {
+    // What this frame cost, for the next frame's choice (drawn frames only).
+    vdls::Reduction drawn;
+    drawn.ImageSampleDistance = this->ImageSampleDistanceLastRender;
+    drawn.SampleDistanceFactor = this->SampleDistanceFactorLastRender;
+    this->Timing->Update(
+      this->TimeToDraw, drawn, this->ImageSampleDistance > 0.0f ? this->ImageSampleDistance : 1.0);
+  }
   this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
 }
 
@@ -1049,15 +1058,13 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   const double isd = this->ImageSampleDistance > 0.0f ? this->ImageSampleDistance : 1.0;
   vdls::Reduction reduction;
   reduction.ImageSampleDistance = isd;
-  if (this->AutoAdjustSampleDistances)
+  if (this->AutoAdjustSampleDistances && f.PeelStage == 0)
   {
-    this->ReductionFraction = vdls::NextReductionFraction(this->ReductionFraction,
-      vol->GetAllocatedRenderTime(), this->LastRenderTime, this->LastRenderCost);
-    reduction = vdls::ChooseReduction(this->ReductionFraction, isd,
+    reduction = vdls::ChooseReduction(*this->Timing, vol->GetAllocatedRenderTime(), isd,
       this->MinimumImageSampleDistance, this->MaximumImageSampleDistance);
   }
-  this->LastRenderCost = reduction.Cost(isd);
   this->ImageSampleDistanceLastRender = reduction.ImageSampleDistance;
+  this->SampleDistanceFactorLastRender = reduction.SampleDistanceFactor;
   f.SampleDistance *= reduction.SampleDistanceFactor;
   this->SampleDistanceLastRender = f.SampleDistance;
   if (!this->UpdateTables(f.Context, vol, f.SampleDistance))

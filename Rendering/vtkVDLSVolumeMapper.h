@@ -39,7 +39,7 @@
 #include "vtkSmartPointer.h" // For members
 
 #include <array>  // For boxes
-#include <memory> // For the bricks
+#include <memory> // For the bricks and the timing model
 #include <set>    // For the warnings given
 #include <string> // For the warnings given
 #include <vector> // For boxes
@@ -51,6 +51,7 @@ class vtkPiecewiseFunction;
 namespace vdls
 {
 struct BrickMap;
+class ReductionModel;
 }
 class vtkImageData;
 class vtkOpenGLRenderWindow;
@@ -393,9 +394,8 @@ protected:
 
   double SampleDistanceLastRender = 0;
   double ImageSampleDistanceLastRender = 1;
-  double ReductionFraction = 1; ///< of a full-quality frame's time that fits the budget
-  double LastRenderCost = 1;    ///< the last frame's predicted time relative to full quality
-  double LastRenderTime = 0;
+  double SampleDistanceFactorLastRender = 1;
+  std::unique_ptr<vdls::ReductionModel> Timing; ///< frame times, for the interactive reduction
   int LayersPerPass = 128;
   int TraversalOrder = FRONT_TO_BACK;
   bool PlainMean = false;

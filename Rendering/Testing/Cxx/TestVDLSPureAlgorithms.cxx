@@ -2,6 +2,7 @@
 // gradient atlas.
 #include "vdlsGradientAtlas.h"
 #include "vdlsRayFrame.h"
+#include "vdlsReduction.h"
 #include "vdlsScreenQuadtree.h"
 #include "vdlsVolumeClip.h"
 
@@ -306,9 +307,67 @@ int TestVolumeClip()
 }
 }
 
+// The interactive reduction against a machine whose frames take fixed + scale x work
+// seconds: it learns both, fits the budget without drifting coarser than needed, and is
+// full quality again when the budget allows it.
+int TestReduction()
+{
+  for (const double fixed : { 0.0, 0.02, 0.2 })
+  {
+    const double scale = 0.9 - fixed;
+    vdls::ReductionModel model;
+    auto draw = [&](const vdls::Reduction& r)
+    { model.Update(fixed + scale * r.Work(1.0), r, 1.0); };
+    vdls::Reduction r = vdls::ChooseReduction(model, 0.1, 1.0, 1.0, 10.0);
+    if (r.ImageSampleDistance != 1.0)
+    {
+      return Fail("reduction: the first frame is not full quality");
+    }
+    draw(r);                                // at rest
+    for (int frame = 0; frame < 8; ++frame) // interacting, budget 0.1 s
+    {
+      r = vdls::ChooseReduction(model, 0.1, 1.0, 1.0, 10.0);
+      draw(r);
+    }
+    // The best step: the least reduced one whose true time fits.
+    double best = 0.0;
+    for (double k : { 1.5, 2.0, 3.0, 4.0, 6.0, 8.0 })
+    {
+      if (fixed + scale / (k * k) <= 0.1)
+      {
+        best = k;
+        break;
+      }
+    }
+    const double time = fixed + scale * r.Work(1.0);
+    if (fixed < 0.1 &&
+      (r.ImageSampleDistance != best || r.SampleDistanceFactor != 1.0 || time > 0.1))
+    {
+      std::cerr << "fixed " << fixed << ": ISD " << r.ImageSampleDistance << " SD x"
+                << r.SampleDistanceFactor << " (" << time << " s), best ISD " << best << "\n";
+      return Fail("reduction: not the least reduced step that fits the budget");
+    }
+    if (fixed >= 0.1 && (r.ImageSampleDistance != 8.0 || r.SampleDistanceFactor != 4.0))
+    {
+      return Fail("reduction: a budget below the fixed cost does not give the coarsest step");
+    }
+    if (vdls::ChooseReduction(model, 10.0, 1.0, 1.0, 10.0).ImageSampleDistance != 1.0)
+    {
+      return Fail("reduction: not full quality at rest");
+    }
+    // Maximum image sample distance 2, then the sample distance.
+    r = vdls::ChooseReduction(model, 0.05, 1.0, 1.0, 2.0);
+    if (r.ImageSampleDistance != 2.0 || !(r.SampleDistanceFactor > 1.0))
+    {
+      return Fail("reduction: MaximumImageSampleDistance not honoured");
+    }
+  }
+  return 0;
+}
+
 int TestVDLSPureAlgorithms(int, char*[])
 {
-  if (TestVolumeClip())
+  if (TestVolumeClip() || TestReduction())
   {
     return 1;
   }

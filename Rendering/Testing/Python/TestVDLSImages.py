@@ -179,12 +179,13 @@ def interact(fraction, frames=6):
         win.Render()
 
 
-# A budget of a tenth of the frame: the next frames coarsen, image sample distance first.
-interact(0.1)
+# A budget of half the frame: the next frames coarsen, image sample distance first (a tenth
+# would not fit this small scene: its fixed cost per frame is more than that).
+interact(0.5)
 isd, sd = mapper.GetImageSampleDistanceLastRender(), mapper.GetSampleDistanceLastRender()
-check(isd > 1.0 and sd == 1.0,
-      "a budget of a tenth of a frame: image sample distance %.1f (> 1), sample distance %.2f "
-      "(the smallest spacing, 1)" % (isd, sd))
+check(1.0 < isd <= 4.0 and sd == 1.0,
+      "a budget of half a frame: image sample distance %.1f (1 < ISD <= 4), sample distance "
+      "%.2f (the smallest spacing, 1)" % (isd, sd))
 mapper.SetMaximumImageSampleDistance(2.0)
 interact(0.01)
 check(mapper.GetImageSampleDistanceLastRender() == 2.0 and mapper.GetSampleDistanceLastRender() > 1.5,
