@@ -5,7 +5,8 @@ set(vdls_python_files
   phantoms.py
   pictures.py
   render.py
-  scenes.py)
+  scenes.py
+  volumefiles.py)
 
 set(_vdls_py_dir "${CMAKE_BINARY_DIR}/${VDLS_PYTHON_DESTINATION}/vdls")
 set(_vdls_py_outputs)

@@ -14,6 +14,10 @@ if (VDLS_WRAP_PYTHON)
   vdls_add_python_test(vdlsPython.TestVDLSRender
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVDLSRender.py"
     ARGS "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/vdls-render")
+  # Damaged files (a seeded corpus of mutations of every format) through the launcher.
+  vdls_add_python_test(vdlsPython.TestVDLSBadFiles
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVDLSBadFiles.py"
+    ARGS "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/vdls-render" TIMEOUT 120)
   vdls_add_python_test(vdlsPython.TestExamples
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestExamples.py"
     ARGS "${CMAKE_SOURCE_DIR}/Examples")

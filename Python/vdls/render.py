@@ -7,8 +7,15 @@
 
 Reads any volume VTK reads, by extension: .vti (vtkXMLImageDataReader), .mha/.mhd
 (vtkMetaImageReader), .nii/.nii.gz (vtkNIFTIImageReader), .nrrd/.nhdr (vtkNrrdReader),
-.slc (vtkSLCReader) and legacy .vtk (vtkDataSetReader; the file must hold structured
-points / image data). The volume needs one point-scalar component (``--array`` picks a
+.slc (vdls.volumefiles' own decoder, not vtkSLCReader) and legacy .vtk
+(vtkStructuredPointsReader; the file must hold structured points / image data).
+
+Damaged files: before a reader sees a file, `vdls.volumefiles.check_file` checks what its
+header declares (positive sizes within limits and memory, a known element type, at least
+the declared bytes of data); VTK's readers run in a child process, so that a crash inside
+one is reported as an error; the errors and warnings VTK emits while reading, the reader's
+error code and the image read against the header are checked afterwards. A file that does
+not pass is an error that names the file and the fault, never a picture. The volume needs one point-scalar component (``--array`` picks a
 point array by name, ``--component`` one component of a multi-component array).
 
 Transfer-function presets (``--preset``):
@@ -25,28 +32,34 @@ Transfer-function presets (``--preset``):
 
 ``--window LO HI`` is a grey ramp over [LO, HI] in data units instead of a preset.
 
-Exit status: 0 on success, 2 for a usage or input error (with a message on stderr).
+Exit status: 0 on success, 2 for a usage or input error or any other failure (one line
+"vdls-render: error: ..." on stderr; ``--debug`` adds the traceback).
 """
 
 import argparse
 import base64
 import lzma
 import os
+import pickle
 import re
+import signal
 import sys
 import time
+import traceback
 import xml.etree.ElementTree as ElementTree
 import zlib
 
 import numpy as np
 from vtkmodules.util import numpy_support
+from vtkmodules.util.misc import calldata_type
+from vtkmodules.util.vtkConstants import VTK_STRING
 
 from vtkmodules.vtkCommonCore import vtkLogger, vtkOutputWindow, vtkStringOutputWindow
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
 from vtkmodules.vtkImagingCore import vtkImageExtractComponents
 from vtkmodules.vtkIOImage import (vtkJPEGWriter, vtkMetaImageReader, vtkNIFTIImageReader,
                                    vtkNrrdReader, vtkPNGWriter, vtkSLCReader)
-from vtkmodules.vtkIOLegacy import vtkDataSetReader
+from vtkmodules.vtkIOLegacy import vtkDataSetReader, vtkStructuredPointsReader
 from vtkmodules.vtkIOXML import vtkXMLImageDataReader
 from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer,
                                          vtkRenderWindow, vtkVolume, vtkVolumeProperty,
@@ -56,6 +69,8 @@ from vtkmodules.vtkRenderingVolume import (vtkFixedPointVolumeRayCastMapper,
 # The OpenGL implementations behind the abstract render window and GPU mapper.
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401
+
+from vdls import volumefiles
 
 PROG = "vdls-render"
 
@@ -68,8 +83,8 @@ READERS = {
     ".nii.gz": vtkNIFTIImageReader,
     ".nrrd": vtkNrrdReader,
     ".nhdr": vtkNrrdReader,
-    ".slc": vtkSLCReader,
-    ".vtk": vtkDataSetReader,
+    ".slc": vtkSLCReader,   # by name only: read by volumefiles.read_slc
+    ".vtk": vtkStructuredPointsReader,
 }
 
 BLEND_SETTERS = {
@@ -92,18 +107,40 @@ class RenderError(Exception):
 
 
 class Progress:
-    """One progress line on stderr, rewritten in place ("\\r"), ended by `done`."""
+    """Progress on stderr. On a terminal one line rewritten in place ("\\r"), ended by
+    `done`; elsewhere (a pipe, a log file) one line with a newline each time the step
+    changes (the text without its percentage or count) and the line given to `done`."""
 
-    def __init__(self, stream=None, quiet=False):
+    def __init__(self, stream=None, quiet=False, tty=None):
         self.stream = stream or sys.stderr
         self.quiet = quiet
+        if tty is None:
+            isatty = getattr(self.stream, "isatty", None)
+            try:
+                tty = bool(isatty and isatty())
+            except (ValueError, OSError):
+                tty = False
+        self.tty = tty
         self.width = 0
         self.last = None
+        self.step = None
+
+    @staticmethod
+    def step_of(text):
+        """`reading head.vti:` for `reading head.vti:  37%`: the text without numbers."""
+        return re.sub(r"[\d./%]+", "#", text)
 
     def show(self, text):
         if self.quiet or text == self.last:
             return
         self.last = text
+        if not self.tty:
+            step = self.step_of(text)
+            if step != self.step:
+                self.step = step
+                self.stream.write(text + "\n")
+                self.stream.flush()
+            return
         pad = max(0, self.width - len(text))
         self.stream.write("\r" + text + " " * pad)
         self.stream.flush()
@@ -111,20 +148,25 @@ class Progress:
 
     def clear(self):
         """Erases an unfinished progress line."""
-        if self.width and not self.quiet:
+        if self.width and not self.quiet and self.tty:
             self.stream.write("\r" + " " * self.width + "\r")
             self.stream.flush()
         self.width = 0
         self.last = None
+        self.step = None
 
     def done(self, text):
         if self.quiet:
             return
-        self.show(text)
-        self.stream.write("\n")
+        if self.tty:
+            self.show(text)
+            self.stream.write("\n")
+        else:
+            self.stream.write(text + "\n")
         self.stream.flush()
         self.width = 0
         self.last = None
+        self.step = None
 
 
 def reader_for(path):
@@ -151,67 +193,67 @@ def read_volume(path, progress, array=None, component=None):
     """Reads `path` into a vtkImageData with one point-scalar component.
 
     Reader progress events are shown as a percentage. Raises RenderError for a missing
-    file, an unknown ending, a reader that produced no image, an image without point
-    scalars, and multi-component scalars without `component`.
+    file, an unknown ending, a file whose header or data is damaged or cut short (checked
+    before reading, `vdls.volumefiles`, and after: VTK's errors and warnings, the reader's
+    error code, the image against the header), a reader that crashed or produced no image,
+    an image without point scalars, and multi-component scalars without `component`.
     """
     check_input(path)
-    reader = reader_for(path)()
-    reader.SetFileName(path)
-    if isinstance(reader, vtkDataSetReader):
-        reader.ReadAllScalarsOn()
-    label = "reading %s" % os.path.basename(path)
-
-    def report(obj, _event):
-        progress.show("%s: %3d%%" % (label, int(100 * obj.GetProgress())))
-
-    reader.AddObserver("ProgressEvent", report)
-    progress.show("%s: %3d%%" % (label, 0))
-
-    # VTK's readers print their errors on the output window; collect them instead, so that
-    # a broken file gives one clear line.
-    previous = vtkOutputWindow.GetInstance()
-    verbosity = vtkLogger.GetCurrentVerbosityCutoff()
-    messages = vtkStringOutputWindow()
-    vtkOutputWindow.SetInstance(messages)
-    vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)
     try:
-        reader.Update()
-    finally:
-        vtkOutputWindow.SetInstance(previous)
-        vtkLogger.SetStderrVerbosity(verbosity)
-    log = messages.GetOutput() or ""
-    detail = first_error(log)
-    image = reader.GetOutputDataObject(0)
+        declared = volumefiles.check_file(path)
+    except volumefiles.BadFile as error:
+        raise RenderError(str(error))
+    label = "reading %s" % os.path.basename(path)
+    progress.show("%s: %3d%%" % (label, 0))
     note = ""
-    failed = "ERROR" in log or getattr(reader, "GetErrorCode", lambda: 0)() != 0
-    if (isinstance(reader, vtkXMLImageDataReader) and image is not None
-            and image.GetNumberOfPoints() == 0 and has_appended_data(path)):
-        # This platform's expat (2.5.0 with 2.6's reparse deferral backported) makes VTK
-        # 9.2's XML parser fail on appended data, VTK's default layout (VTK issue 19258).
-        note = " (appended data: read by vdls.render's decoder)"
-        progress.show("%s: %3d%%%s" % (label, 0, note))
+    if path.lower().endswith(".slc"):
+        # vtkSLCReader writes past its buffers on a damaged run-length slice: our decoder.
         try:
-            image = read_appended_vti(path)
-        except (ValueError, KeyError, OSError, zlib.error, lzma.LZMAError,
-                ElementTree.ParseError) as error:
-            raise RenderError("%s: cannot decode the appended XML data: %s%s"
-                              % (path, error, detail))
-        failed = False
+            image = volumefiles.read_slc(
+                path, lambda f: progress.show("%s: %3d%%" % (label, int(100 * f))))
+        except volumefiles.BadFile as error:
+            raise RenderError(str(error))
+        reader_name, detail, failed = "vdls.volumefiles.read_slc", "", False
+    else:
+        result = read_isolated(path, progress, label)
+        reader_name = result["reader"]
+        detail = first_error(result["log"])
+        failed = result["failed"]
+        image = result["image"]
+        if (result["reader"] == "vtkXMLImageDataReader" and image is not None
+                and image.GetNumberOfPoints() == 0 and has_appended_data(path)):
+            # This platform's expat (2.5.0 with 2.6's reparse deferral backported) makes
+            # VTK 9.2's XML parser fail on appended data, VTK's default layout (VTK issue
+            # 19258).
+            note = " (appended data: read by vdls.render's decoder)"
+            progress.show("%s: %3d%%%s" % (label, 0, note))
+            try:
+                image = read_appended_vti(path)
+            except (ValueError, KeyError, IndexError, TypeError, OSError, zlib.error,
+                    lzma.LZMAError, ElementTree.ParseError) as error:
+                raise RenderError("%s: cannot decode the appended XML data: %s%s"
+                                  % (path, error, detail))
+            failed = False
     progress.done("%s: %3d%%%s" % (label, 100, note))
     if failed and image is not None and image.GetNumberOfPoints() > 0:
-        raise RenderError("%s: %s failed%s" % (path, reader.GetClassName(), detail))
+        raise RenderError("%s: %s failed%s" % (path, reader_name, detail or
+                                                " (error code %s)" % result.get("code")))
+    try:
+        volumefiles.check_image(path, image, declared)
+    except volumefiles.BadFile as error:
+        raise RenderError(str(error) + detail)
 
     if not isinstance(image, vtkImageData):
         kind = image.GetClassName() if image is not None else "nothing"
         raise RenderError("%s: %s produced %s, not image data%s"
-                          % (path, reader.GetClassName(), kind, detail))
+                          % (path, reader_name, kind, detail))
     if image.GetNumberOfPoints() == 0:
-        raise RenderError("%s: %s produced no image%s" % (path, reader.GetClassName(), detail))
+        raise RenderError("%s: %s produced no image%s" % (path, reader_name, detail))
     dims = image.GetDimensions()
     if min(dims) < 2:
         raise RenderError("%s: %s produced a %dx%dx%d image; a volume needs at least 2 "
                           "samples along each axis%s"
-                          % (path, reader.GetClassName(), dims[0], dims[1], dims[2], detail))
+                          % (path, reader_name, dims[0], dims[1], dims[2], detail))
 
     point_data = image.GetPointData()
     if array is not None:
@@ -246,6 +288,162 @@ def read_volume(path, progress, array=None, component=None):
                           "--component K (0..%d)"
                           % (path, scalars.GetName() or "", ncomp, ncomp - 1))
     return image
+
+
+def run_reader(path, progress, label):
+    """Runs VTK's reader for `path` in this process; returns a dict: the reader's class
+    name, the image (or None), its log (errors and warnings VTK printed or the reader sent
+    as events), whether it failed (an error event or message, or a non-zero error code)
+    and its error code."""
+    reader = reader_for(path)()
+    reader.SetFileName(path)
+    if isinstance(reader, vtkDataSetReader) or hasattr(reader, "ReadAllScalarsOn"):
+        reader.ReadAllScalarsOn()
+    events, kinds = [], set()
+
+    def report(obj, _event):
+        progress.show("%s: %3d%%" % (label, int(100 * obj.GetProgress())))
+
+    @calldata_type(VTK_STRING)
+    def message(_obj, event, text=None):
+        kinds.add(event)
+        events.append(as_text(text))
+
+    reader.AddObserver("ProgressEvent", report)
+    reader.AddObserver("ErrorEvent", message)
+    reader.AddObserver("WarningEvent", message)
+
+    # VTK's readers print their errors on the output window; collect them instead, so that
+    # a broken file gives one clear line.
+    previous = vtkOutputWindow.GetInstance()
+    verbosity = vtkLogger.GetCurrentVerbosityCutoff()
+    messages = vtkStringOutputWindow()
+    vtkOutputWindow.SetInstance(messages)
+    vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)
+    try:
+        reader.Update()
+    finally:
+        vtkOutputWindow.SetInstance(previous)
+        vtkLogger.SetStderrVerbosity(verbosity)
+    log = "\n".join(events + [as_text(messages.GetOutput())])
+    code = getattr(reader, "GetErrorCode", lambda: 0)()
+    # A warning while reading is a failure too: the readers warn of short reads.
+    failed = bool(kinds) or "ERROR" in log or "Warning" in log or code != 0
+    return {"reader": reader.GetClassName(), "image": reader.GetOutputDataObject(0),
+            "log": log, "failed": failed, "code": code}
+
+
+def as_text(text):
+    """VTK's Python wrapping gives a string that is not UTF-8 (a damaged file's bytes in a
+    message) as bytes: text either way."""
+    if text is None:
+        return ""
+    if isinstance(text, bytes):
+        return text.decode("utf-8", "replace")
+    return str(text)
+
+
+def image_to_payload(image):
+    """A picklable copy of a vtkImageData's geometry and numeric point and cell arrays."""
+    if not isinstance(image, vtkImageData):
+        return {"class": image.GetClassName() if image is not None else None}
+    payload = {"class": "vtkImageData", "extent": image.GetExtent(),
+               "origin": image.GetOrigin(), "spacing": image.GetSpacing(),
+               "direction": [image.GetDirectionMatrix().GetElement(i, j)
+                             for i in range(3) for j in range(3)]}
+    for key, data in (("point", image.GetPointData()), ("cell", image.GetCellData())):
+        arrays = []
+        for i in range(data.GetNumberOfArrays()):
+            array = data.GetArray(i)       # numeric arrays only (None for others)
+            if array is None or array.GetDataType() == 1:  # VTK_BIT
+                continue
+            arrays.append((array.GetName(), array.GetNumberOfComponents(),
+                           array.GetDataType(), numpy_support.vtk_to_numpy(array).copy()))
+        scalars = data.GetScalars()
+        payload[key] = (arrays, scalars.GetName() if scalars is not None else None)
+    return payload
+
+
+def payload_to_image(payload):
+    """The vtkImageData of `image_to_payload`, or None where the reader made none."""
+    if payload.get("class") != "vtkImageData":
+        return None
+    image = vtkImageData()
+    image.SetExtent(*payload["extent"])
+    image.SetOrigin(*payload["origin"])
+    image.SetSpacing(*payload["spacing"])
+    image.SetDirectionMatrix(*payload["direction"])
+    for key, data in (("point", image.GetPointData()), ("cell", image.GetCellData())):
+        arrays, active = payload[key]
+        for name, ncomp, vtype, values in arrays:
+            array = numpy_support.numpy_to_vtk(values, deep=1, array_type=vtype)
+            array.SetNumberOfComponents(ncomp)
+            array.SetNumberOfTuples(len(values) // ncomp if values.ndim == 1 else len(values))
+            array.SetName(name)
+            if name is not None and name == active:
+                data.SetScalars(array)
+            else:
+                data.AddArray(array)
+    return image
+
+
+def read_isolated(path, progress, label):
+    """`run_reader` in a child process (fork): a reader that crashes (a signal: an abort on
+    a heap corruption, a segmentation fault, out of memory) takes the child down, not this
+    process, and is a RenderError. The image comes back through a pipe."""
+    if not hasattr(os, "fork"):
+        return run_reader(path, progress, label)
+    sys.stderr.flush()
+    rfd, wfd = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: read, send, exit without Python's clean-up
+        status = 0
+        try:
+            os.close(rfd)
+            try:
+                result = run_reader(path, progress, label)
+                result["image"] = image_to_payload(result["image"])
+            except BaseException as error:  # noqa: B902 (reported by the parent)
+                result = {"exception": "%s: %s" % (type(error).__name__, error)}
+            data = pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL)
+            with os.fdopen(wfd, "wb") as pipe:
+                pipe.write(data)
+            sys.stderr.flush()
+        except BaseException:  # noqa: B902
+            status = 3
+        os._exit(status)
+    os.close(wfd)
+    with os.fdopen(rfd, "rb") as pipe:
+        data = pipe.read()
+    _, status = os.waitpid(pid, 0)
+    reader = reader_for(path).__name__
+    if os.WIFSIGNALED(status):
+        number = os.WTERMSIG(status)
+        try:
+            name = signal.Signals(number).name
+        except ValueError:
+            name = "signal %d" % number
+        raise RenderError("%s: %s crashed reading it (%s); the file is damaged or not a "
+                          "valid %s file" % (path, reader, name, reader_for_label(path)))
+    try:
+        result = pickle.loads(data)
+    except Exception:  # noqa: B902 (a child that died half way)
+        raise RenderError("%s: %s failed reading it (its process ended with status %d)"
+                          % (path, reader, os.WEXITSTATUS(status) if os.WIFEXITED(status)
+                             else -1))
+    if "exception" in result:
+        raise RenderError("%s: %s failed reading it (%s)" % (path, reader, result["exception"]))
+    result["image"] = payload_to_image(result["image"])
+    return result
+
+
+def reader_for_label(path):
+    """The file type of `path` by its ending: `.nii.gz`, `.mhd`, ..."""
+    name = path.lower()
+    for ending in sorted(READERS, key=len, reverse=True):
+        if name.endswith(ending):
+            return ending
+    return os.path.splitext(path)[1]
 
 
 # VTK XML data types as numpy types (byte order added when reading).
@@ -523,6 +721,29 @@ def make_property(image, args):
     return prop, (lo, hi)
 
 
+def check_display(window):
+    """RenderError where `window` is an X window and no X display can be opened: VTK 9.2's
+    vtkXOpenGLRenderWindow aborts the process then (an EGL or OSMesa build needs none)."""
+    if window.GetClassName() != "vtkXOpenGLRenderWindow":
+        return
+    display = os.environ.get("DISPLAY")
+    if not display:
+        raise RenderError("no X display to render with (DISPLAY is not set; run under "
+                          "xvfb-run, or set DISPLAY)")
+    try:
+        import ctypes
+        xlib = ctypes.CDLL("libX11.so.6")
+    except OSError:
+        return                    # VTK opens it its own way
+    xlib.XOpenDisplay.restype = ctypes.c_void_p
+    xlib.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    xlib.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    connection = xlib.XOpenDisplay(display.encode())
+    if not connection:
+        raise RenderError("cannot open the X display %s to render with" % display)
+    xlib.XCloseDisplay(connection)
+
+
 def grab(window):
     """The window's colour buffer as an RGB vtkImageData (a copy)."""
     capture = vtkWindowToImageFilter()
@@ -613,6 +834,8 @@ def build_parser():
                         help="also time N frames rotating about the view up; prints fps")
     parser.add_argument("-q", "--quiet", action="store_true",
                         help="no progress or result line")
+    parser.add_argument("--debug", action="store_true",
+                        help="on an error, also print the Python traceback")
     return parser
 
 
@@ -641,6 +864,7 @@ def render(args, progress):
     renderer.AddVolume(volume)
     renderer.SetBackground(*args.background)
     window = vtkRenderWindow()
+    check_display(window)
     window.SetOffScreenRendering(1)
     window.SetMultiSamples(0)
     window.SetSize(*args.size)
@@ -688,15 +912,28 @@ def render(args, progress):
 
 
 def main(argv=None):
-    """Command-line entry point; returns the exit status (0, or 2 for errors)."""
+    """Command-line entry point; returns the exit status (0, or 2 for errors).
+
+    Every failure, expected (RenderError) or not (any other exception), ends in one line
+    "vdls-render: error: ..." on stderr and status 2; with --debug the traceback follows.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     progress = Progress(quiet=args.quiet)
     try:
         line = render(args, progress)
-    except RenderError as error:
+    except Exception as error:  # noqa: B902: every failure is one line
         progress.clear()
-        sys.stderr.write("%s: error: %s\n" % (PROG, error))
+        if isinstance(error, RenderError):
+            text = str(error)
+        else:
+            text = "%s: %s" % (type(error).__name__, as_text(str(error)) or "(no message)")
+            text += "" if args.debug else " (--debug shows where)"
+        text = " ".join(text.split())   # one line, whatever the message holds
+        sys.stderr.write("%s: error: %s\n" % (PROG, text))
+        if args.debug:
+            traceback.print_exc(file=sys.stderr)
+        sys.stderr.flush()
         return 2
     progress.done(line)
     return 0

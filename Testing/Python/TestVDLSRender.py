@@ -205,7 +205,7 @@ BAD = [
     (["missing.vti"], "no such file"),
     (["head.xyz"], "unknown file type"),
     (["broken.vti"], "produced no image"),
-    (["sphere.vtk"], "produced vtkPolyData, not image data"),
+    (["sphere.vtk"], "POLYDATA, not image data"),
     (["cells.vti"], "no point scalars"),
     (["rgb.vti"], "have 3 components; render one of them with --component K"),
     (["rgb.vti", "--component", 3], "out of range"),
