@@ -176,6 +176,17 @@ bool vtkHomoRegionFilter::CheckRegionInput(
     vtkErrorMacro("Input image is empty.");
     return false;
   }
+  // The extent's number of points in double: vtkIdType's product wraps for absurd extents
+  // (a damaged header), and a wrapped count could match a small array; 2^46 points at most.
+  const int* extent = input->GetExtent();
+  const double points = static_cast<double>(dims[0]) * dims[1] * dims[2];
+  if (points != static_cast<double>(input->GetNumberOfPoints()) || points > 70368744177664.0)
+  {
+    vtkErrorMacro("Input extent ("
+      << extent[0] << " " << extent[1] << " " << extent[2] << " " << extent[3] << " " << extent[4]
+      << " " << extent[5] << ") declares " << points << " points, more than an image can hold.");
+    return false;
+  }
   vtkDataArray* array = input->GetPointData()->GetScalars();
   if (!array)
   {
@@ -190,13 +201,23 @@ bool vtkHomoRegionFilter::CheckRegionInput(
   }
   if (array->GetNumberOfTuples() != input->GetNumberOfPoints())
   {
-    vtkErrorMacro("Input scalars have " << array->GetNumberOfTuples() << " tuples for "
-                                        << input->GetNumberOfPoints() << " points.");
+    vtkErrorMacro("Input scalars have "
+      << array->GetNumberOfTuples() << " tuples for the " << input->GetNumberOfPoints()
+      << " points of the extent (" << extent[0] << " " << extent[1] << " " << extent[2] << " "
+      << extent[3] << " " << extent[4] << " " << extent[5] << ").");
     return false;
   }
-  if (!ToScalarKind(array->GetDataType(), kind) || !array->HasStandardMemoryLayout())
+  if (!ToScalarKind(array->GetDataType(), kind))
   {
     vtkErrorMacro("Unsupported scalar type " << array->GetDataTypeAsString() << ".");
+    return false;
+  }
+  if (!array->HasStandardMemoryLayout() ||
+    array->GetNumberOfValues() != array->GetNumberOfTuples() || !array->GetVoidPointer(0))
+  {
+    vtkErrorMacro("Unsupported scalar type " << array->GetDataTypeAsString()
+                                             << ": the array does not hold one contiguous "
+                                                "value per point.");
     return false;
   }
   scalars = array;

@@ -295,6 +295,17 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input)
     vdlsErrorOnce("The input image is empty.");
     return nullptr;
   }
+  // The extent's number of points in double: vtkIdType's product wraps for absurd extents
+  // (a damaged header), and a wrapped count could match a small array; 2^46 points at most.
+  const int* extent = input->GetExtent();
+  const double points = static_cast<double>(dims[0]) * dims[1] * dims[2];
+  if (points != static_cast<double>(input->GetNumberOfPoints()) || points > 70368744177664.0)
+  {
+    vdlsErrorOnce("The input extent ("
+      << extent[0] << " " << extent[1] << " " << extent[2] << " " << extent[3] << " " << extent[4]
+      << " " << extent[5] << ") declares " << points << " points, more than an image can hold.");
+    return nullptr;
+  }
   if (input->GetNumberOfPoints() < 2)
   {
     vdlsErrorOnce("The input image has a single voxel: there is no volume to render.");
@@ -345,10 +356,22 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input)
       vdlsErrorOnce("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
       return nullptr;
   }
-  if (scalars->GetNumberOfTuples() != input->GetNumberOfPoints() ||
-    !scalars->HasStandardMemoryLayout())
+  if (scalars->GetNumberOfTuples() != input->GetNumberOfPoints())
   {
-    vdlsErrorOnce("The scalars do not match the image's points.");
+    vdlsErrorOnce("The scalars do not match the image's points: "
+      << scalars->GetNumberOfTuples() << " tuples for the " << input->GetNumberOfPoints()
+      << " points of the extent (" << extent[0] << " " << extent[1] << " " << extent[2] << " "
+      << extent[3] << " " << extent[4] << " " << extent[5] << ").");
+    return nullptr;
+  }
+  if (!scalars->HasStandardMemoryLayout() ||
+    scalars->GetNumberOfValues() != scalars->GetNumberOfTuples() ||
+    scalars->GetDataTypeSize() < 1 || scalars->GetDataTypeSize() > 8 || !scalars->GetVoidPointer(0))
+  {
+    vdlsErrorOnce("The scalars do not match the image's points: the array "
+      << (scalars->GetName() ? scalars->GetName() : "(unnamed)") << " of "
+      << scalars->GetDataTypeAsString()
+      << " does not hold one contiguous value per point (a layout the mapper cannot read).");
     return nullptr;
   }
   return scalars;

@@ -13,6 +13,7 @@ from vtkmodules.util import numpy_support
 
 import vdls
 from vdls import phantoms, scenes
+from vdls.render import Progress
 
 
 def head_transfer_functions():
@@ -20,10 +21,11 @@ def head_transfer_functions():
     return scenes.ct_transfer_functions(0.0, 255.0)
 
 
-def progress_printer(label):
+def progress_printer(label, progress):
+    """A ProgressEvent observer that shows `label: NN%` on `progress` (a vdls.render
+    Progress: rewritten in place on a terminal, one line per step elsewhere)."""
     def report(obj, _event):
-        sys.stdout.write("\r%s: %3d%%" % (label, int(100 * obj.GetProgress())))
-        sys.stdout.flush()
+        progress.show("%s: %3d%%" % (label, int(100 * obj.GetProgress())))
     return report
 
 
@@ -67,11 +69,12 @@ def main(argv=None):
     regions = vdls.vtkHomoRegionFilter()
     regions.SetInputData(image)
     regions.GenerateGeometryOff()
-    regions.AddObserver("ProgressEvent", progress_printer("homo-regions"))
+    progress = Progress(sys.stdout)
+    regions.AddObserver("ProgressEvent", progress_printer("homo-regions", progress))
     t0 = time.perf_counter()
     regions.Update()
     t_regions = time.perf_counter() - t0
-    print()
+    progress.done("homo-regions: 100%")
     _, opacity = head_transfer_functions()
     boxes = vtk.vtkIntArray()
     nboxes = regions.ComputeVisibleBoxes(opacity, 512, boxes)  # the mapper's default budget

@@ -128,7 +128,7 @@ class Progress:
     @staticmethod
     def step_of(text):
         """`reading head.vti:` for `reading head.vti:  37%`: the text without numbers."""
-        return re.sub(r"[\d./%]+", "#", text)
+        return re.sub(r"\s*[\d./%]+", " #", text)
 
     def show(self, text):
         if self.quiet or text == self.last:
@@ -400,15 +400,34 @@ def read_isolated(path, progress, label):
         status = 0
         try:
             os.close(rfd)
+            # Some readers (MetaIO) print on std::cout and std::cerr themselves: catch those
+            # in a file, so that the parent's error stays one line; progress keeps stderr.
+            progress.stream = os.fdopen(os.dup(2), "w")
+            captured = os.open(os.devnull, os.O_WRONLY)
+            capture_file = None
+            try:
+                import tempfile
+                capture_file = tempfile.TemporaryFile()
+                captured = capture_file.fileno()
+            except OSError:
+                pass
+            os.dup2(captured, 1)
+            os.dup2(captured, 2)
             try:
                 result = run_reader(path, progress, label)
                 result["image"] = image_to_payload(result["image"])
             except BaseException as error:  # noqa: B902 (reported by the parent)
                 result = {"exception": "%s: %s" % (type(error).__name__, error)}
+            if capture_file is not None and "log" in result:
+                capture_file.seek(0)
+                printed = as_text(capture_file.read(1 << 16)).strip()
+                if printed:
+                    result["log"] += "\n" + printed
+                    result["failed"] = True
             data = pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL)
             with os.fdopen(wfd, "wb") as pipe:
                 pipe.write(data)
-            sys.stderr.flush()
+            progress.stream.flush()
         except BaseException:  # noqa: B902
             status = 3
         os._exit(status)

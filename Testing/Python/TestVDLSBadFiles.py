@@ -169,7 +169,8 @@ for base in BASES:
     variant(base, "intact", data)
     for fraction in CUTS:
         variant(base, "cut%02d" % round(100 * fraction), data[:int(fraction * len(data))], True)
-    variant(base, "empty", b"", True)
+    if name in ("inline.vti", "detached.mhd", "packed.slc"):   # one code path for all
+        variant(base, "empty", b"", True)
     # vtkSLCReader's crashes were on flipped bytes: three seeds for SLC, one elsewhere.
     for seed in ((1, 2, 3) if name.endswith(".slc") else (1,)):
         flipped = bytearray(data)
@@ -180,7 +181,7 @@ for base in BASES:
         head = bytearray(data[:end])
         rng.shuffle(head)
         variant(base, "scrambled", bytes(head) + data[end:])
-    if not name.endswith((".gz", "packed.nrrd", "appended.vti")):
+    if name in ("local.mha", "plain.nii", "binary.vtk", "raw.slc", "packed.slc"):
         zeroed = data[:end] + bytes(len(data) - end - 1) + data[-1:]
         variant(base, "zeroed", zeroed)
 

@@ -225,6 +225,32 @@ if rc != 0:
     t.fail("--component 1 failed (exit %d):\n%s" % (rc, err))
 check_picture(path("rgb1.png"))
 
+# --- Progress: "\r" updates on a terminal, one line per step elsewhere (issue #15) --------
+import io  # noqa: E402
+from vdls.render import Progress  # noqa: E402
+
+for tty, expected in ((True, "\rreading a:   0%\rreading a:  50%\rreading a: 100%\n"
+                              "\rrendering...\rrendering... frame 1/2\rrendering... frame 2/2\n"),
+                      (False, "reading a:   0%\nreading a: 100%\nrendering...\n"
+                              "rendering... frame 1/2\nrendering... frame 2/2\n")):
+    stream = io.StringIO()
+    progress = Progress(stream, tty=tty)
+    for i in range(0, 100, 50):
+        progress.show("reading a: %3d%%" % i)
+    progress.done("reading a: 100%")
+    progress.show("rendering...")
+    progress.show("rendering... frame 1/2")
+    progress.done("rendering... frame 2/2")
+    if stream.getvalue() != expected:
+        t.fail("Progress(tty=%s) wrote %r, not %r" % (tty, stream.getvalue(), expected))
+# vdls-render's stderr here is a pipe: no "\r", one line per step.
+rc, _, _ = run("head.vti", "--size", 32, 32, "-o", "pipe.png")
+proc = subprocess.run([LAUNCHER, "head.vti", "--size", "32", "32", "-o", "pipe.png"], cwd=WORK,
+                      capture_output=True, text=True, timeout=120)
+if "\r" in proc.stderr or len(proc.stderr.splitlines()) > 5:
+    t.fail("progress on a pipe is not one line per step:\n%r" % proc.stderr)
+print("progress on a pipe: %d lines" % len(proc.stderr.splitlines()))
+
 print("TestVDLSRender passed: worst PSNR between formats %s dB, gpu %.2f dB, fixed %.2f dB"
       % ("inf" if worst == float("inf") else "%.2f" % worst, p_gpu, p_fixed))
 sys.exit(0)

@@ -55,3 +55,25 @@ check(bits, "Unsupported scalar type")
 
 check(phantoms.to_image(phantoms.ct_head_array((8, 8, 8)), spacing=(1.0, 0.0, 1.0)), "singular")
 print("TestVDLSBadInput passed")
+
+
+# Images whose extent does not match their scalars (issue #17: a damaged file read through
+# the API), and absurd extents whose point count vtkIdType cannot hold.
+def mismatched(extent, tuples, vtk_type=vtk.VTK_UNSIGNED_CHAR):
+    image = vtk.vtkImageData()
+    image.SetExtent(*extent)
+    array = vtk.vtkDataArray.CreateDataArray(vtk_type)
+    array.SetNumberOfTuples(tuples)
+    array.Fill(100)
+    image.GetPointData().SetScalars(array)
+    return image
+
+
+check(mismatched((0, 15, 0, 15, 0, 15), 1000), "1000 tuples for the 4096 points")
+check(mismatched((0, 7, 0, 7, 0, 7), 5000), "5000 tuples for the 512 points")
+check(mismatched((0, 7, 0, 7, 0, 7), 511, vtk.VTK_FLOAT), "511 tuples for the 512 points")
+check(mismatched((0, 99999, 0, 99999, 0, 99999), 4096), "more than an image can hold")
+# 2^21 x 2^21 x (2^22 + 1) points: vtkIdType's product wraps to 2^42.
+check(mismatched((0, 2 ** 21 - 1, 0, 2 ** 21 - 1, 0, 2 ** 22), 4096),
+      "more than an image can hold")
+print("TestVDLSBadInput passed (mismatched extents)")
