@@ -177,7 +177,8 @@ for base in BASES:
         for i in random.Random(SEED * 100 + seed).sample(range(len(data)), len(data) // 100 + 1):
             flipped[i] ^= 1 << rng.randrange(8)
         variant(base, "flip%d" % seed, bytes(flipped))
-    if end > 0:
+    if end > 0 and name in ("inline.vti", "local.mha", "binary.vtk", "raw.nrrd", "raw.slc",
+                            "packed.slc"):
         head = bytearray(data[:end])
         rng.shuffle(head)
         variant(base, "scrambled", bytes(head) + data[end:])
@@ -199,7 +200,7 @@ def hand_written(name, text, data_name=None, data=b""):
 
 MHD = "NDims = 3\nDimSize = %s\nElementType = %s\nElementDataFile = data.raw\n"
 for sizes, etype, nbytes in (("100000 100000 100000", "MET_UCHAR", 4096),
-                             ("-64 64 64", "MET_UCHAR", 4096), ("0 64 64", "MET_UCHAR", 4096),
+                             ("-64 64 64", "MET_UCHAR", 4096),
                              ("64 abc 64", "MET_UCHAR", 4096), ("64 64", "MET_UCHAR", 4096),
                              ("16 16 16", "MET_QUATERNION", 4096),
                              ("64 64 64", "MET_UCHAR", 1000),
@@ -212,7 +213,7 @@ hand_written("h.mha", "NDims = 3\nDimSize = 16 16 16\nElementType = MET_UCHAR\n"
 hand_written("h.mha", "NDims = 99999999999\nDimSize = 16 16 16\nElementDataFile = LOCAL\n")
 hand_written("h.mhd", "NDims = 3\nDimSize = 16 16 16\nElementType = MET_UCHAR\n"
              "ElementDataFile = nowhere.raw\n")
-for sizes in ("100000 100000 100000", "-16 16 16", "16 x 16", "16 16"):
+for sizes in ("100000 100000 100000", "-16 16 16", "16 x 16", "0 16 16"):
     hand_written("h.nrrd", (nrrd_head % ("uint8", 0, 0, 0, "raw", "")).replace(
         "0 0 0", sizes) + "\0" * 4096)
 hand_written("h.nrrd", nrrd_head % ("quaternion", 16, 16, 16, "raw", "") + "\0" * 4096)

@@ -251,6 +251,33 @@ if "\r" in proc.stderr or len(proc.stderr.splitlines()) > 5:
     t.fail("progress on a pipe is not one line per step:\n%r" % proc.stderr)
 print("progress on a pipe: %d lines" % len(proc.stderr.splitlines()))
 
+# --- An unexpected exception: one error line and status 2; --debug adds the traceback -----
+import contextlib  # noqa: E402
+from vdls import render as render_module  # noqa: E402
+
+
+def broken_read(*_args, **_kwargs):
+    raise KeyError("injected")
+
+
+saved_read = render_module.read_volume
+render_module.read_volume = broken_read
+try:
+    for debug in (False, True):
+        captured = io.StringIO()
+        with contextlib.redirect_stderr(captured):
+            status = render_module.main([path("head.vti"), "-q", "-o", path("never.png")]
+                                        + ["--debug"] * debug)
+        lines = captured.getvalue().splitlines()
+        if status != 2 or not lines or not lines[0].startswith("vdls-render: error: KeyError"):
+            t.fail("an unexpected exception gave status %d and %r" % (status, lines))
+        if debug != ("Traceback (most recent call last):" in lines) or \
+                (not debug and len(lines) != 1):
+            t.fail("--debug %s: %r" % (debug, lines))
+finally:
+    render_module.read_volume = saved_read
+print("an unexpected exception: one error line (and with --debug the traceback)")
+
 print("TestVDLSRender passed: worst PSNR between formats %s dB, gpu %.2f dB, fixed %.2f dB"
       % ("inf" if worst == float("inf") else "%.2f" % worst, p_gpu, p_fixed))
 sys.exit(0)
