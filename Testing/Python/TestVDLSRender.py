@@ -205,7 +205,7 @@ BAD = [
     (["missing.vti"], "no such file"),
     (["head.xyz"], "unknown file type"),
     (["broken.vti"], "produced no image"),
-    (["sphere.vtk"], "produced vtkPolyData, not image data"),
+    (["sphere.vtk"], "POLYDATA, not image data"),
     (["cells.vti"], "no point scalars"),
     (["rgb.vti"], "have 3 components; render one of them with --component K"),
     (["rgb.vti", "--component", 3], "out of range"),
@@ -224,6 +224,59 @@ rc, _, err = run("rgb.vti", "--component", 1, "--size", SIZE[0], SIZE[1], "-o", 
 if rc != 0:
     t.fail("--component 1 failed (exit %d):\n%s" % (rc, err))
 check_picture(path("rgb1.png"))
+
+# --- Progress: "\r" updates on a terminal, one line per step elsewhere (issue #15) --------
+import io  # noqa: E402
+from vdls.render import Progress  # noqa: E402
+
+for tty, expected in ((True, "\rreading a:   0%\rreading a:  50%\rreading a: 100%\n"
+                              "\rrendering...\rrendering... frame 1/2\rrendering... frame 2/2\n"),
+                      (False, "reading a:   0%\nreading a: 100%\nrendering...\n"
+                              "rendering... frame 1/2\nrendering... frame 2/2\n")):
+    stream = io.StringIO()
+    progress = Progress(stream, tty=tty)
+    for i in range(0, 100, 50):
+        progress.show("reading a: %3d%%" % i)
+    progress.done("reading a: 100%")
+    progress.show("rendering...")
+    progress.show("rendering... frame 1/2")
+    progress.done("rendering... frame 2/2")
+    if stream.getvalue() != expected:
+        t.fail("Progress(tty=%s) wrote %r, not %r" % (tty, stream.getvalue(), expected))
+# vdls-render's stderr here is a pipe: no "\r", one line per step.
+rc, _, _ = run("head.vti", "--size", 32, 32, "-o", "pipe.png")
+proc = subprocess.run([LAUNCHER, "head.vti", "--size", "32", "32", "-o", "pipe.png"], cwd=WORK,
+                      capture_output=True, text=True, timeout=120)
+if "\r" in proc.stderr or len(proc.stderr.splitlines()) > 5:
+    t.fail("progress on a pipe is not one line per step:\n%r" % proc.stderr)
+print("progress on a pipe: %d lines" % len(proc.stderr.splitlines()))
+
+# --- An unexpected exception: one error line and status 2; --debug adds the traceback -----
+import contextlib  # noqa: E402
+from vdls import render as render_module  # noqa: E402
+
+
+def broken_read(*_args, **_kwargs):
+    raise KeyError("injected")
+
+
+saved_read = render_module.read_volume
+render_module.read_volume = broken_read
+try:
+    for debug in (False, True):
+        captured = io.StringIO()
+        with contextlib.redirect_stderr(captured):
+            status = render_module.main([path("head.vti"), "-q", "-o", path("never.png")]
+                                        + ["--debug"] * debug)
+        lines = captured.getvalue().splitlines()
+        if status != 2 or not lines or not lines[0].startswith("vdls-render: error: KeyError"):
+            t.fail("an unexpected exception gave status %d and %r" % (status, lines))
+        if debug != ("Traceback (most recent call last):" in lines) or \
+                (not debug and len(lines) != 1):
+            t.fail("--debug %s: %r" % (debug, lines))
+finally:
+    render_module.read_volume = saved_read
+print("an unexpected exception: one error line (and with --debug the traceback)")
 
 print("TestVDLSRender passed: worst PSNR between formats %s dB, gpu %.2f dB, fixed %.2f dB"
       % ("inf" if worst == float("inf") else "%.2f" % worst, p_gpu, p_fixed))
