@@ -13,8 +13,8 @@
  * (front-to-back by default).
  *
  * Blend modes: composite (the paper's arbitrary filter), maximum, minimum, average (VTK's
- * opacity-weighted mean, or the paper's plain mean with PlainMean on), additive and
- * iso-surface. Classification, opacity correction, shading (ambient, diffuse, specular with
+ * opacity-weighted mean, or the paper's plain mean with PlainMean on), additive,
+ * iso-surface and slice (a vtkPlane as the property's SliceFunction). Classification, opacity correction, shading (ambient, diffuse, specular with
  * the renderer's lights), gradient opacity, interpolation type, sample placement, clipping
  * planes and cropping follow vtkGPUVolumeRayCastMapper so that swapping the class keeps the
  * picture. Clipping planes and box-shaped cropping cut each ray on its own sample lattice
@@ -26,10 +26,18 @@
  * visible bricks, and only when shading or gradient opacity needs them
  * (PrecomputedGradients); otherwise they are computed on the fly.
  *
+ * As VTK's mapper it takes part in hardware selection (prop, composite, process and cell
+ * passes: vtkPropPicker, vtkHardwareSelector, ParaView's selection), in VTK's dual depth
+ * peeling with translucent geometry (composite and iso-surface; see vtkVDLSPeelPass), renders
+ * to images (RenderToImage, GetColorImage, GetDepthImage), follows the renderer's time
+ * budget while interacting (AutoAdjustSampleDistances: image sample distance first, then
+ * sample distance, within Minimum/MaximumImageSampleDistance), and sends the render start
+ * and end events and UpdateShaderEvent (with the layer-pass program).
+ *
  * Settings of VTK's mapper, volume and property that it does not honour are reported once
  * per mapper and setting with a warning that names the setting and says what is drawn
- * instead (see the README's drop-in table); cell scalars, several components, vtkMultiVolume
- * and the slice blend mode are errors (nothing drawn).
+ * instead (see the README's drop-in table); cell scalars, several components and
+ * vtkMultiVolume are errors (nothing drawn).
  */
 #ifndef vtkVDLSVolumeMapper_h
 #define vtkVDLSVolumeMapper_h
