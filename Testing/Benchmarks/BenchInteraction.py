@@ -62,6 +62,8 @@ from vtkmodules.util.vtkConstants import VTK_OBJECT  # noqa: E402
 
 import vdls  # noqa: E402
 from vdls import phantoms, scenes  # noqa: E402
+import vdls_testing  # noqa: E402
+from BenchMappers import gl_renderer_string  # noqa: E402 (beside this script)
 
 STILL_RATE = 0.0001  # VTK's vtkRenderWindowInteractor StillUpdateRate
 MAPPERS = ("vdls", "vtk-gpu")
@@ -164,16 +166,9 @@ class View:
         return (None, sd, m.GetTimeToDraw())
 
     def grab(self):
-        g = vtk.vtkWindowToImageFilter()
-        g.SetInput(self.window)
-        g.SetInputBufferTypeToRGB()
-        g.ReadFrontBufferOff()
-        g.ShouldRerenderOff()
-        g.Update()
-        out = g.GetOutput()
-        w, h, _ = out.GetDimensions()
-        arr = numpy_support.vtk_to_numpy(out.GetPointData().GetScalars())
-        return arr.reshape(h, w, -1).astype(np.float64)
+        """The colour buffer of the last render, without rendering again."""
+        return vdls_testing.to_numpy(vdls_testing.capture(self.window, render=False)).astype(
+            np.float64)
 
     def fixed_picture(self, camera):
         """The still picture of the same mapper kind with AutoAdjustSampleDistances off at the
@@ -429,19 +424,6 @@ def report(res, summ, args, wall, renderer):
     if args.note:
         lines += ["", args.note]
     return "\n".join(lines) + "\n"
-
-
-def gl_renderer_string():
-    w = vtk.vtkRenderWindow()
-    w.SetOffScreenRendering(1)
-    w.SetSize(8, 8)
-    w.Render()
-    info = w.ReportCapabilities() or ""
-    w.Finalize()
-    for line in info.splitlines():
-        if "OpenGL renderer string" in line:
-            return line.split(":", 1)[1].strip()
-    return "?"
 
 
 def main(argv=None):

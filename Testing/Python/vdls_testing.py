@@ -22,13 +22,16 @@ class ImageMismatch(AssertionError):
     """An image differs from its baseline by more than the threshold."""
 
 
-def capture(window):
-    """The window's colour buffer as an RGB vtkImageData."""
-    window.Render()
+def capture(window, render=True):
+    """The window's colour buffer as an RGB vtkImageData (of a new render, or with
+    render=False of the last one)."""
+    if render:
+        window.Render()
     grab = vtkWindowToImageFilter()
     grab.SetInput(window)
     grab.SetInputBufferTypeToRGB()
     grab.ReadFrontBufferOff()
+    grab.SetShouldRerender(render)
     grab.Update()
     image = grab.GetOutput()
     out = type(image)()
