@@ -91,6 +91,7 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_LIGHT_SLOTS " << std::max(1, s.NumberOfLights) << "\n"
     << "#define VDLS_ISO_SLOTS " << std::max(1, s.NumberOfIsoValues) << "\n"
     << "#define VDLS_REGION_TEST " << (s.RegionTest ? 1 : 0) << "\n"
+    << "#define VDLS_CELL_DATA " << (s.CellData ? 1 : 0) << "\n"
     << "#define VDLS_POSITIONAL " << (s.Positional ? 1 : 0) << "\n"
     << "#define VDLS_LIGHT_KINDS " << LightKinds(s.LightKinds) << "\n"
     << "#define VDLS_SPECULAR " << (s.Specular ? 1 : 0) << "\n"

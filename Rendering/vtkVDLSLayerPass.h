@@ -123,6 +123,7 @@ public:
      * kept regions of the index-space planes {x0, x1, y0, y1, z0, z1} are skipped.
      */
     bool RegionTest = false;
+    bool CellData = false; ///< the volume texture holds one value per cell (at its centre)
     float RegionPlanes[6] = { 0, 0, 0, 0, 0, 0 };
     int RegionFlags = 0;
     float AverageRange[2] = { -1e30f, 1e30f };

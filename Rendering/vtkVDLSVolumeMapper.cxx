@@ -226,7 +226,8 @@ struct vtkVDLSVolumeMapper::Frame
   std::vector<float> Counts; ///< per ray of Rect, row by row
   int Layers = 0;
   vtkVDLSLayerPass::Settings Settings;
-  int PeelStage = 0;                           ///< vtkVDLSPeelPass::Stage, inside depth peeling
+  bool CellData = false; ///< the scalars are cell data: one value per cell, at its centre
+  int PeelStage = 0;     ///< vtkVDLSPeelPass::Stage, inside depth peeling
   vtkOpenGLRenderPass* PeelingPass = nullptr;  ///< the dual depth peeling pass
   vtkVDLSImageTarget* ResolveTarget = nullptr; ///< resolve here instead of the framebuffer
 };
@@ -320,8 +321,9 @@ double vtkVDLSVolumeMapper::GetTextureBytes() const
     static_cast<double>(this->RaySetup->GetTargetBytes() + this->Layers->GetTargetBytes());
 }
 
-vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input)
+vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input, bool& cells)
 {
+  cells = false;
   if (!input)
   {
     vdlsErrorOnce("No input, or the input is not vtkImageData.");
@@ -363,11 +365,7 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input)
     vdlsErrorOnce("Field data scalars are not supported (ScalarMode); point scalars are.");
     return nullptr;
   }
-  if (cellFlag)
-  {
-    vdlsErrorOnce("Cell scalars are not supported; convert them to point data first.");
-    return nullptr;
-  }
+  cells = cellFlag == 1;
   if (scalars->GetNumberOfComponents() != 1)
   {
     vdlsErrorOnce("Scalars with " << scalars->GetNumberOfComponents()
@@ -395,12 +393,14 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input)
       vdlsErrorOnce("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
       return nullptr;
   }
-  if (scalars->GetNumberOfTuples() != input->GetNumberOfPoints())
+  const vtkIdType expected = cells ? input->GetNumberOfCells() : input->GetNumberOfPoints();
+  if (scalars->GetNumberOfTuples() != expected)
   {
-    vdlsErrorOnce("The scalars do not match the image's points: "
-      << scalars->GetNumberOfTuples() << " tuples for the " << input->GetNumberOfPoints()
-      << " points of the extent (" << extent[0] << " " << extent[1] << " " << extent[2] << " "
-      << extent[3] << " " << extent[4] << " " << extent[5] << ").");
+    vdlsErrorOnce("The scalars do not match the image's "
+      << (cells ? "cells" : "points") << ": " << scalars->GetNumberOfTuples() << " tuples for the "
+      << expected << (cells ? " cells" : " points") << " of the extent (" << extent[0] << " "
+      << extent[1] << " " << extent[2] << " " << extent[3] << " " << extent[4] << " " << extent[5]
+      << ").");
     return nullptr;
   }
   if (!scalars->HasStandardMemoryLayout() ||
@@ -409,8 +409,8 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input)
   {
     vdlsErrorOnce("The scalars do not match the image's points: the array "
       << (scalars->GetName() ? scalars->GetName() : "(unnamed)") << " of "
-      << scalars->GetDataTypeAsString()
-      << " does not hold one contiguous value per point (a layout the mapper cannot read).");
+      << scalars->GetDataTypeAsString() << " does not hold one contiguous value per "
+      << (cells ? "cell" : "point") << " (a layout the mapper cannot read).");
     return nullptr;
   }
   return scalars;
@@ -1008,7 +1008,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
     this->GetInputAlgorithm(0, 0)->Update();
   }
   f.Input = vtkImageData::SafeDownCast(this->GetInput());
-  f.Scalars = this->ValidateScalars(f.Input);
+  f.Scalars = this->ValidateScalars(f.Input, f.CellData);
   if (!f.Scalars)
   {
     return false;
@@ -1045,7 +1045,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   }
   std::string error;
   // The value mapping and range now; the texture itself once it is known to be read.
-  if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error, false))
+  if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error, false, f.CellData))
   {
     vdlsErrorOnce("Cannot render: " << error << ".");
     return false;
@@ -1270,7 +1270,11 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
     s.RegionPlanes[i] = static_cast<float>(f.Clip.RegionPlanes[i]);
   }
   s.RegionFlags = f.Clip.RegionFlags;
-  if (this->BrickSkipping && blend == vtkVDLSLayerPass::COMPOSITE)
+  // (The bricks and the atlas are built over point scalars: cell data goes without them.)
+  s.CellData = f.CellData;
+  s.Occupancy = nullptr;
+  s.Pages = s.Atlas = nullptr;
+  if (this->BrickSkipping && blend == vtkVDLSLayerPass::COMPOSITE && !f.CellData)
   {
     s.Occupancy = this->UpdateOccupancy(f.Context, f.Scalars, f.Dims, f.ValueScale);
     // Adaptive: with (nearly) every brick visible there is nothing to skip, only lookups.
@@ -1285,7 +1289,7 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
     }
   }
   if (this->PrecomputedGradients && blend == vtkVDLSLayerPass::COMPOSITE &&
-    (s.Shade || s.GradientOpacity))
+    (s.Shade || s.GradientOpacity) && !f.CellData)
   {
     // Value and gradient of the visible bricks in one atlas; every brick when brick
     // skipping is off.
@@ -1330,7 +1334,7 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   {
     this->GradientAtlas->ReleaseGraphicsResources(f.Context);
     std::string error;
-    if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error))
+    if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error, true, f.CellData))
     {
       vdlsErrorOnce("Cannot render: " << error << ".");
       return false;
@@ -1352,7 +1356,8 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   }
   for (int a = 0; a < 3; ++a)
   {
-    s.InvDims[a] = static_cast<float>(1.0 / f.Dims[a]);
+    // One texel per point, or per cell (a cell spans one index unit).
+    s.InvDims[a] = static_cast<float>(1.0 / (f.CellData ? std::max(f.Dims[a] - 1, 1) : f.Dims[a]));
   }
   // Texture value -> data value -> table coordinate (the normalised value, as VTK).
   const double* vd = this->Volume->GetValueToData();

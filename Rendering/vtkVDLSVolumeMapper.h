@@ -340,8 +340,11 @@ protected:
   void RenderBlock(vtkRenderer*, vtkVolume*, unsigned int) override {}
   void PostRender(vtkRenderer*, int) override {}
 
-  /** Checks the input; returns the scalars to render, or null after an error. */
-  vtkDataArray* ValidateScalars(vtkImageData* input);
+  /**
+   * Checks the input; returns the scalars to render (`cells`: they are cell data), or null
+   * after an error.
+   */
+  vtkDataArray* ValidateScalars(vtkImageData* input, bool& cells);
 
 
   /** A vtkWarningMacro naming `setting`, once per mapper and setting. */

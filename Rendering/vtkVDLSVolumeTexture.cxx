@@ -7,6 +7,7 @@
 #include "vtkTextureObject.h"
 #include "vtk_glew.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -51,15 +52,23 @@ void Normalise(const T* p, size_t n, double lo, double scale, std::vector<float>
 }
 
 bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* image,
-  vtkDataArray* scalars, std::string& error, bool upload)
+  vtkDataArray* scalars, std::string& error, bool upload, bool cells)
 {
   if ((this->Texture || !upload) && this->UploadedArray == scalars &&
-    this->UploadedArrayMTime == scalars->GetMTime() && this->UploadedContext == context)
+    this->UploadedArrayMTime == scalars->GetMTime() && this->UploadedContext == context &&
+    this->UploadedCells == cells)
   {
     return true;
   }
   int dims[3];
   image->GetDimensions(dims);
+  if (cells)
+  {
+    for (int& d : dims)
+    {
+      d = std::max(d - 1, 1); // one texel per cell
+    }
+  }
   const int maxSize = vtkTextureObject::GetMaximumTextureSize3D(context);
   if (maxSize > 0 && (dims[0] > maxSize || dims[1] > maxSize || dims[2] > maxSize))
   {
@@ -189,6 +198,7 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
   this->UploadedArray = scalars;
   this->UploadedArrayMTime = scalars->GetMTime();
   this->UploadedContext = context;
+  this->UploadedCells = cells;
   if (upload)
   {
     ++this->NumberOfUploads;

@@ -35,13 +35,14 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /**
-   * Uploads `scalars` (one component, point data of `image`) unless the same array, unmodified,
-   * is already resident in this context. With `upload` false only the value mapping and the
-   * range are brought up to date (for passes that read the volume from elsewhere, such as
-   * the gradient atlas). On failure returns false and sets `error`.
+   * Uploads `scalars` (one component: point data of `image`, or with `cells` its cell data,
+   * one texel per cell) unless the same array, unmodified, is already resident in this
+   * context. With `upload` false only the value mapping and the range are brought up to
+   * date (for passes that read the volume from elsewhere, such as the gradient atlas). On
+   * failure returns false and sets `error`.
    */
   bool Update(vtkOpenGLRenderWindow* context, vtkImageData* image, vtkDataArray* scalars,
-    std::string& error, bool upload = true);
+    std::string& error, bool upload = true, bool cells = false);
 
   /** Frees the texture, keeping the value mapping and range. */
   void ReleaseTexture();
@@ -85,6 +86,7 @@ private:
   vtkDataArray* UploadedArray = nullptr;
   vtkMTimeType UploadedArrayMTime = 0;
   vtkOpenGLRenderWindow* UploadedContext = nullptr;
+  bool UploadedCells = false;
   double ValueToData[2] = { 1.0, 0.0 };
   double DataRange[2] = { 0.0, 1.0 };
   size_t TextureBytes = 0;

@@ -17,6 +17,7 @@
 // VDLS_ATLAS: composite rays read value and gradient of the visible bricks from one atlas
 // (vdlsGradientAtlas.h), through a page per brick; empty pages are skipped as VDLS_BRICKS.
 // VDLS_ATLAS_PACKED: its gradients are bytes on a per-brick scale (Byte8).
+// VDLS_CELL_DATA: the volume texture holds one value per cell, at the cell's centre.
 // VDLS_REGION_TEST: cropping that is not a box: samples outside the kept regions are
 // skipped (box-shaped cropping and clipping planes are cut by the ray set-up instead).
 // VDLS_RECORD (hardware selection, RenderToImage's depth): the second output holds 1 + the
@@ -129,7 +130,12 @@ float g_opacitySoFar = 0.0;
 
 float sampleValue(vec3 p)
 {
+#if VDLS_CELL_DATA
+  // Cell data: cell i spans index [i, i + 1], its texel centre at i + 0.5 (VTK's mapping).
+  return texture(u_volume, p * u_invDims).r;
+#else
   return texture(u_volume, (p + 0.5) * u_invDims).r;
+#endif
 }
 
 vec4 classify(float v)

@@ -108,8 +108,12 @@ between them). Integer data are used at their true
 values; ``vtk_integer_scaling=True`` applies the mapper's VTKCompatibleIntegerScaling (8-bit
 values times 256/255, 16-bit times 65536/65535, signed types 128/127, 32768/32767).
 
+Cell data (the mapper's scalar mode selecting a cell array): one value per cell at the
+cell's centre (cell i at index coordinate i + 0.5), nearest or trilinear between the centres,
+clamped to the edge cells, as VTK's mapper reads a cell texture.
+
 Not covered: iso-surface blending, opaque geometry in the scene, ImageSampleDistance other
-than 1, multiple components, cell data. Speed settings are not imitated: the reference has
+than 1, multiple components. Speed settings are not imitated: the reference has
 no jittering, and no early ray termination (it stops a ray when its transmittance falls
 below 1e-7), so a mapper's termination threshold (vtkVDLSVolumeMapper 0.99 by default,
 VTK's 1 - 1/255) shows as error against it.
@@ -124,7 +128,9 @@ import time
 import warnings
 
 import numpy as np
+import vtkmodules.vtkCommonCore
 from vtkmodules.util import numpy_support
+from vtkmodules.vtkRenderingCore import vtkAbstractMapper
 
 _INT_SCALING = {
     "uint8": 256.0 / 255.0,
@@ -225,8 +231,9 @@ class _Field:
     """Point scalars (and optional central differences) sampled in continuous index space
     (voxel i at coordinate i), trilinear or nearest, clamped to the edge voxels."""
 
-    def __init__(self, values, gradients, linear):
+    def __init__(self, values, gradients, linear, offset=0.0):
         self.dims = np.array(values.shape[::-1])  # nx, ny, nz
+        self.offset = offset  # cell data: voxel i at index coordinate i + 0.5
         chans = [values]
         if gradients:
             nz, ny, nx = values.shape
@@ -242,6 +249,7 @@ class _Field:
 
     def __call__(self, p):
         """p: (M, 3) index coordinates -> (M, C)."""
+        p = p - self.offset
         nx, ny, nz = self.dims
         if not self.linear:
             i = np.clip(np.floor(p + 0.5), 0, self.dims - 1).astype(np.int64)
@@ -289,11 +297,19 @@ class Scene:
         self.final_level = float(getattr(mapper, "GetFinalColorLevel", lambda: 0.5)())
         self.average_range = tuple(mapper.GetAverageIPScalarRange())
 
-        # Scalars, in data units, indexed [k, j, i].
+        # Scalars, in data units, indexed [k, j, i]: the array the mapper's scalar mode selects
+        # (point data, or cell data: one value per cell, at its centre).
         dims = image.GetDimensions()
-        scalars = image.GetPointData().GetScalars()
+        flag = vtkmodules.vtkCommonCore.reference(0)
+        scalars = vtkAbstractMapper.GetScalars(
+            image, mapper.GetScalarMode(), mapper.GetArrayAccessMode(), mapper.GetArrayId(),
+            mapper.GetArrayName(), flag)
+        if scalars is None:
+            scalars = image.GetPointData().GetScalars()
+        self.cell_data = int(flag) == 1
+        grid = [max(d - 1, 1) for d in dims] if self.cell_data else list(dims)
         raw = numpy_support.vtk_to_numpy(scalars)
-        values = raw.astype(np.float64).reshape(dims[2], dims[1], dims[0])
+        values = raw.astype(np.float64).reshape(grid[2], grid[1], grid[0])
         if vtk_integer_scaling and raw.dtype.name in _INT_SCALING:
             values = values * _INT_SCALING[raw.dtype.name]
         values[~np.isfinite(values)] = np.nan
@@ -337,7 +353,8 @@ class Scene:
         if interpolation is None:
             interpolation = "linear" if prop.GetInterpolationType() == 1 else "nearest"
         need_gradient = self.shade or self.gradient_opacity is not None
-        self.field = _Field(values, need_gradient, interpolation == "linear")
+        self.field = _Field(values, need_gradient, interpolation == "linear",
+                            offset=0.5 if self.cell_data else 0.0)
 
         # Geometry: index -> world -> clip, all in double.
         ext = image.GetExtent()

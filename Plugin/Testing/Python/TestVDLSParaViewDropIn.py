@@ -19,6 +19,7 @@ import subprocess
 import sys
 
 import vdls_plugin_testing as pt
+import vtk
 import vdls_testing as t
 from paraview import simple
 
@@ -95,6 +96,28 @@ lines = out.stdout.strip().splitlines()
 name = lines[-1] if lines else out.stderr[-300:]
 check(name == "vtkVDLSVolumeMapper",
       "VDLS_OVERRIDE_GPU_MAPPER=1 with the plugin loaded: vtkGPUVolumeRayCastMapper() is %s" % name)
+
+print("coloured by a cell array")
+
+
+def cell_picture(representation):
+    wavelet, view, display = pt.volume_scene(representation, cells=True)
+    name = "ParaViewDropIn.cells.%s.png" % representation.replace(" ", "")
+    image = t.read_png(pt.screenshot(view, os.path.join(pt.OUTPUT_DIR, name)))
+    mapper = display.GetClientSideObject().GetActiveRepresentation().GetActor().GetMapper()
+    mode = mapper.GetScalarMode()
+    cell_source = display.Input
+    for proxy in (display, view, cell_source, wavelet):
+        simple.Delete(proxy)
+    return image, mode
+
+
+(vdls_cells, mode), vtk_cells = cell_picture("VDLS Volume"), cell_picture("Volume")[0]
+p, q = t.psnr(vdls_cells, vtk_cells), t.psnr(vdls_cells, vdls_full)
+check(p >= VOLUME_PSNR and q < 50.0 and mode == vtk.VTK_SCALAR_MODE_USE_CELL_FIELD_DATA,
+      "'VDLS Volume' coloured by a cell array: %.2f dB from 'Volume' (>= %.0f), %.2f from the "
+      "point-data picture (< 50: the cell array is drawn), the mapper in cell field mode"
+      % (p, VOLUME_PSNR, q))
 
 print("ParaView's selection")
 

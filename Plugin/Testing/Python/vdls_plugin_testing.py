@@ -61,18 +61,21 @@ def key(table):
 
 # --- the "VDLS Volume" scene ---------------------------------------------------------------
 
-def volume_scene(representation="VDLS Volume", size=(400, 400)):
+def volume_scene(representation="VDLS Volume", size=(400, 400), cells=False):
     """A Wavelet (64^3, float) shown as `representation` with a banded opacity map and the
-    Jet colour map, oblique camera. Returns (source, view, display)."""
+    Jet colour map, oblique camera; with `cells`, its RTData as cell data (Point Data to Cell
+    Data) coloured by the cell array. Returns (source, view, display); the source is the
+    Wavelet (delete the display and view first)."""
     wavelet = simple.Wavelet(WholeExtent=WAVELET_EXTENT)
+    shown = simple.PointDatatoCellData(Input=wavelet) if cells else wavelet
     view = simple.CreateView("RenderView")
     view.ViewSize = list(size)
     view.OrientationAxesVisibility = 0
     if hasattr(view, "UseColorPaletteForBackground"):
         view.UseColorPaletteForBackground = 0
     view.Background = [0.32, 0.34, 0.43]
-    display = simple.Show(wavelet, view)
-    simple.ColorBy(display, ("POINTS", "RTData"))
+    display = simple.Show(shown, view)
+    simple.ColorBy(display, ("CELLS" if cells else "POINTS", "RTData"))
     display.SetRepresentationType(representation)
     lut = simple.GetColorTransferFunction("RTData")
     lut.ApplyPreset("Jet", True)

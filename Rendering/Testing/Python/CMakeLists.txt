@@ -24,3 +24,5 @@ vdls_add_python_test(VDLSRendering.TestVDLSImages
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSImages.py")
 vdls_add_python_test(VDLSRendering.TestVDLSTranslucent
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSTranslucent.py")
+vdls_add_python_test(VDLSRendering.TestVDLSCellData
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSCellData.py")

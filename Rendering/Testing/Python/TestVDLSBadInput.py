@@ -31,13 +31,13 @@ three.SetDimensions(8, 8, 8)
 three.AllocateScalars(vtk.VTK_FLOAT, 3)
 check(three, "components")
 
-cells = vtk.vtkImageData()
+cells = vtk.vtkImageData()  # cell scalars with a value per point, not per cell
 cells.SetDimensions(8, 8, 8)
 arr = vtk.vtkFloatArray()
-arr.SetNumberOfTuples(7 * 7 * 7)
+arr.SetNumberOfTuples(8 * 8 * 8)
 arr.Fill(1.0)
 cells.GetCellData().SetScalars(arr)
-check(cells, "Cell scalars")
+check(cells, "do not match the image's cells")
 
 check(vtk.vtkImageData(), "empty")
 
