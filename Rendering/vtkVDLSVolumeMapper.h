@@ -4,7 +4,7 @@
  *
  * A vtkGPUVolumeRayCastMapper (so code typed on that class, vtkSmartVolumeMapper through the
  * object-factory override, and ParaView take it) that is its own ray caster: no VTK volume
- * shader. Input: vtkImageData point scalars, one component (8-, 16-, 32-bit integers,
+ * shader. Input: vtkImageData point or cell scalars, one component (8-, 16-, 32-bit integers,
  * float, double). Every ray's samples are organised in layers: a ray set-up pass rasterizes
  * the proxy box into two float buffers, the layer sample texture (entry point) and the
  * delta vector texture (step and sample count); layer passes then evaluate LayersPerPass
@@ -36,8 +36,8 @@
  *
  * Settings of VTK's mapper, volume and property that it does not honour are reported once
  * per mapper and setting with a warning that names the setting and says what is drawn
- * instead (see the README's drop-in table); cell scalars, several components and
- * vtkMultiVolume are errors (nothing drawn).
+ * instead (see the README's drop-in table); several components and vtkMultiVolume are
+ * errors (nothing drawn). Point and cell scalars are drawn, as the scalar mode selects them.
  */
 #ifndef vtkVDLSVolumeMapper_h
 #define vtkVDLSVolumeMapper_h
