@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """vdls-render from Python: writes the generated head as NIfTI, renders it with three
 command lines through vdls.render.main (what the vdls-render launcher runs) and puts the
 three pictures side by side, each labelled with its command.

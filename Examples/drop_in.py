@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Drop-in: one scene written for vtkGPUVolumeRayCastMapper, rendered as written and with
 the class name swapped for vdls.vtkVDLSVolumeMapper, side by side with their difference.
 

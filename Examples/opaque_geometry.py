@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Opaque polygonal geometry inside a volume: a needle through the head and a ring that
 cuts through its skin, rendered with vdls.vtkVDLSVolumeMapper.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The paper's six post-shaded filters, each in VTK's terms, as a 3x2 montage.
 
     python3 six_filters.py [OUTPUT.png] [--size 256] [--shape 96]

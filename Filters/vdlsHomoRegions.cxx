@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vdlsHomoRegions.cxx
  * @brief  Implementation of the homo-region core (see vdlsHomoRegions.h).

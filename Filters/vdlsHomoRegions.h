@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vdlsHomoRegions.h
  * @brief  Homo-region extraction and visible-box queries (View Dependent Layer Sampling, 4.1).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkHomoRegionFilter
  * @brief   Finds the homo-regions of a scalar volume and emits their bounding boxes.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkPHomoRegionFilter
  * @brief   vtkHomoRegionFilter for image data partitioned over the ranks of a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # VDLS.so: the filter "HomoRegions" (vtkPHomoRegionFilter, correct under MPI) and the image
 # representation type "VDLS Volume" (vtkVDLSVolumeRepresentation, built here into the plugin).
 paraview_add_plugin(VDLS

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The pure-Python part of the package vdls, beside the wrapped modules.
 set(vdls_python_files
   __init__.py

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vdlsBrickMap.h
  * @brief  Min-max bricks for skipping empty space inside a ray (no GL).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vdlsFloatTexture.h
  * @brief  Float textures as the mapper's passes use them: render targets and lookup tables.

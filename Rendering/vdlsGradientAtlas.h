@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vdlsGradientAtlas.h
  * @brief  The visible bricks of a volume, value and gradient per texel, packed (no GL).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vdlsRayFrame.h
  * @brief  The view-dependent geometry of one VDLS frame, computed on the CPU in double.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vdlsReduction.h
  * @brief  Interactive reduction (AutoAdjustSampleDistances): how coarse the next frame is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vdlsScreenQuadtree.h
  * @brief  The paper's dynamic screen quadtree (§4.2), on the CPU, without GL.

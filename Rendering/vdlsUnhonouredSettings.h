@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vdlsUnhonouredSettings.h
  * @brief  The settings of a vtkGPUVolumeRayCastMapper scene that vtkVDLSVolumeMapper does

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vdlsVolumeClip.h
  * @brief  Clipping planes and cropping regions of one frame, in the volume's index space.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkVDLSGradientAtlasTexture
  * @brief   The visible bricks, value and gradient per texel, as 3D textures (see

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkVDLSImageTarget
  * @brief   RenderToImage: the colour and depth images the mapper draws instead of the

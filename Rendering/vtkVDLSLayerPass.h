@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkVDLSLayerPass
  * @brief   VDLS layer passes and the resolve into the render window.

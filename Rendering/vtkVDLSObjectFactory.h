@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkVDLSObjectFactory
  * @brief   Object factory whose one override makes vtkGPUVolumeRayCastMapper::New() return

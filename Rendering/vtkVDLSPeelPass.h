@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkVDLSPeelPass
  * @brief   VDLS inside VTK's dual depth peeling (vtkDualDepthPeelingPass with

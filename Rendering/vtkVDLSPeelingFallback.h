@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkVDLSPeelingFallback
  * @brief   Draws a volume after the translucent geometry where VTK's dual depth peeling

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkVDLSRaySetupPass
  * @brief   VDLS ray set-up: rasterizes the proxy box into the two view-dependent buffers.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkVDLSTransferFunctionTable
  * @brief   Samples a volume property's colour and opacity functions into an RGBA table.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkVDLSVolumeMapper
  * @brief   Volume ray casting by View Dependent Layer Sampling (Chen, Peng, Bao 2006).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkVDLSVolumeTexture
  * @brief   The scalar volume as a 3D texture, uploaded once per change of the data.

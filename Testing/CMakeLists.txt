@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Project-wide tests: Python tests run by /usr/bin/python3 against the build tree, the
 # install-and-reuse test, and the formatting check. Module tests live in <module>/Testing.
 

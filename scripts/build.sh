@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Configures (once) and builds VDLS in ./build with Ninja against ParaView 5.11's VTK.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs the Debian packages VDLS needs, if any is missing. Root installs them; anyone else
 # gets the sudo line to run. Sourced by setup.sh and test.sh; safe to run on its own.
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Formats the project's C++ sources in place with .clang-format.
 set -euo pipefail
 cd "$(dirname "$0")/.."

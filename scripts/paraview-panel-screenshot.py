@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """ParaView GUI start-up script of paraview-panel-screenshot.sh: loads the plugin named by
 VDLS_PLUGIN and shows a wavelet as VDLS_SCREENSHOT_REPRESENTATION ("VDLS Volume"), coloured
 by RTData."""

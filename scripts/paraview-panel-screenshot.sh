@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Screenshot of the ParaView GUI (the whole window) showing a wavelet as "VDLS Volume", with
 # its properties panel scrolled to ParaView's "Volume Rendering" group and the plugin's
 # "VDLS Volume" group below it (advanced properties on), for the documentation.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Quick start, step 1: install what is missing, configure, build, and run the main job.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

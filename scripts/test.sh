@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Quick start, step 2: build if needed and run the whole test suite offscreen (own Xvfb).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

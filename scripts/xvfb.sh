@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Runs a command under a private Xvfb (started with -noreset, stopped afterwards), unless
 # DISPLAY already names a working server. Exits with the command's status.
 set -uo pipefail

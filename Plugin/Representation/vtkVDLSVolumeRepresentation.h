@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @class   vtkVDLSVolumeRepresentation
  * @brief   ParaView's image volume representation drawn by vtkVDLSVolumeMapper.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Plugin tests: pvpython (one rank) and `mpiexec -n 2 pvbatch --mpi` (two ranks) load VDLS.so
 # and check the "HomoRegions" filter against vdls.vtkHomoRegionFilter and the "VDLS Volume"
 # representation against its baseline and against the serial picture. Each test runs under

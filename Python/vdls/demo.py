@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The main job: render a generated CT-like head with the VDLS mapper, side by side with
 vtkGPUVolumeRayCastMapper, and print speed, samples/s and PSNR.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Generated volumes for demos, tests and benchmarks: no data files needed.
 
 Every function returns a ``vtkImageData`` with one point-scalar array named ``scalars``.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Pictures for examples and documents: a window's pixels as numpy, text labels on panels,
 montages written as PNG, and the PSNR between two pictures.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """vdls-render: render a volume file offscreen into a PNG with the VDLS mapper.
 
     vdls-render head.vti                          # composite, ct-head preset, head.png

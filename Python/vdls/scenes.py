@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Ready-made scenes: a volume, transfer functions for each of the paper's six filters,
 and a window, so that examples, tests and benchmarks render the same things.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Checks volume files before VTK's readers see them, and reads SLC files itself.
 
 VTK's readers trust their headers: a MetaImage header that declares 100000^3 voxels makes

@@ -1,4 +1,5 @@
 //VTK::System::Dec
+// SPDX-License-Identifier: BSD-3-Clause
 //VDLS::Defines
 //VTK::Output::Dec
 // VDLS layer pass: each fragment is one ray; it evaluates the layers

@@ -1,4 +1,5 @@
 //VTK::System::Dec
+// SPDX-License-Identifier: BSD-3-Clause
 //VDLS::Defines
 //VTK::Output::Dec
 // VDLS in VTK's dual depth peeling, output pass: drawn with the proxy box into the peeling

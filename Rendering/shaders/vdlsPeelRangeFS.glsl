@@ -1,4 +1,5 @@
 //VTK::System::Dec
+// SPDX-License-Identifier: BSD-3-Clause
 //VDLS::Defines
 //VTK::Output::Dec
 // VDLS in VTK's dual depth peeling, range pass: per ray, the window-depth intervals of the

@@ -1,4 +1,5 @@
 //VTK::System::Dec
+// SPDX-License-Identifier: BSD-3-Clause
 //VDLS::Defines
 //VTK::Output::Dec
 // VDLS ray set-up, fragment stage: one fragment per ray, drawn for the back faces of the

@@ -1,4 +1,5 @@
 //VTK::System::Dec
+// SPDX-License-Identifier: BSD-3-Clause
 //VDLS::Defines
 //VTK::Output::Dec
 // VDLS resolve: turns the accumulated layers into a premultiplied colour, which is blended

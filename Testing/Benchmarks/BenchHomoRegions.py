@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Benchmark: vtkHomoRegionFilter against a scipy per-bucket brute force.
 
 A benchmark command, not a test. For every volume it times, in one run,

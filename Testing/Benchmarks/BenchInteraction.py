@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Interaction benchmark: frame time and error at rest and while interacting at 10 fps, VDLS
 beside vtkOpenGLGPUVolumeRayCastMapper (issue #12).
 

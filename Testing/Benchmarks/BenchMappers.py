@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Benchmark: vtkVDLSVolumeMapper against VTK's volume mappers (the paper's Table 2, Figs. 7-8).
 
 A benchmark command, not a test. In one run, for every scene it renders, frame by frame and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Speed against accuracy: sweeps every knob of vtkVDLSVolumeMapper that buys speed and
 records, for each setting, the frame time and the error against a converged CPU reference
 (Testing/Python/vdls_reference.py, float64), beside vtkGPUVolumeRayCastMapper's

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The MNI152 ICBM 2009a nonlinear symmetric 1 mm T1 template, out of the nilearn wheel from
 PyPI (the file behind nilearn.datasets.load_mni152_template()), for the benchmarks. The wheel
 is downloaded once into a cache folder with pip and the template extracted from it.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Fails when any of the project's C++ sources differs from what clang-format makes of it.
 file(GLOB_RECURSE sources
   "${SOURCE_DIR}/Filters/*.h" "${SOURCE_DIR}/Filters/*.cxx"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs the build tree into a scratch prefix, then configures, builds and runs a
 # downstream project against it, and imports the installed Python package.
 set(prefix "${VDLS_BINARY_DIR}/Testing/Temporary/install-prefix")

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The main job runs end to end on a small phantom and writes a picture that is not blank."""
 import os
 import sys

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Every Python example in Examples/ runs (small sizes) in a scratch directory and writes a
 picture of the expected size that is not blank, under its default name.
 

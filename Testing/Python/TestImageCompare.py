@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The comparison helper passes on the right baseline, and fails, writing the test and
 difference images, on a broken or a missing one."""
 import os

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """`import vtk, vdls` works with /usr/bin/python3 and the classes work with vtk objects."""
 import vtk
 import vdls

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """vdls-render on damaged files (issue #17): a seeded corpus of mutations of every format it
 reads, each run through the launcher in a subprocess with a timeout. Every run ends either
 in a picture (exit 0 and a PNG) or in exit status 2 with exactly one line

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The vdls-render launcher, end to end: one phantom written in every format VTK 9.2 reads
 renders to the same picture; the progress and result lines; the default output name;
 --frames; the GPU and fixed-point mappers; and the exit status and message of bad input.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """An independent brute force for homo-regions: per-bucket connected-component labelling
 with scipy.ndimage (6-connectivity), for tests and the benchmark."""
 

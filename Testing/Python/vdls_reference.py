@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """A CPU reference renderer in float64 for the volume rendering integral that
 vtkVDLSVolumeMapper (and vtkGPUVolumeRayCastMapper) evaluate, for tests.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Test helpers: capture a render window, compare against a baseline with an explicit
 threshold, save the test image and a difference image on failure, and PSNR.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 vtk_add_test_cxx(VDLSFiltersCxxTests tests
   NO_VALID
   TestHomoRegionFilter.cxx)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // vtkHomoRegionFilter on volumes with known regions: field data, geometry, Buckets mode,
 // progress, the visible-box query, and clear errors for bad input.
 #include "vtkCallbackCommand.h"

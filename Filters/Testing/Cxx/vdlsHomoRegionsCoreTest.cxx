@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /**
  * @file   vdlsHomoRegionsCoreTest.cxx
  * @brief  Standalone test of the homo-region core (vdlsHomoRegions.h); no test framework.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 vdls_add_python_test(VDLSFilters.TestHomoRegionBruteForce
   "${CMAKE_CURRENT_SOURCE_DIR}/TestHomoRegionBruteForce.py")
 vdls_add_python_test(VDLSFilters.TestHomoRegionBadInput

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """vtkHomoRegionFilter given images whose extent does not match their scalars, absurd
 extents, and scalars it cannot hold: a VTK error (ErrorEvent) and no output, never a crash
 or regions computed from memory past the array."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """vtkHomoRegionFilter against an independent brute force (scipy per-bucket labelling),
 region by region: bucket, extent, voxel count and value range, on generated volumes of
 every scalar type, non-zero extent starts, anisotropic spacing, constant, one-voxel and

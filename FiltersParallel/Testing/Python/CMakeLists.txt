@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # vtkPHomoRegionFilter with plain VTK pipelines on 1 and 4 ranks: pvbatch --symmetric is the
 # MPI-enabled Python at hand (every rank runs the script). Rank layouts that 2 ranks do not
 # reach (splits along x and y, empty pieces, ghost arrays, every rank holding the whole

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """vtkPHomoRegionFilter on every rank of the global controller (pvbatch --mpi --symmetric)
 against vtkHomoRegionFilter on the whole volume, on rank 0: the same regions in the same
 order (bucket, extent, voxel count, value range), the same ComputeVisibleBoxes() answer, and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The plugin's "HomoRegions" filter (Homo-Region Boxes) against vdls.vtkHomoRegionFilter.
 
 Run by pvpython (one rank) or by `mpiexec -n N pvbatch --mpi` (N ranks: ParaView splits

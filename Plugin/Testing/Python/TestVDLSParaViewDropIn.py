@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """ParaView with VDLS as a drop-in (pvpython):
 
 - "VDLS Volume" honours the representation's crop box (Cropping, CroppingOrigin,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """ParaView's "Volume Rendering" controls for "VDLS Volume" (pvpython, builtin session).
 
 Panel: the properties panel (pqProxyWidget) puts each property of a display in the last

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The "VDLS Volume" representation of image data.
 
 Serial (pvpython): "VDLS Volume" is offered for image data, renders with

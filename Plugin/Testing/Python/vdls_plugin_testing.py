@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Helpers of the plugin tests (pvpython, or pvbatch under mpiexec): load VDLS.so, read the
 homo-region field data, and build the "VDLS Volume" test scene.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 vtk_add_test_cxx(VDLSRenderingCxxTests tests
   TestVTKVolumeBaseline.cxx
   TestVDLSTransferFunctionTable.cxx,NO_VALID

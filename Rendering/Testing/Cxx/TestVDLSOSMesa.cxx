@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // vtkVDLSVolumeMapper in an OSMesa context with no X server, held against the same scene in
 // an X window. One executable, three modes:
 //

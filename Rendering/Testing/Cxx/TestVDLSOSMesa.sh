@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # ctest driver of VDLSRendering-TestVDLSOSMesa: renders the scene of TestVDLSOSMesa.cxx in an
 # OSMesa context with DISPLAY unset, then in an X window (the suite's Xvfb, or a private one
 # via xvfb.sh), and fails unless the two images agree within the RMS threshold.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The GL-free algorithms of the mapper: the screen quadtree, the ray frame geometry and the
 // gradient atlas.
 #include "vdlsGradientAtlas.h"

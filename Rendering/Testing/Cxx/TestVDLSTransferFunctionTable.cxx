@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Checks the classification table against independent evaluations of the functions and of
 // VTK's opacity correction formula.
 #include "vtkColorTransferFunction.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Regression image of the phantom rendered by VTK's own GPU ray caster: the reference that
 // the VDLS mapper's images are held against, and a check of the baseline machinery itself.
 #include "vdlsTestPhantom.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /* Preloaded by TestVDLSOSMesa in its --osmesa mode (LD_PRELOAD, together with libOSMesa).
  *
  * VTK 9.2 loads every OpenGL function past 1.1 with GLEW, and Debian's GLEW is the GLX

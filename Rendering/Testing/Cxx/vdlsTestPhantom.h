@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A small CT-like phantom for the C++ tests: an ellipsoidal "skull" shell around soft tissue
 // with two dense inclusions, as unsigned char. Generated, so tests need no data files. And
 // the shaded transfer functions the tests show it with.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 vdls_add_python_test(VDLSRendering.TestVDLSScenes
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSScenes.py" TIMEOUT 600)
 vdls_add_python_test(VDLSRendering.TestVDLSDropIn

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Each acceleration (homo-region space leaping, brick skipping, screen quadtree, early ray
 termination) saves work, as the statistics show, and turning it off changes the image by less than the
 quality tolerance. Precomputed gradients are as accurate as gradients on the fly against

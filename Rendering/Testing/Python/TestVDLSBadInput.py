@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Bad input gives a clear VTK error and draws nothing: no crash, no garbage."""
 
 import numpy as np

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Cell data, as vtkGPUVolumeRayCastMapper draws it: the scalar mode selecting the cell
 scalars (UseCellData) or a cell array by name or by index (UseCellFieldData,
 SelectScalarArray), one value per cell at its centre, nearest (constant over each cell) or

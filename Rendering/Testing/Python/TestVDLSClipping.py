@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Clipping planes and cropping, as a scene written for vtkGPUVolumeRayCastMapper uses them:
 the same picture as VTK's (PSNR >= 40 dB), or, where they differ more, a picture closer than
 VTK's to the float64 reference (vdls_reference at an eighth of the sample distance: the

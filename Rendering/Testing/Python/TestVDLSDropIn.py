@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """A scene written for vtkGPUVolumeRayCastMapper, with only the class name swapped, gives
 the same picture: the drop-in promise, in the default settings a user gets."""
 

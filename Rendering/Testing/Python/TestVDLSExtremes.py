@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """vtkVDLSVolumeMapper at the extremes: scale, far origins, anisotropy, slabs, tiny sample
 distances, non-finite scalars, degenerate transfer functions, windows and cameras, rays
 along faces and through corners, and volumes beyond the 3D texture limit. Each check prints

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """What else VTK's GPU mapper draws or reports: the slice blend mode (a vtkPlane as the
 volume property's slice function), RenderToImage's colour and depth images, the NATIVE range
 types, the interactive reduction from the renderer's time budget (AutoAdjustSampleDistances,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Lights as VTK draws them: positional and spot lights (attenuation, cone, exponent), light
 colours and intensities, scene lights, vtkLightKit (ParaView's default lights), ten lights,
 one- and two-sided lighting, the lights' ambient colours, composite and shaded iso-surface.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The opt-in object-factory override: vtkGPUVolumeRayCastMapper.New() gives a VDLS mapper,
 so vtkSmartVolumeMapper renders through VDLS without a code change (in its GPU render mode,
 with VDLS's picture to the pixel; its GPU mapper is not reachable from Python), and undoing

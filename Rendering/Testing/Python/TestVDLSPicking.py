@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Picking and selection see the volume as they see it with vtkGPUVolumeRayCastMapper:
 vtkPropPicker at five pixels (the volume, geometry in front of it, the background, the
 volume's transparent corner, its edge), a hardware cell selection of a volume and a sphere

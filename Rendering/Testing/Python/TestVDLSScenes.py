@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Baseline images of vtkVDLSVolumeMapper for every blend mode, perspective and parallel,
 the camera inside the volume, opaque geometry in the scene, and every scalar type, each
 also held against vtkGPUVolumeRayCastMapper rendering the same scene in this process."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """No setting is ignored in silence: each setting of vtkGPUVolumeRayCastMapper, vtkVolumeMapper,
 vtkVolumeProperty and the renderer that vtkVDLSVolumeMapper does not honour gives one warning
 that names it (and says what is drawn instead), once per mapper and setting; the settings

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Only what a scene needs is redone: an unchanged volume is not re-uploaded, a
 transfer-function edit rebuilds only the tables (and the gradient atlas only when the visible
 bricks change), a camera move redoes only the ray set-up; only the volume texture the passes

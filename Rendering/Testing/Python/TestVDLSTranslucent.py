@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Translucent geometry with the renderer's UseDepthPeelingForVolumes on (3D medical viewers
 and ParaView's default view turn it on): VTK's dual depth peeling draws volumes inside its
 peels. VDLS takes part in it as vtkGPUVolumeRayCastMapper does (vtkVDLSPeelPass: in each
@@ -24,10 +25,18 @@ B = IMAGE.GetBounds()
 CENTRE = [0.5 * (B[0] + B[1]), 0.5 * (B[2] + B[3]), 0.5 * (B[4] + B[5])]
 
 
-def picture(mapper_class, peel, where, blend="composite"):
+def picture(mapper_class, peel, where, blend="composite", right_half=False):
     mapper = mapper_class()
     messages = t.collect_messages(mapper, "WarningEvent", "ErrorEvent")
     win, ren, vol = scenes.make_scene(mapper, IMAGE, blend=blend, size=96)
+    if right_half:
+        # The peeled renderer in the right half of the window, another one in the left half.
+        win.SetSize(192, 96)
+        ren.SetViewport(0.5, 0.0, 1.0, 1.0)
+        left = vtk.vtkRenderer()
+        left.SetViewport(0.0, 0.0, 0.5, 1.0)
+        left.SetBackground(0.3, 0.2, 0.1)
+        win.AddRenderer(left)
     if where == "around part of":
         # A closed surface: two layers per pixel, the volume inside it peeled between them.
         source = vtk.vtkSphereSource()
@@ -77,6 +86,13 @@ for where in ("in front of", "through", "behind", "around part of"):
     if where in ("in front of", "around part of"):
         check(p_order < 40.0, "... and not the picture without peeling (%.1f dB, < 40): the "
               "plane is composited with the volume in depth order" % p_order)
+
+print("a peeled renderer that is not at the window's origin")
+ours = picture(vdls.vtkVDLSVolumeMapper, True, "around part of", right_half=True)[1]
+theirs = picture(vtk.vtkGPUVolumeRayCastMapper, True, "around part of", right_half=True)[1]
+p = t.psnr(ours, theirs)
+check(p >= 45.0, "the right half of the window, a sphere around part of the volume: %.1f dB "
+      "from VTK's (>= 45; the peeling's scissor box was left on the left half once)" % p)
 
 print("a blend mode that cannot take part: drawn after the translucent geometry")
 first, second, messages, setting, mapper = picture(vdls.vtkVDLSVolumeMapper, True, "through",

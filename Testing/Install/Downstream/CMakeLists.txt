@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A tiny application that uses an installed VDLS, as a user's project would.
 cmake_minimum_required(VERSION 3.16)
 project(VDLSDownstream LANGUAGES C CXX)

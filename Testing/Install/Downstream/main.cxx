@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Links both VDLS libraries from an installed tree and runs the homo-region filter.
 #include "vtkHomoRegionFilter.h"
 #include "vtkImageData.h"
