@@ -547,13 +547,11 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
   state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   if (depthImage)
   {
-    glDisablei(GL_BLEND, 1); // the depth is written, not blended
+    // RenderToImage, as VTK's mapper: the premultiplied colour and the depth written as they
+    // are over the volume's box (transparent white outside it), not blended.
+    state->vtkglDisable(GL_BLEND);
   }
   proxy->DrawProxy(p);
-  if (depthImage)
-  {
-    glEnablei(GL_BLEND, 1); // as the state cache knows it
-  }
   this->Accumulation->Deactivate();
   this->Current.ColorTable->Deactivate();
   if (picked)

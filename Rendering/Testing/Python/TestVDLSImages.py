@@ -93,12 +93,16 @@ theirs_mapper, theirs_win, theirs_ren, _ = make(vtk.vtkGPUVolumeRayCastMapper, b
 theirs_win.Render()
 theirs_window_picture = picture(theirs_win)
 vtk_color, vtk_depth, vtk_type = images(theirs_mapper, theirs_win)
-p_self = R.psnr(color[..., :3].astype(float), window_picture)
-p_vtk_self = R.psnr(vtk_color[..., :3].astype(float), theirs_window_picture)
-check(color.shape == (SIZE, SIZE, 4) and color.dtype == np.uint8 and p_self >= 60.0,
-      "the colour image is RGBA bytes, the window's picture over white: %.1f dB (>= 60; VTK's "
-      "own colour image is %.1f dB from its window's picture, see the README)"
-      % (p_self, p_vtk_self))
+# The colour image holds the premultiplied colour over the volume's box (transparent white
+# outside it, as VTK documents): composited over white it is the window's picture.
+over_white = np.clip(color[..., :3].astype(float) + (255.0 - color[..., 3:4]), 0, 255)
+p_self = R.psnr(over_white, window_picture)
+p_vtk = R.psnr(color.astype(float), vtk_color.astype(float))
+check(color.shape == (SIZE, SIZE, 4) and color.dtype == np.uint8 and p_self >= 50.0 and
+      p_vtk >= 40.0,
+      "the colour image: RGBA bytes, premultiplied; composited over white it is the window's "
+      "picture (%.1f dB, >= 50); %.1f dB from VTK's colour image, RGBA (>= 40)"
+      % (p_self, p_vtk))
 check(bool(np.all(color[..., 3][depth >= 1.0] == 0)) and color[..., 3].max() > 200,
       "its alpha is the volume's opacity, 0 where no sample shows")
 both = (depth < 1.0) & (vtk_depth < 1.0)
