@@ -64,7 +64,7 @@ from vtkmodules.util.vtkConstants import VTK_OBJECT  # noqa: E402
 import vdls  # noqa: E402
 from vdls import phantoms, scenes  # noqa: E402
 import vdls_testing  # noqa: E402
-from BenchMappers import gl_renderer_string  # noqa: E402 (beside this script)
+from BenchMappers import gl_renderer_string, timed_render  # noqa: E402 (beside this script)
 
 STILL_RATE = 0.0001  # VTK's vtkRenderWindowInteractor StillUpdateRate
 MAPPERS = ("vdls", "vtk-gpu")
@@ -150,12 +150,7 @@ class View:
 
     def render(self, camera, rate):
         self.window.SetDesiredUpdateRate(rate)
-        self.renderer.GetActiveCamera().DeepCopy(camera)
-        self.renderer.ResetCameraClippingRange()
-        t0 = time.perf_counter()
-        self.window.Render()
-        self.window.WaitForCompletion()
-        return time.perf_counter() - t0
+        return timed_render(self.window, self.renderer, camera)
 
     def drawn_with(self):
         """(image sample distance, sample distance, mapper's own time) of the last frame."""

@@ -314,12 +314,7 @@ class View:
         self.images = []
 
     def render(self, camera):
-        self.renderer.GetActiveCamera().DeepCopy(camera)
-        self.renderer.ResetCameraClippingRange()
-        t0 = time.perf_counter()
-        self.window.Render()
-        self.window.WaitForCompletion()
-        return time.perf_counter() - t0
+        return timed_render(self.window, self.renderer, camera)
 
     def grab(self):
         """The colour buffer of the last render, without rendering again (rows, cols, 3)."""
@@ -897,6 +892,16 @@ def make_plots(results, sweeps, out_dir):
         plt.close(fig)
         written.append(path)
     return written
+
+
+def timed_render(window, renderer, camera):
+    """Seconds of one frame of `window` with `renderer` at `camera`, to completion."""
+    renderer.GetActiveCamera().DeepCopy(camera)
+    renderer.ResetCameraClippingRange()
+    t0 = time.perf_counter()
+    window.Render()
+    window.WaitForCompletion()
+    return time.perf_counter() - t0
 
 
 def gl_renderer_string():
