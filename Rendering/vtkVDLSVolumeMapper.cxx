@@ -228,7 +228,9 @@ struct vtkVDLSVolumeMapper::Frame
   int Layers = 0;
   vtkVDLSLayerPass::Settings Settings;
   bool CellData = false; ///< the scalars are cell data: one value per cell, at its centre
-  int PeelStage = 0;     ///< vtkVDLSPeelPass::Stage, inside depth peeling
+  double FullImageSampleDistance = 1.0;        ///< ImageSampleDistance (1 if not positive)
+  vdls::Reduction Reduction;                   ///< this frame's interactive reduction
+  int PeelStage = 0;                           ///< vtkVDLSPeelPass::Stage, inside depth peeling
   vtkOpenGLRenderPass* PeelingPass = nullptr;  ///< the dual depth peeling pass
   vtkVDLSImageTarget* ResolveTarget = nullptr; ///< resolve here instead of the framebuffer
 };
@@ -957,11 +959,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (f.Layers > 0 && f.PeelStage == 0 && !selector)
   {
     // What this frame cost, for the next frame's choice (drawn frames only).
-    vdls::Reduction drawn;
-    drawn.ImageSampleDistance = this->ImageSampleDistanceLastRender;
-    drawn.SampleDistanceFactor = this->SampleDistanceFactorLastRender;
-    this->Timing->Update(
-      this->TimeToDraw, drawn, this->ImageSampleDistance > 0.0f ? this->ImageSampleDistance : 1.0);
+    this->Timing->Update(this->TimeToDraw, f.Reduction, f.FullImageSampleDistance);
   }
   this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
 }
@@ -1080,7 +1078,8 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   }
   // Interaction: the renderer's time budget for the volume decides how coarse this frame is.
   const double isd = this->ImageSampleDistance > 0.0f ? this->ImageSampleDistance : 1.0;
-  vdls::Reduction reduction;
+  f.FullImageSampleDistance = isd;
+  vdls::Reduction& reduction = f.Reduction;
   reduction.ImageSampleDistance = isd;
   if (this->AutoAdjustSampleDistances && f.PeelStage == 0)
   {
@@ -1088,7 +1087,6 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
       this->MinimumImageSampleDistance, this->MaximumImageSampleDistance);
   }
   this->ImageSampleDistanceLastRender = reduction.ImageSampleDistance;
-  this->SampleDistanceFactorLastRender = reduction.SampleDistanceFactor;
   f.SampleDistance *= reduction.SampleDistanceFactor;
   this->SampleDistanceLastRender = f.SampleDistance;
   if (!this->UpdateTables(f.Context, vol, f.SampleDistance))
@@ -1273,8 +1271,6 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   s.RegionFlags = f.Clip.RegionFlags;
   // (The bricks and the atlas are built over point scalars: cell data goes without them.)
   s.CellData = f.CellData;
-  s.Occupancy = nullptr;
-  s.Pages = s.Atlas = nullptr;
   if (this->BrickSkipping && blend == vtkVDLSLayerPass::COMPOSITE && !f.CellData)
   {
     s.Occupancy = this->UpdateOccupancy(f.Context, f.Scalars, f.Dims, f.ValueScale);
@@ -1604,17 +1600,22 @@ void vtkVDLSVolumeMapper::DrawPeelStage(vtkRenderer* ren, vtkVolume* vol, Frame&
     vdlsErrorOnce("Depth peeling: the depth-interval pass failed (shader or float target).");
     return;
   }
+  // The accelerations, shading and output do not depend on the rays: once for both casts.
+  if (!this->SetUpAccelerations(f))
+  {
+    return;
+  }
+  this->SetUpShading(ren, f);
+  this->SetUpOutput(nullptr, f);
   // VTK's cast over each interval (the back one only before alpha blending).
   for (int half = 0; half < 2; ++half)
   {
     f.ResolveTarget = this->Peel->GetTarget(half);
     this->RaySetup->SetDepthRange(this->Peel->GetRanges(), half);
-    const bool cast = (stage != vtkVDLSPeelPass::ALPHA_BLENDING || half == 0) &&
-      this->SetUpRays(ren, f) && this->SetUpAccelerations(f);
+    const bool cast =
+      (stage != vtkVDLSPeelPass::ALPHA_BLENDING || half == 0) && this->SetUpRays(ren, f);
     if (cast)
     {
-      this->SetUpShading(ren, f);
-      this->SetUpOutput(nullptr, f);
       this->DrawLayerPasses(f);
     }
     else if (f.ResolveTarget->Begin(f.Context, f.Viewport[2], f.Viewport[3], 0))
@@ -1735,36 +1736,42 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
     ? this->Layers->CountEvaluatedSamples(rect.data())
     : -1.0; // the second target holds the picked layers
   this->NumberOfSamplesLastRender = counted >= 0.0 ? counted : scheduled;
+  // Into an image instead of the framebuffer: a depth-peeling cast's premultiplied colour
+  // (for vtkVDLSPeelPass::Output(), the viewport's size), or RenderToImage's images (the
+  // rays' grid).
+  vtkVDLSImageTarget* target = nullptr;
+  int size[2] = { f.Width, f.Height };
+  int depthType = 0;
   if (f.ResolveTarget)
   {
-    // Depth peeling: one cast's premultiplied colour, for vtkVDLSPeelPass::Output().
-    const int whole[4] = { 0, 0, f.Viewport[2], f.Viewport[3] };
-    if (!f.ResolveTarget->Begin(f.Context, whole[2], whole[3], 0))
-    {
-      vdlsErrorOnce("Depth peeling: cannot make the float targets of the ray casts.");
-      return;
-    }
-    this->Layers->Resolve(whole, this->RaySetup);
-    f.ResolveTarget->End();
+    target = f.ResolveTarget;
+    size[0] = f.Viewport[2];
+    size[1] = f.Viewport[3];
   }
   else if (s.DepthImage)
   {
-    int type = this->DepthImageScalarType;
-    if (type != VTK_FLOAT && type != VTK_UNSIGNED_SHORT && type != VTK_UNSIGNED_CHAR)
+    target = this->ImageTarget;
+    depthType = this->DepthImageScalarType;
+    if (depthType != VTK_FLOAT && depthType != VTK_UNSIGNED_SHORT && depthType != VTK_UNSIGNED_CHAR)
     {
       this->WarnOnce("DepthImageScalarType",
-        "DepthImageScalarType " + std::to_string(type) +
+        "DepthImageScalarType " + std::to_string(depthType) +
           " is not float, unsigned short or unsigned char: the depth image is float.");
-      type = VTK_FLOAT;
+      depthType = VTK_FLOAT;
     }
-    if (!this->ImageTarget->Begin(f.Context, f.Width, f.Height, type))
+  }
+  if (target)
+  {
+    if (!target->Begin(f.Context, size[0], size[1], depthType))
     {
-      vdlsErrorOnce("RenderToImage: cannot make the colour and depth images.");
+      vdlsErrorOnce("Cannot make the " << (depthType ? "colour and depth images of RenderToImage"
+                                                     : "float targets of depth peeling")
+                                       << ".");
       return;
     }
-    const int whole[4] = { 0, 0, f.Width, f.Height };
+    const int whole[4] = { 0, 0, size[0], size[1] };
     this->Layers->Resolve(whole, this->RaySetup);
-    this->ImageTarget->End();
+    target->End();
   }
   else
   {

@@ -406,7 +406,6 @@ protected:
 
   double SampleDistanceLastRender = 0;
   double ImageSampleDistanceLastRender = 1;
-  double SampleDistanceFactorLastRender = 1;
   std::unique_ptr<vdls::ReductionModel> Timing; ///< frame times, for the interactive reduction
   int LayersPerPass = 128;
   int TraversalOrder = FRONT_TO_BACK;
