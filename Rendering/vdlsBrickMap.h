@@ -33,9 +33,12 @@ struct BrickMap
   std::vector<double> Min; ///< per brick, x fastest; +inf for a brick without finite voxel
   std::vector<double> Max; ///< per brick; -inf for a brick without finite voxel
 
-  /** Fills Min and Max from `data` (dims[0] x dims[1] x dims[2], x fastest). */
+  /**
+   * Fills Min and Max from `data` (dims[0] x dims[1] x dims[2], x fastest), reading every
+   * `stride`-th value (one component of interleaved tuples: pass data + component).
+   */
   template <typename T>
-  void Compute(const T* data, const int dims[3], int brickSize);
+  void Compute(const T* data, const int dims[3], int brickSize, int stride = 1);
 
   /**
    * One byte per brick (x fastest): 255 where `visible(min, max)` is true, 0 where the brick
@@ -45,7 +48,7 @@ struct BrickMap
 };
 
 template <typename T>
-void BrickMap::Compute(const T* data, const int dims[3], int brickSize)
+void BrickMap::Compute(const T* data, const int dims[3], int brickSize, int stride)
 {
   this->BrickSize = std::max(1, brickSize);
   const int b = this->BrickSize;
@@ -63,10 +66,10 @@ void BrickMap::Compute(const T* data, const int dims[3], int brickSize)
     for (int j = 0; j < dims[1]; ++j)
     {
       const int bj1 = j / b, bj0 = (j % b == 0 && j > 0) ? bj1 - 1 : bj1;
-      const T* row = data + (static_cast<size_t>(k) * dims[1] + j) * dims[0];
+      const T* row = data + (static_cast<size_t>(k) * dims[1] + j) * dims[0] * stride;
       for (int i = 0; i < dims[0]; ++i)
       {
-        const double v = static_cast<double>(row[i]);
+        const double v = static_cast<double>(row[static_cast<size_t>(i) * stride]);
         if (!std::isfinite(v))
         {
           continue;

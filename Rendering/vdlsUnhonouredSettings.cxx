@@ -23,23 +23,6 @@ std::vector<UnhonouredSetting> FindUnhonouredSettings(
       "UseDepthPass is not supported: the volume is drawn without the depth pass (its depth "
       "pass contour values are not used)." });
   }
-  if (mapper->GetMaskInput())
-  {
-    out.push_back({ "MaskInput",
-      "MaskInput is not supported (masks and label maps: MaskType, MaskBlendFactor and the "
-      "property's label functions): the volume is drawn unmasked." });
-  }
-  if (mapper->GetTransfer2DYAxisArray() && mapper->GetTransfer2DYAxisArray()[0])
-  {
-    out.push_back({ "Transfer2DYAxisArray",
-      "Transfer2DYAxisArray is not supported: the 2D transfer function is not drawn." });
-  }
-  if (prop->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D)
-  {
-    out.push_back({ "TransferFunctionMode",
-      "TransferFunctionMode 2D is not supported: the volume is drawn with the 1D colour and "
-      "scalar opacity functions." });
-  }
   if (prop->GetShade(0) &&
     (mapper->GetGlobalIlluminationReach() != 0.0f ||
       mapper->GetVolumetricScatteringBlending() != 0.0f || prop->GetScatteringAnisotropy() != 0.0f))

@@ -19,6 +19,7 @@
 #include "vdlsLayerPassFS.h"
 #include "vdlsProxyVS.h"
 #include "vdlsResolveFS.h"
+#include "vtkVDLSClassification.h"
 #include "vtkVDLSRaySetupPass.h"
 
 #include <algorithm>
@@ -56,6 +57,13 @@ std::string Constants()
   d << "#define VDLS_DIRECTIONAL_LIGHT " << P::DIRECTIONAL_LIGHT << "\n"
     << "#define VDLS_HEADLIGHT " << P::HEADLIGHT << "\n"
     << "#define VDLS_POSITIONAL_LIGHT " << P::POSITIONAL_LIGHT << "\n";
+  d << "#define VDLS_MASK_BINARY " << P::MASK_BINARY << "\n"
+    << "#define VDLS_MASK_LABEL " << P::MASK_LABEL << "\n"
+    << "#define VDLS_TF2D_GRADIENT " << P::TF2D_GRADIENT << "\n"
+    << "#define VDLS_TF2D_ARRAY " << P::TF2D_ARRAY << "\n"
+    << "#define VDLS_INDEPENDENT " << vtkVDLSClassification::INDEPENDENT << "\n"
+    << "#define VDLS_LA " << vtkVDLSClassification::LA << "\n"
+    << "#define VDLS_RGBA " << vtkVDLSClassification::RGBA << "\n";
   d << "#define VDLS_PICK_ALPHA " << P::PickAlpha << "\n"
     << "#define VDLS_NO_VALUE " << P::NoValue << "\n";
   return d.str();
@@ -93,6 +101,13 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_ISO_SLOTS " << std::max(1, s.NumberOfIsoValues) << "\n"
     << "#define VDLS_REGION_TEST " << (s.RegionTest ? 1 : 0) << "\n"
     << "#define VDLS_CELL_DATA " << (s.CellData ? 1 : 0) << "\n"
+    << "#define VDLS_COMPONENTS " << s.Components << "\n"
+    << "#define VDLS_COMPONENT_MODE " << s.ComponentMode << "\n"
+    << "#define VDLS_TABLE_ROWS " << s.TableRows << "\n"
+    << "#define VDLS_GRADIENT_ROWS " << s.GradientRows << "\n"
+    << "#define VDLS_MASK " << s.MaskMode << "\n"
+    << "#define VDLS_LABEL_GRADIENT_OPACITY " << (s.LabelGradientTable ? 1 : 0) << "\n"
+    << "#define VDLS_TF2D " << s.Transfer2DMode << "\n"
     << "#define VDLS_POSITIONAL " << (s.Positional ? 1 : 0) << "\n"
     << "#define VDLS_LIGHT_KINDS " << LightKinds(s.LightKinds) << "\n"
     << "#define VDLS_SPECULAR " << (s.Specular ? 1 : 0) << "\n"
@@ -277,8 +292,11 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     s.Volume->Activate();
     p->SetUniformi("u_volume", s.Volume->GetTextureUnit());
   }
-  s.ColorTable->Activate();
-  p->SetUniformi("u_colorTable", s.ColorTable->GetTextureUnit());
+  if (s.ColorTable)
+  {
+    s.ColorTable->Activate();
+    p->SetUniformi("u_colorTable", s.ColorTable->GetTextureUnit());
+  }
   if (s.GradientOpacity && s.GradientOpacityTable)
   {
     s.GradientOpacityTable->Activate();
@@ -293,10 +311,46 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
   p->SetUniformMatrix3x3("u_gradientToPhysical", const_cast<float*>(s.GradientToPhysical));
   p->SetUniform3f("u_indexToViewOrigin", s.IndexToViewOrigin);
   p->SetUniform3f("u_ambient", s.Ambient);
-  p->SetUniformf("u_ka", s.Ka);
-  p->SetUniformf("u_kd", s.Kd);
-  p->SetUniformf("u_ks", s.Ks);
-  p->SetUniformf("u_specularPower", s.SpecularPower);
+  p->SetUniform4fv("u_shading", s.Components, s.Shading);
+  if (s.Components > 1)
+  {
+    p->SetUniform4f("u_toTableScale", s.ToTableScale);
+    p->SetUniform4f("u_toTableBias", s.ToTableBias);
+    p->SetUniform4f("u_toDataScale", s.ToDataScale);
+    p->SetUniform4f("u_gradientScale", s.GradientScale);
+    p->SetUniform4f("u_gradientOffset", s.GradientOffset);
+    p->SetUniform4f("u_weights", s.Weights);
+  }
+  if (s.MaskMode != MASK_NONE && s.MaskVolume)
+  {
+    s.MaskVolume->Activate();
+    p->SetUniformi("u_mask", s.MaskVolume->GetTextureUnit());
+    p->SetUniform2f("u_maskToData", s.MaskToData);
+  }
+  if (s.MaskMode == MASK_LABEL && s.LabelTable)
+  {
+    s.LabelTable->Activate();
+    p->SetUniformi("u_labelTable", s.LabelTable->GetTextureUnit());
+    p->SetUniformf("u_labelRows", s.LabelRows);
+    p->SetUniformf("u_maskBlend", s.MaskBlend);
+    if (s.LabelGradientTable)
+    {
+      s.LabelGradientTable->Activate();
+      p->SetUniformi("u_labelGradientTable", s.LabelGradientTable->GetTextureUnit());
+      p->SetUniformf("u_labelGradientScale", s.LabelGradientScale);
+    }
+  }
+  if (s.Transfer2DMode != TF2D_NONE && s.Transfer2DTable)
+  {
+    s.Transfer2DTable->Activate();
+    p->SetUniformi("u_transfer2D", s.Transfer2DTable->GetTextureUnit());
+  }
+  if (s.Transfer2DMode == TF2D_ARRAY && s.YAxis)
+  {
+    s.YAxis->Activate();
+    p->SetUniformi("u_yAxis", s.YAxis->GetTextureUnit());
+    p->SetUniform2f("u_yToUnit", s.YToUnit);
+  }
   if (s.NumberOfLights > 0)
   {
     p->SetUniform3fv("u_lightDirection", s.NumberOfLights, s.LightDirection.data());
@@ -468,11 +522,6 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
   state->PopFramebufferBindings();
   entry->Deactivate();
   delta->Deactivate();
-  if (this->Current.Volume)
-  {
-    this->Current.Volume->Deactivate();
-  }
-  this->Current.ColorTable->Deactivate();
   if (this->Current.GradientOpacity && this->Current.GradientOpacityTable)
   {
     this->Current.GradientOpacityTable->Deactivate();
@@ -481,7 +530,9 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
   {
     this->OpacitySoFar->Deactivate();
   }
-  for (vtkTextureObject* t : { this->Current.Occupancy, this->Current.Pages, this->Current.Atlas })
+  const Settings& c = this->Current;
+  for (vtkTextureObject* t : { c.Volume, c.ColorTable, c.Occupancy, c.Pages, c.Atlas, c.MaskVolume,
+         c.LabelTable, c.LabelGradientTable, c.Transfer2DTable, c.YAxis })
   {
     if (t)
     {
@@ -500,8 +551,11 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
   p->SetUniform4f("u_viewport", vp);
   this->Accumulation->Activate();
   p->SetUniformi("u_accumulation", this->Accumulation->GetTextureUnit());
-  this->Current.ColorTable->Activate();
-  p->SetUniformi("u_colorTable", this->Current.ColorTable->GetTextureUnit());
+  if (this->Current.ColorTable)
+  {
+    this->Current.ColorTable->Activate();
+    p->SetUniformi("u_colorTable", this->Current.ColorTable->GetTextureUnit());
+  }
   p->SetUniform2f("u_valueToTable", this->Current.ValueToTable);
   p->SetUniform2f("u_finalColor", this->Current.FinalColor);
   const int pick = this->Current.PickMode;
@@ -553,7 +607,10 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
   }
   proxy->DrawProxy(p);
   this->Accumulation->Deactivate();
-  this->Current.ColorTable->Deactivate();
+  if (this->Current.ColorTable)
+  {
+    this->Current.ColorTable->Deactivate();
+  }
   if (picked)
   {
     for (vtkTextureObject* t :

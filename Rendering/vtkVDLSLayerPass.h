@@ -66,6 +66,20 @@ public:
     POSITIONAL_LIGHT = 2
   };
 
+  /** Masks: none, binary (MaskTypeToBinary), label map (MaskTypeToLabelMap). */
+  enum Mask
+  {
+    MASK_NONE = 0,
+    MASK_BINARY = 1,
+    MASK_LABEL = 2
+  };
+  /** 2D transfer functions: none, over gradient magnitude, over a second array. */
+  enum Transfer2D
+  {
+    TF2D_NONE = 0,
+    TF2D_GRADIENT = 1,
+    TF2D_ARRAY = 2
+  };
   /** The opacity past which a ray picks the volume (VTK's: 3 / 255). */
   static constexpr float PickAlpha = 3.0f / 255.0f;
   /** The "no value" marker of the maximum and minimum targets. */
@@ -103,7 +117,8 @@ public:
     float GradientToPhysical[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
     float IndexToViewOrigin[3] = { 0, 0, 0 };
     float Ambient[3] = { 1, 1, 1 };
-    float Ka = 0, Kd = 1, Ks = 0, SpecularPower = 1;
+    /** Per component: ambient, diffuse, specular coefficients and specular power. */
+    float Shading[4][4] = { { 0, 1, 0, 1 }, { 0, 1, 0, 1 }, { 0, 1, 0, 1 }, { 0, 1, 0, 1 } };
     int NumberOfLights = 0;
     bool Specular = false; ///< some light adds a specular term (Ks and its colour nonzero)
     std::vector<float> LightDirection; ///< 3 per light
@@ -123,6 +138,31 @@ public:
      * Cropping that is not a box (vdls::VolumeClip::NeedsRegionTest): samples outside the
      * kept regions of the index-space planes {x0, x1, y0, y1, z0, z1} are skipped.
      */
+    /** Several components (vtkVDLSClassification::ComponentMode), composite only. */
+    int Components = 1;
+    int ComponentMode = 0;
+    int TableRows = 1;                      ///< rows of ColorTable
+    int GradientRows = 1;                   ///< rows of GradientOpacityTable
+    float ToTableScale[4] = { 1, 1, 1, 1 }; ///< per component: value -> table coordinate
+    float ToTableBias[4] = { 0, 0, 0, 0 };
+    float ToDataScale[4] = { 1, 1, 1, 1 };   ///< per component: data units per texture unit
+    float GradientScale[4] = { 1, 1, 1, 1 }; ///< per component: |g| -> gradient table
+    float GradientOffset[4] = { 0, 0, 0, 0 };
+    float Weights[4] = { 1, 1, 1, 1 }; ///< ComponentWeight
+    /** A mask (Mask), its texture, and its texel -> mask value mapping. */
+    int MaskMode = MASK_NONE;
+    vtkTextureObject* MaskVolume = nullptr;
+    float MaskToData[2] = { 1, 0 };
+    vtkTextureObject* LabelTable = nullptr;
+    vtkTextureObject* LabelGradientTable = nullptr;
+    float LabelRows = 1;
+    float MaskBlend = 1;
+    float LabelGradientScale = 1;
+    /** A 2D transfer function (Transfer2D), its table and the second array. */
+    int Transfer2DMode = TF2D_NONE;
+    vtkTextureObject* Transfer2DTable = nullptr;
+    vtkTextureObject* YAxis = nullptr;
+    float YToUnit[2] = { 1, 0 };
     bool RegionTest = false;
     bool CellData = false; ///< the volume texture holds one value per cell (at its centre)
     float RegionPlanes[6] = { 0, 0, 0, 0, 0, 0 };

@@ -9,6 +9,7 @@
 #include "vdlsScreenQuadtree.h"
 #include "vdlsUnhonouredSettings.h"
 #include "vdlsVolumeClip.h"
+#include "vtkVDLSClassification.h"
 #include "vtkVDLSGradientAtlasTexture.h"
 #include "vtkVDLSImageTarget.h"
 #include "vtkVDLSLayerPass.h"
@@ -20,6 +21,7 @@
 #include "vtkVDLSVolumeTexture.h"
 
 #include "vtkCamera.h"
+#include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
 #include "vtkContourValues.h"
@@ -147,54 +149,33 @@ void ToFloat3x3(const glm::dmat3& m, float out[9])
   }
 }
 
-// Smallest distance between two nodes of a transfer function, or +inf.
-double SmallestNodeSpacing(vtkPiecewiseFunction* f, vtkColorTransferFunction* c)
+// VTK's reading of 8- and 16-bit integers (v/256 where GL gives v/255): the factor to apply
+// to data values for its classification.
+double IntegerScale(int type)
 {
-  std::vector<double> xs;
-  double node[6];
-  for (int i = 0; f && i < f->GetSize(); ++i)
+  if (type == VTK_UNSIGNED_CHAR || (type == VTK_CHAR && !VTK_TYPE_CHAR_IS_SIGNED))
   {
-    f->GetNodeValue(i, node);
-    xs.push_back(node[0]);
+    return 256.0 / 255.0;
   }
-  for (int i = 0; c && i < c->GetSize(); ++i)
+  if (type == VTK_SIGNED_CHAR || type == VTK_CHAR)
   {
-    c->GetNodeValue(i, node);
-    xs.push_back(node[0]);
+    return 128.0 / 127.0;
   }
-  std::sort(xs.begin(), xs.end());
-  double best = VTK_DOUBLE_MAX;
-  for (size_t i = 1; i < xs.size(); ++i)
+  if (type == VTK_UNSIGNED_SHORT)
   {
-    if (xs[i] > xs[i - 1])
-    {
-      best = std::min(best, xs[i] - xs[i - 1]);
-    }
+    return 65536.0 / 65535.0;
   }
-  return best;
+  if (type == VTK_SHORT)
+  {
+    return 32768.0 / 32767.0;
+  }
+  return 1.0;
 }
 
-// Uploads an RGBA table, or only its first channel (`channel` 0..3) as a one-channel table
-// when the passes read nothing else (one filtered channel is cheaper to read).
-void UploadTable(vtkSmartPointer<vtkTextureObject>& tex, vtkOpenGLRenderWindow* context,
-  const std::vector<float>& rgba, bool linear, int channel = -1)
+// An [lo, hi] range with hi > lo.
+std::array<double, 2> OrderedRange(const double* r)
 {
-  if (tex)
-  {
-    tex->ReleaseGraphicsResources(context);
-  }
-  const int n = static_cast<int>(rgba.size() / 4);
-  if (channel < 0)
-  {
-    tex = vdls::MakeFloatTexture(context, n, 1, 4, false, linear, rgba.data());
-    return;
-  }
-  std::vector<float> one(static_cast<size_t>(n));
-  for (int e = 0; e < n; ++e)
-  {
-    one[e] = rgba[4 * static_cast<size_t>(e) + channel];
-  }
-  tex = vdls::MakeFloatTexture(context, n, 1, 1, false, linear, one.data());
+  return { { r[0], r[1] > r[0] ? r[1] : r[0] + 1e-6 } };
 }
 }
 
@@ -228,6 +209,12 @@ struct vtkVDLSVolumeMapper::Frame
   int Layers = 0;
   vtkVDLSLayerPass::Settings Settings;
   bool CellData = false; ///< the scalars are cell data: one value per cell, at its centre
+  int Components = 1;    ///< of the scalars
+  int ComponentMode = vtkVDLSClassification::SINGLE;
+  int MaskMode = vtkVDLSLayerPass::MASK_NONE;
+  vtkDataArray* MaskScalars = nullptr;
+  int Transfer2DMode = vtkVDLSLayerPass::TF2D_NONE;
+  vtkDataArray* YAxisScalars = nullptr;        ///< the 2D transfer function's second array
   double FullImageSampleDistance = 1.0;        ///< ImageSampleDistance (1 if not positive)
   vdls::Reduction Reduction;                   ///< this frame's interactive reduction
   int PeelStage = 0;                           ///< vtkVDLSPeelPass::Stage, inside depth peeling
@@ -244,7 +231,9 @@ vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
   , ImageTarget(vtkSmartPointer<vtkVDLSImageTarget>::New())
   , Peel(vtkSmartPointer<vtkVDLSPeelPass>::New())
   , Timing(new vdls::ReductionModel)
-  , Table(vtkSmartPointer<vtkVDLSTransferFunctionTable>::New())
+  , Classification(vtkSmartPointer<vtkVDLSClassification>::New())
+  , MaskVolume(vtkSmartPointer<vtkVDLSVolumeTexture>::New())
+  , YAxisVolume(vtkSmartPointer<vtkVDLSVolumeTexture>::New())
   , GradientAtlas(vtkSmartPointer<vtkVDLSGradientAtlasTexture>::New())
 {
   // UpdateShaderEvent comes from the mapper, as from VTK's, with the layer-pass program.
@@ -300,21 +289,19 @@ double vtkVDLSVolumeMapper::GetVolumeTextureBytes() const
       this->Occupancy->GetDepth();
   }
   return static_cast<double>(this->Volume->GetTextureBytes()) +
-    static_cast<double>(this->GradientAtlas->GetTextureBytes()) + occupancy;
+    static_cast<double>(this->GradientAtlas->GetTextureBytes()) + occupancy +
+    static_cast<double>(this->MaskVolume->GetTextureBytes()) +
+    static_cast<double>(this->YAxisVolume->GetTextureBytes());
+}
+
+int vtkVDLSVolumeMapper::GetNumberOfTableBuilds() const
+{
+  return this->Classification->GetNumberOfBuilds();
 }
 
 double vtkVDLSVolumeMapper::GetTextureBytes() const
 {
-  double tables = 0;
-  if (this->ColorTable)
-  {
-    tables += 4.0 * this->ColorTable->GetComponents() * this->ColorTable->GetWidth();
-  }
-  if (this->GradientOpacityTable)
-  {
-    tables +=
-      4.0 * this->GradientOpacityTable->GetComponents() * this->GradientOpacityTable->GetWidth();
-  }
+  double tables = this->Classification->GetTextureBytes();
   if (this->Depth)
   {
     tables += 4.0 * this->Depth->GetWidth() * this->Depth->GetHeight(); // the depth copy
@@ -369,10 +356,12 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input, bool& ce
     return nullptr;
   }
   cells = cellFlag == 1;
-  if (scalars->GetNumberOfComponents() != 1)
+  const int components = scalars->GetNumberOfComponents();
+  if (components < 1 || components > 4)
   {
-    vdlsErrorOnce("Scalars with " << scalars->GetNumberOfComponents()
-                                  << " components are not supported; exactly one is required.");
+    vdlsErrorOnce(
+      "Scalars with " << components
+                      << " components are not supported; 1 to 4 are (as VTK's mapper).");
     return nullptr;
   }
   switch (scalars->GetDataType())
@@ -407,7 +396,7 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input, bool& ce
     return nullptr;
   }
   if (!scalars->HasStandardMemoryLayout() ||
-    scalars->GetNumberOfValues() != scalars->GetNumberOfTuples() ||
+    scalars->GetNumberOfValues() != scalars->GetNumberOfTuples() * components ||
     scalars->GetDataTypeSize() < 1 || scalars->GetDataTypeSize() > 8 || !scalars->GetVoidPointer(0))
   {
     vdlsErrorOnce("The scalars do not match the image's points: the array "
@@ -543,136 +532,153 @@ void vtkVDLSVolumeMapper::GetColorImage(vtkImageData* output)
   this->ImageTarget->GetColorImage(output);
 }
 
-vtkColorTransferFunction* vtkVDLSVolumeMapper::GrayToColor(vtkPiecewiseFunction* gray)
+bool vtkVDLSVolumeMapper::UpdateTables(vtkVolume* vol, Frame& f)
 {
-  if (!this->GrayColor)
+  vtkVDLSClassification::Request r;
+  r.Property = vol->GetProperty();
+  r.Mode = f.ComponentMode;
+  r.Components = f.Components;
+  for (int c = 0; c < f.Components; ++c)
   {
-    this->GrayColor = vtkSmartPointer<vtkColorTransferFunction>::New();
+    const double* range = this->Volume->GetDataRange(c);
+    r.Ranges[c][0] = range[0];
+    r.Ranges[c][1] = range[1];
   }
-  if (gray != this->GrayBuiltFrom || gray->GetMTime() > this->GrayBuiltTime)
-  {
-    this->GrayBuiltFrom = gray;
-    this->GrayBuiltTime = gray->GetMTime();
-    // The same nodes (value, midpoint, sharpness), grey; both classes interpolate nodes
-    // alike.
-    this->GrayColor->RemoveAllPoints();
-    this->GrayColor->SetClamping(gray->GetClamping());
-    double node[4];
-    for (int i = 0; i < gray->GetSize(); ++i)
-    {
-      gray->GetNodeValue(i, node);
-      this->GrayColor->AddRGBPoint(node[0], node[1], node[1], node[1], node[2], node[3]);
-    }
-  }
-  return this->GrayColor;
-}
-
-bool vtkVDLSVolumeMapper::UpdateTables(
-  vtkOpenGLRenderWindow* context, vtkVolume* vol, double sampleDistance)
-{
-  vtkVolumeProperty* prop = vol->GetProperty();
-  // A gray transfer function is drawn grey (vtkGPUVolumeRayCastMapper draws its default RGB
-  // ramp instead); an unset colour is VTK's default ramp either way.
-  vtkColorTransferFunction* color = prop->GetColorChannels(0) == 1
-    ? this->GrayToColor(prop->GetGrayTransferFunction(0))
-    : prop->GetRGBTransferFunction(0);
-  vtkPiecewiseFunction* opacity = prop->GetScalarOpacity(0);
-  const bool gradientOpacity = prop->HasGradientOpacity(0);
-  vtkPiecewiseFunction* gradient = gradientOpacity ? prop->GetGradientOpacity(0) : nullptr;
-  const double* range = this->Volume->GetDataRange();
-  double lo = range[0], hi = range[1];
-  if (!(hi > lo))
-  {
-    hi = lo + 1e-6;
-  }
-  vtkMTimeType mtime = prop->GetMTime();
-  mtime = std::max(mtime, color ? color->GetMTime() : 0);
-  mtime = std::max(mtime, opacity ? opacity->GetMTime() : 0);
-  mtime = std::max(mtime, gradient ? gradient->GetMTime() : 0);
-  TableKey key;
-  key.SampleDistance = sampleDistance;
-  key.BlendMode = this->BlendMode;
-  key.Range[0] = lo;
-  key.Range[1] = hi;
-  key.Interpolation = prop->GetInterpolationType();
-  key.GradientOpacity = gradientOpacity;
-  key.RangeTypes = (this->ColorRangeType == NATIVE ? 1 : 0) +
-    (this->ScalarOpacityRangeType == NATIVE ? 2 : 0) +
-    (this->GradientOpacityRangeType == NATIVE ? 4 : 0);
-  if (this->ColorTable && this->ColorTable->GetContext() == context &&
-    mtime <= this->TableBuildTime && key == this->TablesBuiltFor)
-  {
-    return true;
-  }
-  int entries = 1024;
-  const double spacing = SmallestNodeSpacing(opacity, color);
-  if (spacing < VTK_DOUBLE_MAX)
-  {
-    const double needed = std::ceil((hi - lo) / spacing);
-    while (entries < needed && entries < 16384)
-    {
-      entries *= 2;
-    }
-  }
-  this->Table->SetNumberOfEntries(entries);
-  this->Table->SetRange(lo, hi);
-  this->Table->SetNativeColorRange(this->ColorRangeType == NATIVE);
-  this->Table->SetNativeOpacityRange(this->ScalarOpacityRangeType == NATIVE);
-  int correction = vtkVDLSTransferFunctionTable::None;
+  r.SampleDistance = f.SampleDistance;
+  r.Correction = vtkVDLSTransferFunctionTable::None;
   if (this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND)
   {
-    correction = vtkVDLSTransferFunctionTable::Exponential;
+    r.Correction = vtkVDLSTransferFunctionTable::Exponential;
   }
   else if (this->BlendMode == vtkVolumeMapper::ADDITIVE_BLEND)
   {
-    correction = vtkVDLSTransferFunctionTable::Linear;
+    r.Correction = vtkVDLSTransferFunctionTable::Linear;
   }
-  if (!this->Table->Build(
-        color, opacity, sampleDistance, prop->GetScalarOpacityUnitDistance(0), correction))
+  r.NativeColor = this->ColorRangeType == NATIVE;
+  r.NativeOpacity = this->ScalarOpacityRangeType == NATIVE;
+  r.NativeGradient = this->GradientOpacityRangeType == NATIVE;
+  r.Linear = r.Property->GetInterpolationType() == VTK_LINEAR_INTERPOLATION;
+  // Average and additive blending read only the opacity.
+  r.OpacityOnly = this->BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND ||
+    this->BlendMode == vtkVolumeMapper::ADDITIVE_BLEND;
+  r.LabelMap = f.MaskMode == vtkVDLSLayerPass::MASK_LABEL;
+  r.Transfer2D = f.Transfer2DMode != vtkVDLSLayerPass::TF2D_NONE;
+  if (!this->Classification->Update(f.Context, r))
   {
+    vdlsErrorOnce("Cannot classify: " << this->Classification->GetError() << "; nothing is drawn.");
     return false;
   }
-  const bool linear = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION;
-  // Average and additive blending read only the opacity.
-  const bool opacityOnly = this->BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND ||
-    this->BlendMode == vtkVolumeMapper::ADDITIVE_BLEND;
-  UploadTable(this->ColorTable, context, this->Table->GetTable(), linear, opacityOnly ? 3 : -1);
-  if (gradient)
-  {
-    // VTK's gradient opacity table spans [0, a quarter of the scalar range] (SCALAR), or
-    // the function's own range (NATIVE).
-    this->GradientTableRange[0] = 0.0;
-    this->GradientTableRange[1] = 0.25 * (hi - lo);
-    if (this->GradientOpacityRangeType == NATIVE && gradient->GetSize() > 0)
-    {
-      gradient->GetRange(this->GradientTableRange);
-      if (!(this->GradientTableRange[1] > this->GradientTableRange[0]))
-      {
-        this->GradientTableRange[1] = this->GradientTableRange[0] + 1e-6;
-      }
-    }
-    const double* gr = this->GradientTableRange;
-    std::vector<float> go(4 * 1024, 1.0f);
-    for (int e = 0; e < 1024; ++e)
-    {
-      go[4 * e] = static_cast<float>(gradient->GetValue(gr[0] + (gr[1] - gr[0]) * e / 1023.0));
-    }
-    UploadTable(this->GradientOpacityTable, context, go, linear, 0);
-  }
-  else if (this->GradientOpacityTable)
-  {
-    this->GradientOpacityTable->ReleaseGraphicsResources(context);
-    this->GradientOpacityTable = nullptr;
-  }
-  this->TableBuildTime = mtime;
-  this->TablesBuiltFor = key;
-  ++this->NumberOfTableBuilds;
   return true;
 }
 
-bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
-  vtkImageData* input, vtkVolume* vol, const double valueScale[2])
+bool vtkVDLSVolumeMapper::SetUpData(vtkVolume* vol, Frame& f)
 {
+  vtkVolumeProperty* prop = f.Property;
+  f.Components = f.Scalars->GetNumberOfComponents();
+  if (f.Components > 1)
+  {
+    if (prop->GetIndependentComponents())
+    {
+      f.ComponentMode = vtkVDLSClassification::INDEPENDENT;
+    }
+    else if (f.Components == 2 || f.Components == 4)
+    {
+      f.ComponentMode = f.Components == 2 ? vtkVDLSClassification::LA : vtkVDLSClassification::RGBA;
+    }
+    else
+    {
+      vdlsErrorOnce("Dependent components (IndependentComponents off) need 2 (luminance, "
+                    "alpha) or 4 (RGBA) components, not "
+        << f.Components << "; nothing is drawn.");
+      return false;
+    }
+    if (f.Blend != vtkVDLSLayerPass::COMPOSITE)
+    {
+      vdlsErrorOnce("Scalars with " << f.Components << " components are drawn with composite "
+                                    << "blending only, not blend mode " << this->BlendMode
+                                    << "; nothing is drawn.");
+      return false;
+    }
+  }
+  // 2D transfer functions: over gradient magnitude, or over Transfer2DYAxisArray.
+  if (prop->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D)
+  {
+    if (f.Components > 1 || f.Blend != vtkVDLSLayerPass::COMPOSITE)
+    {
+      vdlsErrorOnce("TransferFunctionMode 2D is drawn for one component with composite "
+                    "blending only; nothing is drawn.");
+      return false;
+    }
+    f.Transfer2DMode = vtkVDLSLayerPass::TF2D_GRADIENT;
+    const char* name = this->GetTransfer2DYAxisArray();
+    if (name && name[0])
+    {
+      vtkDataArray* y = f.CellData ? f.Input->GetCellData()->GetArray(name)
+                                   : f.Input->GetPointData()->GetArray(name);
+      if (!y || y->GetNumberOfComponents() != 1 ||
+        y->GetNumberOfTuples() != f.Scalars->GetNumberOfTuples() || !y->HasStandardMemoryLayout())
+      {
+        vdlsErrorOnce("Transfer2DYAxisArray " << name << ": the input has no one-component "
+                                              << (f.CellData ? "cell" : "point")
+                                              << " array of that name matching the scalars; "
+                                                 "nothing is drawn.");
+        return false;
+      }
+      f.Transfer2DMode = vtkVDLSLayerPass::TF2D_ARRAY;
+      f.YAxisScalars = y;
+    }
+  }
+  if (!this->MaskInput)
+  {
+    return true;
+  }
+  int cellFlag = 0;
+  vtkDataArray* mask = vtkAbstractMapper::GetScalars(this->MaskInput, this->ScalarMode,
+    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (!mask || cellFlag != 0)
+  {
+    mask = this->MaskInput->GetPointData()->GetScalars();
+  }
+  int dims[3], maskDims[3];
+  f.Input->GetDimensions(dims);
+  this->MaskInput->GetDimensions(maskDims);
+  if (!mask || mask->GetNumberOfComponents() != 1 || f.CellData || maskDims[0] != dims[0] ||
+    maskDims[1] != dims[1] || maskDims[2] != dims[2] ||
+    mask->GetNumberOfTuples() != f.Input->GetNumberOfPoints() || !mask->HasStandardMemoryLayout() ||
+    mask->GetDataTypeSize() > 8)
+  {
+    vdlsErrorOnce("MaskInput: the mask needs one-component point scalars on the input's "
+                  "points (the same dimensions, "
+      << dims[0] << "x" << dims[1] << "x" << dims[2] << ", point data); nothing is drawn.");
+    return false;
+  }
+  f.MaskScalars = mask;
+  f.MaskMode = vtkVDLSLayerPass::MASK_BINARY;
+  if (this->MaskType == LabelMapMaskType)
+  {
+    if (f.Components > 1 || f.Blend != vtkVDLSLayerPass::COMPOSITE)
+    {
+      // As VTK's mapper: label maps colour one-component composite rendering only.
+      this->WarnOnce("MaskType",
+        "MaskTypeToLabelMap: a label map colours one-component composite rendering only (as "
+        "with VTK's mapper); this volume is drawn without its mask.");
+      f.MaskMode = vtkVDLSLayerPass::MASK_NONE;
+      f.MaskScalars = nullptr;
+    }
+    else
+    {
+      f.MaskMode = vtkVDLSLayerPass::MASK_LABEL;
+    }
+  }
+  (void)vol;
+  return true;
+}
+
+bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(vtkVolume* vol, const Frame& f)
+{
+  vtkImageData* input = f.Input;
+  const double* valueScale = f.ValueScale;
+  const bool transfer2D = f.Transfer2DMode != vtkVDLSLayerPass::TF2D_NONE;
   if (!this->Regions)
   {
     this->Regions = vtkSmartPointer<vtkHomoRegionFilter>::New();
@@ -700,6 +706,8 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
   key.ValueScale[0] = valueScale[0];
   key.ValueScale[1] = valueScale[1];
   key.NativeOpacity = this->ScalarOpacityRangeType == NATIVE;
+  // (A 2D function's opacity is its table's: re-queried with each table build.)
+  key.TableBuild = transfer2D ? this->Classification->GetNumberOfBuilds() : -1;
   if (mtime <= this->BoxesTime && key == this->VisibleBoxesKey)
   {
     return true;
@@ -714,6 +722,11 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
   const std::vector<std::uint8_t> visible = vdls::ComputeVisibleRegions(*regions,
     [&](double v)
     {
+      if (transfer2D)
+      {
+        // The largest opacity along the second axis.
+        return this->Classification->MaxOpacity(0, v * valueScale[0] + valueScale[1]);
+      }
       const double x = std::min(range[1], std::max(range[0], v * valueScale[0] + valueScale[1]));
       return opacity ? opacity->GetValue(x) : 1.0;
     });
@@ -739,60 +752,127 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
   return true;
 }
 
-vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(vtkOpenGLRenderWindow* context,
-  vtkDataArray* scalars, const int dims[3], const double valueScale[2])
+namespace
 {
-  if (!this->Bricks || this->BricksArray != scalars || this->BricksTime != scalars->GetMTime() ||
-    this->Bricks->BrickSize != this->BrickSize)
+// Min-max bricks of component `c` of `scalars` (interleaved), or of the mask.
+std::unique_ptr<vdls::BrickMap> ComputeBricks(
+  vtkDataArray* scalars, int c, const int dims[3], int brickSize)
+{
+  auto bricks = std::make_unique<vdls::BrickMap>();
+  void* raw = scalars->GetVoidPointer(0);
+  const int stride = scalars->GetNumberOfComponents();
+  switch (scalars->GetDataType())
   {
-    this->Bricks = std::make_unique<vdls::BrickMap>();
-    void* raw = scalars->GetVoidPointer(0);
-    switch (scalars->GetDataType())
+    vtkTemplateMacro(bricks->Compute(static_cast<const VTK_TT*>(raw) + c, dims, brickSize, stride));
+    default:
+      return nullptr;
+  }
+  return bricks;
+}
+}
+
+vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(const Frame& f)
+{
+  vtkDataArray* scalars = f.Scalars;
+  const int* dims = f.Dims;
+  const double* valueScale = f.ValueScale;
+  if (this->Bricks.empty() || this->BricksArray != scalars ||
+    this->BricksTime != scalars->GetMTime() || this->Bricks[0]->BrickSize != this->BrickSize ||
+    static_cast<int>(this->Bricks.size()) != f.Components)
+  {
+    this->Bricks.clear();
+    for (int c = 0; c < f.Components; ++c)
     {
-      vtkTemplateMacro(
-        this->Bricks->Compute(static_cast<const VTK_TT*>(raw), dims, this->BrickSize));
-      default:
+      this->Bricks.push_back(ComputeBricks(scalars, c, dims, this->BrickSize));
+      if (!this->Bricks.back())
+      {
+        this->Bricks.clear();
         return nullptr;
+      }
     }
     this->BricksArray = scalars;
     this->BricksTime = scalars->GetMTime();
     this->OccupancyBuiltFor = OccupancyKey();
   }
+  vtkDataArray* mask = f.MaskScalars;
+  if (mask &&
+    (!this->MaskBricks || this->MaskBricksArray != mask ||
+      this->MaskBricksTime != mask->GetMTime() || this->MaskBricks->BrickSize != this->BrickSize))
+  {
+    this->MaskBricks = ComputeBricks(mask, 0, dims, this->BrickSize);
+    if (!this->MaskBricks)
+    {
+      return nullptr;
+    }
+    this->MaskBricksArray = mask;
+    this->MaskBricksTime = mask->GetMTime();
+    this->OccupancyBuiltFor = OccupancyKey();
+  }
   OccupancyKey key;
-  key.TableBuild = this->NumberOfTableBuilds;
+  key.TableBuild = this->Classification->GetNumberOfBuilds();
   key.BrickSize = this->BrickSize;
-  if (this->Occupancy && this->Occupancy->GetContext() == context && key == this->OccupancyBuiltFor)
+  key.MaskMode = f.MaskMode;
+  key.MaskBlend = this->MaskBlendFactor > 0.0f;
+  key.Weights = f.Property->GetMTime(); // the component weights
+  if (this->Occupancy && this->Occupancy->GetContext() == f.Context &&
+    key == this->OccupancyBuiltFor)
   {
     return this->Occupancy;
   }
-  // A brick is visible when any table entry its value range can reach (linear filtering
-  // reads two neighbours) has opacity: prefix counts over the table answer that in O(1).
-  const std::vector<float>& table = this->Table->GetTable();
-  const int w = this->Table->GetNumberOfEntries();
-  std::vector<int> prefix(static_cast<size_t>(w) + 1, 0);
-  for (int e = 0; e < w; ++e)
+  // A brick is visible when any table entry the value range of a component that shows can
+  // reach (linear filtering reads two neighbours) has opacity; a binary mask with nothing
+  // above 0 in a brick empties it, a label map adds its labels' rows where it labels.
+  vtkVDLSClassification* table = this->Classification;
+  const vdls::BrickMap& first = *this->Bricks[0];
+  const size_t n = first.Min.size();
+  std::vector<unsigned char> occupancy(n, 0);
+  auto visible = [&](int c, int row, size_t b)
   {
-    prefix[e + 1] = prefix[e] + (table[4 * static_cast<size_t>(e) + 3] > 0.0f ? 1 : 0);
-  }
-  const double lo = this->Table->GetRange()[0], hi = this->Table->GetRange()[1];
-  auto entry = [&](double v)
-  {
-    const double s = (v * valueScale[0] + valueScale[1] - lo) / (hi - lo);
-    const double x = s * w - 0.5;
-    return static_cast<int>(std::max(0.0, std::min<double>(w - 1, std::floor(x))));
-  };
-  const std::vector<unsigned char> occupancy = this->Bricks->Occupancy(
-    [&](double a, double b)
+    const vdls::BrickMap& bricks = *this->Bricks[c];
+    if (!(bricks.Max[b] >= bricks.Min[b]))
     {
-      const int e0 = std::max(0, entry(a) - 1), e1 = std::min(w - 1, entry(b) + 1);
-      return prefix[e1 + 1] - prefix[e0] > 0;
-    });
+      return false; // no finite voxel
+    }
+    return table->AnyVisible(row, bricks.Min[b] * valueScale[0] + valueScale[1],
+      bricks.Max[b] * valueScale[0] + valueScale[1]);
+  };
+  for (size_t b = 0; b < n; ++b)
+  {
+    bool shows = false;
+    switch (f.ComponentMode)
+    {
+      case vtkVDLSClassification::INDEPENDENT:
+        for (int c = 0; c < f.Components && !shows; ++c)
+        {
+          shows = f.Property->GetComponentWeight(c) > 0.0 && visible(c, c, b);
+        }
+        break;
+      case vtkVDLSClassification::LA:
+      case vtkVDLSClassification::RGBA:
+        shows = visible(f.Components - 1, 1, b);
+        break;
+      default:
+        shows = visible(0, 0, b);
+        if (!shows && f.MaskMode == vtkVDLSLayerPass::MASK_LABEL && this->MaskBlendFactor > 0.0f &&
+          this->MaskBricks->Max[b] >= 1.0 && first.Max[b] >= first.Min[b])
+        {
+          shows = table->AnyLabelVisible(first.Min[b] * valueScale[0] + valueScale[1],
+            first.Max[b] * valueScale[0] + valueScale[1]);
+        }
+        break;
+    }
+    if (shows && f.MaskMode == vtkVDLSLayerPass::MASK_BINARY)
+    {
+      shows = this->MaskBricks->Max[b] > 0.0;
+    }
+    occupancy[b] = shows ? 255 : 0;
+  }
   if (!this->Occupancy)
   {
     this->Occupancy = vtkSmartPointer<vtkTextureObject>::New();
   }
-  this->Occupancy->SetContext(context);
-  this->Occupancy->ReleaseGraphicsResources(context);
+  this->Occupancy->SetContext(f.Context);
+  this->Occupancy->ReleaseGraphicsResources(f.Context);
   this->Occupancy->SetInternalFormat(GL_R8);
   this->Occupancy->SetFormat(GL_RED);
   this->Occupancy->SetDataType(GL_UNSIGNED_BYTE);
@@ -802,9 +882,9 @@ vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(vtkOpenGLRenderWindow* co
   this->Occupancy->SetWrapT(vtkTextureObject::ClampToEdge);
   this->Occupancy->SetWrapR(vtkTextureObject::ClampToEdge);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  const auto& n = this->Bricks->Bricks;
+  const auto& nb = first.Bricks;
   if (!this->Occupancy->Create3DFromRaw(
-        n[0], n[1], n[2], 1, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(occupancy.data())))
+        nb[0], nb[1], nb[2], 1, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(occupancy.data())))
   {
     return nullptr;
   }
@@ -879,22 +959,17 @@ vtkTextureObject* vtkVDLSVolumeMapper::CaptureDepth(
 }
 
 
-bool vtkVDLSVolumeMapper::TableKey::operator==(const TableKey& o) const
-{
-  return SampleDistance == o.SampleDistance && BlendMode == o.BlendMode && Range[0] == o.Range[0] &&
-    Range[1] == o.Range[1] && Interpolation == o.Interpolation &&
-    GradientOpacity == o.GradientOpacity && RangeTypes == o.RangeTypes;
-}
-
 bool vtkVDLSVolumeMapper::BoxesKey::operator==(const BoxesKey& o) const
 {
   return Budget == o.Budget && ValueScale[0] == o.ValueScale[0] &&
-    ValueScale[1] == o.ValueScale[1] && NativeOpacity == o.NativeOpacity;
+    ValueScale[1] == o.ValueScale[1] && NativeOpacity == o.NativeOpacity &&
+    TableBuild == o.TableBuild;
 }
 
 bool vtkVDLSVolumeMapper::OccupancyKey::operator==(const OccupancyKey& o) const
 {
-  return TableBuild == o.TableBuild && BrickSize == o.BrickSize;
+  return TableBuild == o.TableBuild && BrickSize == o.BrickSize && MaskMode == o.MaskMode &&
+    MaskBlend == o.MaskBlend && Weights == o.Weights;
 }
 
 void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
@@ -1032,7 +1107,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
     return false;
   }
   f.Property = vol->GetProperty();
-  if (!this->CheckSettings(ren, vol, f))
+  if (!this->CheckSettings(ren, vol, f) || !this->SetUpData(vol, f))
   {
     return false;
   }
@@ -1089,7 +1164,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   this->ImageSampleDistanceLastRender = reduction.ImageSampleDistance;
   f.SampleDistance *= reduction.SampleDistanceFactor;
   this->SampleDistanceLastRender = f.SampleDistance;
-  if (!this->UpdateTables(f.Context, vol, f.SampleDistance))
+  if (!this->UpdateTables(vol, f))
   {
     return false;
   }
@@ -1104,25 +1179,9 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   f.MaxSamples = f.Rays.MaximumSamples(f.Box, f.SampleDistance, 1 << 22);
 
   // Value scaling of the classification (VTK's integer normalisation when asked).
-  const int type = f.Scalars->GetDataType();
   if (this->VTKCompatibleIntegerScaling)
   {
-    if (type == VTK_UNSIGNED_CHAR || (type == VTK_CHAR && !VTK_TYPE_CHAR_IS_SIGNED))
-    {
-      f.ValueScale[0] = 256.0 / 255.0;
-    }
-    else if (type == VTK_SIGNED_CHAR || type == VTK_CHAR)
-    {
-      f.ValueScale[0] = 128.0 / 127.0;
-    }
-    else if (type == VTK_UNSIGNED_SHORT)
-    {
-      f.ValueScale[0] = 65536.0 / 65535.0;
-    }
-    else if (type == VTK_SHORT)
-    {
-      f.ValueScale[0] = 32768.0 / 32767.0;
-    }
+    f.ValueScale[0] = IntegerScale(f.Scalars->GetDataType());
   }
   return true;
 }
@@ -1180,12 +1239,15 @@ bool vtkVDLSVolumeMapper::SetUpHull(vtkVolume* vol, Frame& f)
   // space leaping.)
   // Composite only: in the other modes every ray through the volume shows, even an empty
   // one (additive and average paint it opaque black; maximum classifies its largest value).
+  // The regions are of one component; a label map can show what the opacity hides (a
+  // binary mask only hides: the scalars' hull stays a bound).
   if (!this->SpaceLeaping || f.Scalars != f.Input->GetPointData()->GetScalars() ||
-    f.Blend != vtkVDLSLayerPass::COMPOSITE)
+    f.Blend != vtkVDLSLayerPass::COMPOSITE || f.Components > 1 ||
+    f.MaskMode == vtkVDLSLayerPass::MASK_LABEL)
   {
     return true;
   }
-  if (!this->UpdateVisibleBoxes(f.Input, vol, f.ValueScale))
+  if (!this->UpdateVisibleBoxes(vol, f))
   {
     return false;
   }
@@ -1246,6 +1308,54 @@ bool vtkVDLSVolumeMapper::SetUpRays(vtkRenderer* ren, Frame& f)
   return f.Layers > 0;
 }
 
+bool vtkVDLSVolumeMapper::SetUpMaskAndSecondArray(Frame& f)
+{
+  vtkVDLSLayerPass::Settings& s = f.Settings;
+  s.MaskVolume = nullptr;
+  s.YAxis = nullptr;
+  std::string error;
+  if (f.MaskScalars)
+  {
+    // Read at the nearest voxel (as VTK's mapper loads masks).
+    if (!this->MaskVolume->Update(f.Context, this->MaskInput, f.MaskScalars, error))
+    {
+      vdlsErrorOnce("MaskInput: " << error << ".");
+      return false;
+    }
+    s.MaskVolume = this->MaskVolume->GetTexture();
+    s.MaskVolume->SetMinificationFilter(vtkTextureObject::Nearest);
+    s.MaskVolume->SetMagnificationFilter(vtkTextureObject::Nearest);
+    const double* md = this->MaskVolume->GetValueToData();
+    s.MaskToData[0] = static_cast<float>(md[0]);
+    s.MaskToData[1] = static_cast<float>(md[1]);
+  }
+  else
+  {
+    this->MaskVolume->ReleaseGraphicsResources(f.Context);
+  }
+  if (f.YAxisScalars)
+  {
+    if (!this->YAxisVolume->Update(f.Context, f.Input, f.YAxisScalars, error, true, f.CellData))
+    {
+      vdlsErrorOnce("Transfer2DYAxisArray: " << error << ".");
+      return false;
+    }
+    s.YAxis = this->YAxisVolume->GetTexture();
+    // The second coordinate: the array normalised over its range (VTK's integer scaling).
+    const double scale =
+      this->VTKCompatibleIntegerScaling ? IntegerScale(f.YAxisScalars->GetDataType()) : 1.0;
+    const double* yd = this->YAxisVolume->GetValueToData();
+    const std::array<double, 2> r = OrderedRange(this->YAxisVolume->GetDataRange());
+    s.YToUnit[0] = static_cast<float>(yd[0] * scale / (r[1] - r[0]));
+    s.YToUnit[1] = static_cast<float>((yd[1] * scale - r[0]) / (r[1] - r[0]));
+  }
+  else
+  {
+    this->YAxisVolume->ReleaseGraphicsResources(f.Context);
+  }
+  return true;
+}
+
 bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
 {
   vtkVolumeProperty* prop = f.Property;
@@ -1256,7 +1366,9 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   s.Shade = prop->GetShade(0) &&
     (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE ||
       blend == vtkVDLSLayerPass::SLICE);
-  s.GradientOpacity = this->GradientOpacityTable != nullptr &&
+  vtkVDLSClassification* table = this->Classification;
+  s.GradientOpacity = table->GetGradientOpacityTable() != nullptr &&
+    f.Transfer2DMode == vtkVDLSLayerPass::TF2D_NONE &&
     (blend == vtkVDLSLayerPass::COMPOSITE || blend == vtkVDLSLayerPass::ISOSURFACE);
   s.PlainMean = this->PlainMean;
   s.HalfFloat = this->HalfFloatAccumulation;
@@ -1271,9 +1383,19 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   s.RegionFlags = f.Clip.RegionFlags;
   // (The bricks and the atlas are built over point scalars: cell data goes without them.)
   s.CellData = f.CellData;
+  s.Components = f.Components;
+  s.ComponentMode = f.ComponentMode;
+  s.TableRows = table->GetNumberOfRows();
+  s.GradientRows = std::max(1, table->GetNumberOfGradientRows());
+  s.MaskMode = f.MaskMode;
+  s.Transfer2DMode = f.Transfer2DMode;
+  if (!this->SetUpMaskAndSecondArray(f))
+  {
+    return false;
+  }
   if (this->BrickSkipping && blend == vtkVDLSLayerPass::COMPOSITE && !f.CellData)
   {
-    s.Occupancy = this->UpdateOccupancy(f.Context, f.Scalars, f.Dims, f.ValueScale);
+    s.Occupancy = this->UpdateOccupancy(f);
     // Adaptive: with (nearly) every brick visible there is nothing to skip, only lookups.
     if (this->OccupiedBrickFraction > 0.9)
     {
@@ -1285,8 +1407,10 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
       s.MaxIndex[a] = static_cast<float>(f.Dims[a] - 1);
     }
   }
+  // (One component: the atlas holds one value and gradient per voxel.)
   if (this->PrecomputedGradients && blend == vtkVDLSLayerPass::COMPOSITE &&
-    (s.Shade || s.GradientOpacity) && !f.CellData)
+    (s.Shade || s.GradientOpacity || f.Transfer2DMode == vtkVDLSLayerPass::TF2D_GRADIENT) &&
+    !f.CellData && f.Components == 1)
   {
     // Value and gradient of the visible bricks in one atlas; every brick when brick
     // skipping is off.
@@ -1338,12 +1462,18 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
     }
   }
   s.Volume = this->Volume->GetTexture();
-  s.ColorTable = this->ColorTable;
-  s.GradientOpacityTable = this->GradientOpacityTable;
+  s.ColorTable = table->GetColorTable();
+  s.GradientOpacityTable = table->GetGradientOpacityTable();
+  s.LabelTable = f.MaskMode == vtkVDLSLayerPass::MASK_LABEL ? table->GetLabelTable() : nullptr;
+  s.LabelGradientTable =
+    f.MaskMode == vtkVDLSLayerPass::MASK_LABEL ? table->GetLabelGradientOpacityTable() : nullptr;
+  s.LabelRows = static_cast<float>(table->GetNumberOfLabelRows());
+  s.MaskBlend = static_cast<float>(std::min(1.0f, std::max(0.0f, this->MaskBlendFactor)));
+  s.Transfer2DTable = table->GetTransfer2D();
   const int filter = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION
     ? vtkTextureObject::Linear
     : vtkTextureObject::Nearest;
-  for (vtkTextureObject* t : { s.Volume, s.Atlas })
+  for (vtkTextureObject* t : { s.Volume, s.Atlas, s.YAxis })
   {
     if (t)
     {
@@ -1357,13 +1487,29 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
     s.InvDims[a] = static_cast<float>(1.0 / (f.CellData ? std::max(f.Dims[a] - 1, 1) : f.Dims[a]));
   }
   // Texture value -> data value -> table coordinate (the normalised value, as VTK).
-  const double* vd = this->Volume->GetValueToData();
-  const double v0 = vd[0] * f.ValueScale[0], v1 = vd[1] * f.ValueScale[0] + f.ValueScale[1];
-  const double lo = this->Table->GetRange()[0], hi = this->Table->GetRange()[1];
-  s.ValueToData[0] = static_cast<float>(v0);
-  s.ValueToData[1] = static_cast<float>(v1);
-  s.ValueToTable[0] = static_cast<float>(v0 / (hi - lo));
-  s.ValueToTable[1] = static_cast<float>((v1 - lo) / (hi - lo));
+  // Per component: over the range of the row it is classified by (RGBA's colours over
+  // their own ranges).
+  for (int c = 0; c < f.Components; ++c)
+  {
+    const double* vd = this->Volume->GetValueToData(c);
+    const double v0 = vd[0] * f.ValueScale[0], v1 = vd[1] * f.ValueScale[0] + f.ValueScale[1];
+    const bool direct = f.ComponentMode == vtkVDLSClassification::RGBA && c < 3;
+    const int row = c == f.Components - 1 ? table->GetOpacityRow(c) : table->GetColorRow(c);
+    const std::array<double, 2> range =
+      OrderedRange(direct ? this->Volume->GetDataRange(c) : table->GetRowRange(row));
+    const double lo = range[0], hi = range[1];
+    s.ToDataScale[c] = static_cast<float>(v0);
+    s.ToTableScale[c] = static_cast<float>(v0 / (hi - lo));
+    s.ToTableBias[c] = static_cast<float>((v1 - lo) / (hi - lo));
+    s.Weights[c] = static_cast<float>(prop->GetComponentWeight(c));
+    if (c == 0)
+    {
+      s.ValueToData[0] = static_cast<float>(v0);
+      s.ValueToData[1] = static_cast<float>(v1);
+      s.ValueToTable[0] = s.ToTableScale[0];
+      s.ValueToTable[1] = s.ToTableBias[0];
+    }
+  }
   return true;
 }
 
@@ -1377,10 +1523,37 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
   // Gradient opacity is measured in the image's own physical space (VTK's convention).
   const glm::dmat3 physical(f.IndexToPhysical);
   ToFloat3x3(glm::transpose(glm::inverse(physical)), s.GradientToPhysical);
-  // Table coordinate (|g| mean spacing - r0) / (r1 - r0) = (|g| - y) x.
-  const double* gr = this->GradientTableRange;
-  s.GradientRange[0] = static_cast<float>(meanSpacing / (gr[1] - gr[0]));
-  s.GradientRange[1] = static_cast<float>(gr[0] / meanSpacing);
+  // Table coordinate (|g| mean spacing - r0) / (r1 - r0) = (|g| - y) x, per gradient row.
+  vtkVDLSClassification* table = this->Classification;
+  for (int c = 0; c < f.Components && table->GetNumberOfGradientRows() > 0; ++c)
+  {
+    const int row = f.ComponentMode == vtkVDLSClassification::INDEPENDENT ? c : 0;
+    const double* gr = table->GetGradientRange(row);
+    double x = meanSpacing / (gr[1] - gr[0]);
+    if ((f.ComponentMode == vtkVDLSClassification::LA ||
+          f.ComponentMode == vtkVDLSClassification::RGBA) &&
+      this->GradientOpacityRangeType != NATIVE)
+    {
+      // VTK's: the first component's gradient over a quarter of its own range, read in a
+      // table over a quarter of the last component's.
+      const std::array<double, 2> first = OrderedRange(this->Volume->GetDataRange(0));
+      const std::array<double, 2> last = OrderedRange(this->Volume->GetDataRange(f.Components - 1));
+      x *= (last[1] - last[0]) / (first[1] - first[0]);
+    }
+    s.GradientScale[c] = static_cast<float>(x);
+    s.GradientOffset[c] = static_cast<float>(gr[0] / meanSpacing);
+    if (c == 0)
+    {
+      s.GradientRange[0] = s.GradientScale[0];
+      s.GradientRange[1] = s.GradientOffset[0];
+    }
+  }
+  if (f.MaskMode == vtkVDLSLayerPass::MASK_LABEL)
+  {
+    // The label gradient-opacity rows span [0, a quarter of the first row's range].
+    const double* r = table->GetRowRange(0);
+    s.LabelGradientScale = static_cast<float>(meanSpacing / (0.25 * (r[1] - r[0])));
+  }
   ToFloat3x3(f.Rays.GradientIndexToView, s.GradientToView);
   ToFloat3x3(f.Rays.IndexToViewLinear, s.IndexToView);
   const glm::dvec4 origin = f.Rays.WorldToView * f.Rays.IndexToWorld * glm::dvec4(0, 0, 0, 1);
@@ -1390,10 +1563,17 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
   }
   s.FinalColor[0] = this->FinalColorWindow != 0.0f ? this->FinalColorWindow : 1.0f;
   s.FinalColor[1] = this->FinalColorLevel;
-  s.Ka = static_cast<float>(prop->GetAmbient(0));
-  s.Kd = static_cast<float>(prop->GetDiffuse(0));
-  s.Ks = static_cast<float>(prop->GetSpecular(0));
-  s.SpecularPower = static_cast<float>(prop->GetSpecularPower(0));
+  bool specular = false;
+  for (int c = 0; c < 4; ++c)
+  {
+    // Independent components shade with their own coefficients; the others with the first's.
+    const int k = f.ComponentMode == vtkVDLSClassification::INDEPENDENT ? c : 0;
+    s.Shading[c][0] = static_cast<float>(prop->GetAmbient(k));
+    s.Shading[c][1] = static_cast<float>(prop->GetDiffuse(k));
+    s.Shading[c][2] = static_cast<float>(prop->GetSpecular(k));
+    s.Shading[c][3] = static_cast<float>(prop->GetSpecularPower(k));
+    specular = specular || (c < f.Components && s.Shading[c][2] > 0.0f);
+  }
   s.TwoSided = ren->GetTwoSidedLighting() ? 1 : 0;
   // Ambient light: white for VTK's default lighting (one switched-on headlight of intensity
   // 1; VTK ignores its ambient colour), else the sum of the lights' ambient colours x their
@@ -1499,7 +1679,7 @@ void vtkVDLSVolumeMapper::SetUpShading(vtkRenderer* ren, Frame& f)
       s.LightDirection.push_back(static_cast<float>(dir[c]));
       s.LightDiffuse.push_back(static_cast<float>(dc[c] * intensity));
       s.LightSpecular.push_back(static_cast<float>(sc[c] * intensity));
-      s.Specular = s.Specular || (s.Ks > 0.0f && s.LightSpecular.back() != 0.0f);
+      s.Specular = s.Specular || (specular && s.LightSpecular.back() != 0.0f);
     }
   }
   if (f.Blend == vtkVDLSLayerPass::ISOSURFACE)
@@ -1788,7 +1968,10 @@ void vtkVDLSVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   this->Layers->ReleaseGraphicsResources(window);
   this->ImageTarget->ReleaseGraphicsResources(window);
   this->Peel->ReleaseGraphicsResources(window);
-  for (auto* t : { &this->ColorTable, &this->GradientOpacityTable, &this->Depth, &this->Occupancy })
+  this->Classification->ReleaseGraphicsResources(window);
+  this->MaskVolume->ReleaseGraphicsResources(window);
+  this->YAxisVolume->ReleaseGraphicsResources(window);
+  for (auto* t : { &this->Depth, &this->Occupancy })
   {
     if (*t)
     {
@@ -1796,7 +1979,6 @@ void vtkVDLSVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
     }
     *t = nullptr;
   }
-  this->TableBuildTime = 0;
   this->Superclass::ReleaseGraphicsResources(window);
 }
 
@@ -1835,7 +2017,7 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfQuadtreeNodesLastRender: " << this->NumberOfQuadtreeNodesLastRender
      << "\n";
   os << indent << "NumberOfRegionScans: " << this->NumberOfRegionScans << "\n";
-  os << indent << "NumberOfTableBuilds: " << this->NumberOfTableBuilds << "\n";
+  os << indent << "NumberOfTableBuilds: " << this->GetNumberOfTableBuilds() << "\n";
   os << indent << "NumberOfVolumeUploads: " << this->GetNumberOfVolumeUploads() << "\n";
   os << indent << "NumberOfGradientAtlasBuilds: " << this->GetNumberOfGradientAtlasBuilds() << "\n";
   os << indent << "NumberOfGradientAtlasRefreshes: " << this->GetNumberOfGradientAtlasRefreshes()

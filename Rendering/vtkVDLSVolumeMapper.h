@@ -65,6 +65,7 @@ class ReductionModel;
 class vtkImageData;
 class vtkOpenGLRenderWindow;
 class vtkTextureObject;
+class vtkVDLSClassification;
 class vtkVDLSLayerPass;
 class vtkVDLSGradientAtlasTexture;
 class vtkVDLSImageTarget;
@@ -327,7 +328,7 @@ public:
    */
   int GetNumberOfGradientAtlasBuilds() const;
   int GetNumberOfGradientAtlasRefreshes() const;
-  vtkGetMacro(NumberOfTableBuilds, int);
+  int GetNumberOfTableBuilds() const;
 
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;
@@ -357,31 +358,40 @@ protected:
   /** The world sample distance of this frame (VTK's rules), or <= 0 after an error. */
   double ComputeSampleDistance(vtkImageData* input, vtkVolume* vol);
 
-  /** A gray transfer function as a grey vtkColorTransferFunction (kept while unchanged). */
-  vtkColorTransferFunction* GrayToColor(vtkPiecewiseFunction* gray);
+  /** What one frame computes once and its steps share (defined in the .cxx). */
+  struct Frame;
 
-  /** Rebuilds the classification tables when the property or the sample distance changed. */
-  bool UpdateTables(vtkOpenGLRenderWindow* context, vtkVolume* vol, double sampleDistance);
+  /**
+   * Rebuilds the classification tables when the property, the data's ranges or the sample
+   * distance changed.
+   */
+  bool UpdateTables(vtkVolume* vol, Frame& f);
+
+  /**
+   * The kind of data of this frame: several components (independent, LA, RGBA), the mask
+   * (binary or label map) and the 2D transfer function, checked against what can be drawn.
+   */
+  bool SetUpData(vtkVolume* vol, Frame& f);
+
+  /** The mask's and the 2D transfer function's second array's textures. */
+  bool SetUpMaskAndSecondArray(Frame& f);
 
   /**
    * Space leaping: the visible homo-region boxes for the current data and opacity, in index
    * space (voxel (0,0,0) of the extent at 0). Returns false after an error.
    */
-  bool UpdateVisibleBoxes(vtkImageData* input, vtkVolume* vol, const double valueScale[2]);
+  bool UpdateVisibleBoxes(vtkVolume* vol, const Frame& f);
 
   /**
    * In-ray skipping: the occupancy texture of the min-max bricks for the current data and
    * classification table, or null after an error.
    */
-  vtkTextureObject* UpdateOccupancy(vtkOpenGLRenderWindow* context, vtkDataArray* scalars,
-    const int dims[3], const double valueScale[2]);
+  vtkTextureObject* UpdateOccupancy(const Frame& f);
 
   /** Copies the opaque geometry's depth of the renderer's viewport, when there is any. */
   vtkTextureObject* CaptureDepth(
     vtkRenderer* ren, vtkOpenGLRenderWindow* context, const int viewport[4]);
 
-  /** What one frame computes once and its steps share (defined in the .cxx). */
-  struct Frame;
   /**
    * Warns once per setting of the mapper, volume, property and renderer that is not
    * honoured; returns false (after an error) where drawing anyway would mislead. Inside
@@ -432,29 +442,18 @@ protected:
   double NumberOfSamplesLastRender = 0;
   int NumberOfPassesLastRender = 0;
   int NumberOfLayersLastRender = 0;
-  int NumberOfTableBuilds = 0;
 
 private:
   vtkVDLSVolumeMapper(const vtkVDLSVolumeMapper&) = delete;
   void operator=(const vtkVDLSVolumeMapper&) = delete;
 
-  /** What the classification tables were built for. */
-  struct TableKey
-  {
-    double SampleDistance = 0;
-    int BlendMode = -1;
-    double Range[2] = { 0, 0 };
-    int Interpolation = -1;
-    bool GradientOpacity = false;
-    int RangeTypes = 0; ///< colour + 2 scalar opacity + 4 gradient opacity (NATIVE: 1)
-    bool operator==(const TableKey& o) const;
-  };
   /** What the visible homo-region boxes were merged for. */
   struct BoxesKey
   {
     int Budget = 0;
     double ValueScale[2] = { 0, 0 };
     bool NativeOpacity = false; ///< ScalarOpacityRangeType NATIVE
+    int TableBuild = -1;        ///< 2D transfer functions: the table build classified
     bool operator==(const BoxesKey& o) const;
   };
   /** What the brick occupancy texture was classified for. */
@@ -462,6 +461,9 @@ private:
   {
     int TableBuild = -1;
     int BrickSize = 0;
+    int MaskMode = 0;
+    bool MaskBlend = false;   ///< a label map's blend factor is not 0
+    vtkMTimeType Weights = 0; ///< the property's time (component weights)
     bool operator==(const OccupancyKey& o) const;
   };
 
@@ -471,12 +473,9 @@ private:
   vtkSmartPointer<vtkVDLSPeelingFallback> PeelingFallback;
   vtkSmartPointer<vtkVDLSImageTarget> ImageTarget;
   vtkSmartPointer<vtkVDLSPeelPass> Peel;
-  vtkSmartPointer<vtkVDLSTransferFunctionTable> Table;
-  vtkSmartPointer<vtkTextureObject> ColorTable;
-  vtkSmartPointer<vtkColorTransferFunction> GrayColor;
-  vtkPiecewiseFunction* GrayBuiltFrom = nullptr; // compared, never dereferenced
-  vtkMTimeType GrayBuiltTime = 0;
-  vtkSmartPointer<vtkTextureObject> GradientOpacityTable;
+  vtkSmartPointer<vtkVDLSClassification> Classification;
+  vtkSmartPointer<vtkVDLSVolumeTexture> MaskVolume;
+  vtkSmartPointer<vtkVDLSVolumeTexture> YAxisVolume;
   vtkSmartPointer<vtkTextureObject> Depth;
   std::set<std::string> Warned;      // settings already reported
   std::set<std::string> ErrorsGiven; // errors reported since ErrorKey last changed
@@ -485,17 +484,17 @@ private:
   vtkMTimeType BoxesTime = 0;
   BoxesKey VisibleBoxesKey;
   std::vector<std::array<double, 6>> VisibleBoxes;
-  std::unique_ptr<vdls::BrickMap> Bricks;
+  std::vector<std::unique_ptr<vdls::BrickMap>> Bricks; ///< per component
   vtkDataArray* BricksArray = nullptr;
   vtkMTimeType BricksTime = 0;
+  std::unique_ptr<vdls::BrickMap> MaskBricks;
+  vtkDataArray* MaskBricksArray = nullptr;
+  vtkMTimeType MaskBricksTime = 0;
   OccupancyKey OccupancyBuiltFor;
   vtkSmartPointer<vtkTextureObject> Occupancy;
   std::vector<unsigned char> OccupancyBytes; // per brick, 255: visible
   double OccupiedBrickFraction = 1.0;
   vtkSmartPointer<vtkVDLSGradientAtlasTexture> GradientAtlas;
-  vtkMTimeType TableBuildTime = 0;
-  TableKey TablesBuiltFor;
-  double GradientTableRange[2] = { 0, 1 }; ///< |g| x mean spacing over the table
 };
 
 #endif

@@ -21,12 +21,12 @@ vtkVDLSVolumeTexture::~vtkVDLSVolumeTexture() = default;
 namespace
 {
 template <typename T>
-void FiniteRange(const T* p, size_t n, double range[2])
+void FiniteRange(const T* p, size_t n, int stride, int c, double range[2])
 {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (size_t i = 0; i < n; ++i)
   {
-    const double v = static_cast<double>(p[i]);
+    const double v = static_cast<double>(p[i * stride + c]);
     if (std::isfinite(v))
     {
       lo = v < lo ? v : lo;
@@ -41,15 +41,28 @@ void FiniteRange(const T* p, size_t n, double range[2])
   range[1] = hi;
 }
 
+// Each component over its own finite range (x = value * width + lo), interleaved.
 template <typename T>
-void Normalise(const T* p, size_t n, double lo, double scale, std::vector<float>& out)
+void Normalise(const T* p, size_t n, int stride, const double (*range)[2], std::vector<float>& out)
 {
-  out.resize(n);
-  for (size_t i = 0; i < n; ++i)
+  out.resize(n * stride);
+  for (int c = 0; c < stride; ++c)
   {
-    out[i] = vtkVDLSVolumeTexture::ToTextureUnits(static_cast<double>(p[i]), lo, scale);
+    const double width = range[c][1] > range[c][0] ? range[c][1] - range[c][0] : 1.0;
+    const double lo = range[c][0], inverse = 1.0 / width;
+    for (size_t i = 0; i < n; ++i)
+    {
+      out[i * stride + c] =
+        vtkVDLSVolumeTexture::ToTextureUnits(static_cast<double>(p[i * stride + c]), lo, inverse);
+    }
   }
 }
+
+// GL formats of 1..4 components.
+const GLenum Formats[4] = { GL_RED, GL_RG, GL_RGB, GL_RGBA };
+const GLenum Bytes[4] = { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 };
+const GLenum Shorts[4] = { GL_R16, GL_RG16, GL_RGB16, GL_RGBA16 };
+const GLenum Floats[4] = { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F };
 }
 
 bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* image,
@@ -70,6 +83,12 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
       d = std::max(d - 1, 1); // one texel per cell
     }
   }
+  const int comps = scalars->GetNumberOfComponents();
+  if (comps < 1 || comps > 4)
+  {
+    error = "the array has " + std::to_string(comps) + " components; 1 to 4 are supported";
+    return false;
+  }
   const int maxSize = vtkTextureObject::GetMaximumTextureSize3D(context);
   if (maxSize > 0 && (dims[0] > maxSize || dims[1] > maxSize || dims[2] > maxSize))
   {
@@ -84,6 +103,7 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
   }
   this->Texture->SetContext(context);
   const size_t n = static_cast<size_t>(dims[0]) * dims[1] * dims[2];
+  const size_t values = n * comps;
   const int type = scalars->GetDataType();
   void* raw = scalars->GetVoidPointer(0);
   bool ok = false;
@@ -96,7 +116,9 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
   this->Texture->SetMinificationFilter(vtkTextureObject::Linear);
   this->Texture->SetMagnificationFilter(vtkTextureObject::Linear);
   this->Texture->ReleaseGraphicsResources(context);
+  this->Texture->SetFormat(Formats[comps - 1]);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  double valueToData[2] = { 1.0, 0.0 };
   switch (type)
   {
     case VTK_UNSIGNED_CHAR:
@@ -108,79 +130,77 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
       const unsigned char* src = static_cast<const unsigned char*>(raw);
       if (isSigned && upload)
       {
-        bytes.resize(n);
+        bytes.resize(values);
         const signed char* s = static_cast<const signed char*>(raw);
-        for (size_t i = 0; i < n; ++i)
+        for (size_t i = 0; i < values; ++i)
         {
           bytes[i] = static_cast<unsigned char>(s[i] + 128);
         }
         src = bytes.data();
       }
-      this->Texture->SetInternalFormat(GL_R8);
-      this->Texture->SetFormat(GL_RED);
+      this->Texture->SetInternalFormat(Bytes[comps - 1]);
       this->Texture->SetDataType(GL_UNSIGNED_BYTE);
       ok = !upload ||
         this->Texture->Create3DFromRaw(
-          dims[0], dims[1], dims[2], 1, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(src));
-      this->ValueToData[0] = 255.0;
-      this->ValueToData[1] = isSigned ? -128.0 : 0.0;
-      this->TextureBytes = n;
+          dims[0], dims[1], dims[2], comps, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(src));
+      valueToData[0] = 255.0;
+      valueToData[1] = isSigned ? -128.0 : 0.0;
+      this->TextureBytes = values;
       break;
     }
     case VTK_UNSIGNED_SHORT:
     case VTK_SHORT:
     {
       const unsigned short* src = static_cast<const unsigned short*>(raw);
-      if (type == VTK_SHORT)
+      if (type == VTK_SHORT && upload)
       {
-        shorts.resize(n);
+        shorts.resize(values);
         const short* s = static_cast<const short*>(raw);
-        for (size_t i = 0; i < n; ++i)
+        for (size_t i = 0; i < values; ++i)
         {
           shorts[i] = static_cast<unsigned short>(s[i] + 32768);
         }
         src = shorts.data();
       }
-      this->Texture->SetInternalFormat(GL_R16);
-      this->Texture->SetFormat(GL_RED);
+      this->Texture->SetInternalFormat(Shorts[comps - 1]);
       this->Texture->SetDataType(GL_UNSIGNED_SHORT);
       ok = !upload ||
         this->Texture->Create3DFromRaw(
-          dims[0], dims[1], dims[2], 1, VTK_UNSIGNED_SHORT, const_cast<unsigned short*>(src));
-      this->ValueToData[0] = 65535.0;
-      this->ValueToData[1] = type == VTK_SHORT ? -32768.0 : 0.0;
-      this->TextureBytes = 2 * n;
+          dims[0], dims[1], dims[2], comps, VTK_UNSIGNED_SHORT, const_cast<unsigned short*>(src));
+      valueToData[0] = 65535.0;
+      valueToData[1] = type == VTK_SHORT ? -32768.0 : 0.0;
+      this->TextureBytes = 2 * values;
       break;
     }
     default:
     {
-      double range[2];
-      switch (type)
+      for (int c = 0; c < comps; ++c)
       {
-        vtkTemplateMacro(FiniteRange(static_cast<const VTK_TT*>(raw), n, range));
-        default:
-          error = std::string("unsupported scalar type ") + scalars->GetDataTypeAsString();
-          return false;
+        switch (type)
+        {
+          vtkTemplateMacro(
+            FiniteRange(static_cast<const VTK_TT*>(raw), n, comps, c, this->DataRange[c]));
+          default:
+            error = std::string("unsupported scalar type ") + scalars->GetDataTypeAsString();
+            return false;
+        }
+        const double* r = this->DataRange[c];
+        this->ValueToData[c][0] = r[1] > r[0] ? r[1] - r[0] : 1.0;
+        this->ValueToData[c][1] = r[0];
       }
-      const double width = range[1] > range[0] ? range[1] - range[0] : 1.0;
       if (upload)
       {
         switch (type)
         {
           vtkTemplateMacro(
-            Normalise(static_cast<const VTK_TT*>(raw), n, range[0], 1.0 / width, floats));
+            Normalise(static_cast<const VTK_TT*>(raw), n, comps, this->DataRange, floats));
         }
       }
-      this->Texture->SetInternalFormat(GL_R32F);
-      this->Texture->SetFormat(GL_RED);
+      this->Texture->SetInternalFormat(Floats[comps - 1]);
       this->Texture->SetDataType(GL_FLOAT);
       ok = !upload ||
-        this->Texture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_FLOAT, floats.data());
-      this->ValueToData[0] = width;
-      this->ValueToData[1] = range[0];
-      this->DataRange[0] = range[0];
-      this->DataRange[1] = range[1];
-      this->TextureBytes = 4 * n;
+        this->Texture->Create3DFromRaw(dims[0], dims[1], dims[2], comps, VTK_FLOAT, floats.data());
+      this->TextureBytes = 4 * values;
       break;
     }
   }
@@ -190,12 +210,18 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
     this->TextureBytes = 0;
     return false;
   }
-  if (this->TextureBytes < 4 * n)
+  if (this->TextureBytes < 4 * values)
   {
-    double* r = scalars->GetRange(0);
-    this->DataRange[0] = r[0];
-    this->DataRange[1] = r[1];
+    for (int c = 0; c < comps; ++c)
+    {
+      double* r = scalars->GetRange(c);
+      this->DataRange[c][0] = r[0];
+      this->DataRange[c][1] = r[1];
+      this->ValueToData[c][0] = valueToData[0];
+      this->ValueToData[c][1] = valueToData[1];
+    }
   }
+  this->NumberOfComponents = comps;
   this->UploadedArray = scalars;
   this->UploadedArrayMTime = scalars->GetMTime();
   this->UploadedContext = context;

@@ -5,7 +5,9 @@
  *
  * 8-bit data goes up as R8, 16-bit as R16 (signed types shifted to unsigned), everything
  * else as R32F normalised to the finite scalar range with NaN and infinities stored as NaN
- * (the layer pass skips them). GetValueToData() maps a texture value back to data units.
+ * (the layer pass skips them); 2 to 4 components as RG, RGB, RGBA of the same kind, each
+ * float component over its own range. GetValueToData() maps a texture value back to data
+ * units.
  * No gradient volume is kept: gradients are computed on the fly only when shading or
  * gradient opacity asks for them.
  *
@@ -36,7 +38,7 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   /**
-   * Uploads `scalars` (one component: point data of `image`, or with `cells` its cell data,
+   * Uploads `scalars` (1 to 4 components: point data of `image`, or with `cells` its cell data,
    * one texel per cell) unless the same array, unmodified, is already resident in this
    * context. With `upload` false only the value mapping and the range are brought up to
    * date (for passes that read the volume from elsewhere, such as the gradient atlas). On
@@ -50,11 +52,14 @@ public:
 
   vtkTextureObject* GetTexture() const { return this->Texture; }
 
-  /** data value = texture value * [0] + [1]. */
-  const double* GetValueToData() const { return this->ValueToData; }
+  /** Component `c`'s data value = texture value * [0] + [1]. */
+  const double* GetValueToData(int c = 0) const { return this->ValueToData[c]; }
 
-  /** Finite scalar range of the data. */
-  const double* GetDataRange() const { return this->DataRange; }
+  /** Finite range of component `c` of the data. */
+  const double* GetDataRange(int c = 0) const { return this->DataRange[c]; }
+
+  /** Components of the array last updated (1 to 4). */
+  int GetNumberOfComponents() const { return this->NumberOfComponents; }
 
   /**
    * A float texel of data value `v`: (v - lo) * inverseWidth over the finite range [lo, lo +
@@ -88,8 +93,9 @@ private:
   vtkMTimeType UploadedArrayMTime = 0;
   vtkOpenGLRenderWindow* UploadedContext = nullptr;
   bool UploadedCells = false;
-  double ValueToData[2] = { 1.0, 0.0 };
-  double DataRange[2] = { 0.0, 1.0 };
+  double ValueToData[4][2] = { { 1.0, 0.0 }, { 1.0, 0.0 }, { 1.0, 0.0 }, { 1.0, 0.0 } };
+  double DataRange[4][2] = { { 0.0, 1.0 }, { 0.0, 1.0 }, { 0.0, 1.0 }, { 0.0, 1.0 } };
+  int NumberOfComponents = 1;
   size_t TextureBytes = 0;
   int NumberOfUploads = 0;
 };

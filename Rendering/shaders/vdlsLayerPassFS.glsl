@@ -1,6 +1,7 @@
 //VTK::System::Dec
 // SPDX-License-Identifier: BSD-3-Clause
 //VDLS::Defines
+#define VDLS_GRADIENTS (VDLS_SHADE || VDLS_GRADIENT_OPACITY || VDLS_TF2D == VDLS_TF2D_GRADIENT)
 //VTK::Output::Dec
 // VDLS layer pass: each fragment is one ray; it evaluates the layers
 // [u_firstLayer, u_firstLayer + u_layerCount) of its ray (segmented ray traversal) and
@@ -19,6 +20,15 @@
 // (vdlsGradientAtlas.h), through a page per brick; empty pages are skipped as VDLS_BRICKS.
 // VDLS_ATLAS_PACKED: its gradients are bytes on a per-brick scale (Byte8).
 // VDLS_CELL_DATA: the volume texture holds one value per cell, at the cell's centre.
+// VDLS_COMPONENTS (1-4), VDLS_COMPONENT_MODE: several components (composite only),
+// independent (each through its own table row, functions, shading and weight, combined as
+// VTK's mapper does), LA (colour from the first through row 0, opacity from the second
+// through row 1) or RGBA (colour direct, opacity from the fourth through row 1).
+// VDLS_MASK: a binary mask (samples where the mask is not above 0 are skipped, as cropped
+// ones) or a label map (a labelled sample takes its label's row of u_labelTable, blended
+// with the unlabelled colour by u_maskBlend, VTK's MaskBlendFactor).
+// VDLS_TF2D: a 2D transfer function over (value, gradient magnitude) or (value, a second
+// array), in place of the 1D colour and opacity tables.
 // VDLS_REGION_TEST: cropping that is not a box: samples outside the kept regions are
 // skipped (box-shaped cropping and clipping planes are cut by the ray set-up instead).
 // VDLS_RECORD (hardware selection, RenderToImage's depth): the second output holds 1 + the
@@ -44,10 +54,7 @@ uniform mat3 u_gradientToPhysical; // index-space gradient -> the image's physic
 uniform mat3 u_indexToView;
 uniform vec3 u_indexToViewOrigin; // view-space position of index (0, 0, 0)
 uniform vec3 u_ambient;        // per-light sums are done on the CPU where possible
-uniform float u_ka;
-uniform float u_kd;
-uniform float u_ks;
-uniform float u_specularPower;
+uniform vec4 u_shading[VDLS_COMPONENTS]; // per component: ka, kd, ks, specular power
 uniform vec3 u_lightDirection[VDLS_LIGHT_SLOTS]; // view space, from the surface to the light
 uniform vec3 u_lightDiffuse[VDLS_LIGHT_SLOTS];
 uniform vec3 u_lightSpecular[VDLS_LIGHT_SLOTS];
@@ -107,6 +114,54 @@ int layersToLeave(vec3 p, vec3 dv, vec3 brick)
 #endif
 }
 #endif
+#if VDLS_MASK
+uniform sampler3D u_mask;   // one value per voxel, read at the nearest voxel
+uniform vec2 u_maskToData;  // mask data value = texel * x + y
+#endif
+#if VDLS_MASK == VDLS_MASK_LABEL
+uniform sampler2D u_labelTable;  // row L: label L's colour and opacity (rows 1..)
+uniform float u_labelRows;
+uniform float u_maskBlend;
+#if VDLS_LABEL_GRADIENT_OPACITY
+uniform sampler2D u_labelGradientTable; // row L: label L's gradient opacity
+uniform float u_labelGradientScale;     // |g| (data units) -> table coordinate
+#endif
+// The label of the voxel nearest p (0: none, or no row of its own).
+float labelAt(vec3 p)
+{
+  ivec3 voxel = ivec3(clamp(floor(p + 0.5), vec3(0.0), u_maxIndex));
+  float label = floor(texelFetch(u_mask, voxel, 0).r * u_maskToData.x + u_maskToData.y + 0.5);
+  return label >= 1.0 && label < u_labelRows ? label : 0.0;
+}
+#endif
+#if VDLS_TF2D
+uniform sampler2D u_transfer2D; // RGBA over (normalised value, second axis)
+#endif
+#if VDLS_TF2D == VDLS_TF2D_ARRAY
+uniform sampler3D u_yAxis;      // the second array, texture units
+uniform vec2 u_yToUnit;         // its texel -> the table's second coordinate
+#endif
+#if VDLS_COMPONENTS > 1
+uniform vec4 u_toTableScale;    // per component: table coordinate = value * scale + bias
+uniform vec4 u_toTableBias;
+uniform vec4 u_toDataScale;     // per component: data units per texture unit
+uniform vec4 u_gradientScale;   // per component: |g| (data units) -> gradient table x
+uniform vec4 u_gradientOffset;  //   (|g| - offset) * scale
+uniform vec4 u_weights;         // ComponentWeight
+#endif
+#if VDLS_MASK == VDLS_MASK_BINARY
+// A binary mask drops the samples whose nearest voxel is not above 0 (as VTK's).
+bool maskedOut(vec3 p)
+{
+  ivec3 voxel = ivec3(clamp(floor(p + 0.5), vec3(0.0), u_maxIndex));
+  return texelFetch(u_mask, voxel, 0).r * u_maskToData.x + u_maskToData.y <= 0.0;
+}
+#else
+bool maskedOut(vec3 p)
+{
+  return false;
+}
+#endif
 #if VDLS_REGION_TEST
 uniform vec3 u_regionLo; // index-space cropping planes, lo < hi
 uniform vec3 u_regionHi;
@@ -115,12 +170,12 @@ uniform int u_regionFlags; // bit cx + 3 cy + 9 cz: region kept
 bool cropped(vec3 p)
 {
   ivec3 c = ivec3(greaterThanEqual(p, u_regionLo)) + ivec3(greaterThanEqual(p, u_regionHi));
-  return ((u_regionFlags >> (c.x + 3 * c.y + 9 * c.z)) & 1) == 0;
+  return ((u_regionFlags >> (c.x + 3 * c.y + 9 * c.z)) & 1) == 0 || maskedOut(p);
 }
 #else
 bool cropped(vec3 p)
 {
-  return false;
+  return maskedOut(p);
 }
 #endif
 #if VDLS_TERMINATION
@@ -129,15 +184,38 @@ uniform float u_terminationAlpha;
 float g_opacitySoFar = 0.0;
 #endif
 
-float sampleValue(vec3 p)
+// The volume texture coordinate of index-space point p.
+vec3 volumeCoordinate(vec3 p)
 {
 #if VDLS_CELL_DATA
   // Cell data: cell i spans index [i, i + 1], its texel centre at i + 0.5 (VTK's mapping).
-  return texture(u_volume, p * u_invDims).r;
+  return p * u_invDims;
 #else
-  return texture(u_volume, (p + 0.5) * u_invDims).r;
+  return (p + 0.5) * u_invDims;
 #endif
 }
+
+#if VDLS_COMPONENTS > 1
+#define Value vec4
+bool invalid(vec4 v)
+{
+  return any(isnan(v));
+}
+vec4 sampleValue(vec3 p)
+{
+  return texture(u_volume, volumeCoordinate(p));
+}
+#else
+#define Value float
+bool invalid(float v)
+{
+  return isnan(v);
+}
+float sampleValue(vec3 p)
+{
+  return texture(u_volume, volumeCoordinate(p)).r;
+}
+#endif
 
 vec4 classify(float v)
 {
@@ -161,7 +239,16 @@ struct Ray
   int end;
 };
 
-#if VDLS_SHADE || VDLS_GRADIENT_OPACITY
+#if VDLS_GRADIENTS && VDLS_COMPONENTS > 1
+// Every component's gradient (texture units per index step) by central differences:
+// component c's is (gx[c], gy[c], gz[c]).
+void gradientsIndex(vec3 p, out vec4 gx, out vec4 gy, out vec4 gz)
+{
+  gx = 0.5 * (sampleValue(p + vec3(1.0, 0.0, 0.0)) - sampleValue(p - vec3(1.0, 0.0, 0.0)));
+  gy = 0.5 * (sampleValue(p + vec3(0.0, 1.0, 0.0)) - sampleValue(p - vec3(0.0, 1.0, 0.0)));
+  gz = 0.5 * (sampleValue(p + vec3(0.0, 0.0, 1.0)) - sampleValue(p - vec3(0.0, 0.0, 1.0)));
+}
+#elif VDLS_GRADIENTS
 // Gradient in texture-value units per index step, by central differences. Data units are
 // u_valueToData.x times that: the scale is applied after lengths are taken, so that data of
 // any magnitude (1e-30 .. 1e30) neither overflows nor underflows in float.
@@ -183,10 +270,11 @@ vec3 gradientIndex(vec3 p)
 // VDLS_SPECULAR is 0 when no light can add a specular term (ks or every specular colour
 // zero), VDLS_TWO_SIDED follows the renderer. pView: the sample's view-space position.
 const int lightKind[VDLS_LIGHT_SLOTS] = VDLS_LIGHT_KINDS;
-vec3 shade(vec3 color, vec3 gView, vec3 viewDir, vec3 pView)
+// k: ambient, diffuse, specular coefficients and specular power.
+vec3 shade(vec4 k, vec3 color, vec3 gView, vec3 viewDir, vec3 pView)
 {
   float len2 = dot(gView, gView);
-  vec3 result = u_ka * u_ambient * color;
+  vec3 result = k.x * u_ambient * color;
   if (len2 <= 0.0 || isnan(len2)) // no direction, or a NaN neighbour: ambient only
   {
     return clamp(result, 0.0, 1.0);
@@ -216,14 +304,14 @@ vec3 shade(vec3 color, vec3 gView, vec3 viewDir, vec3 pView)
 #if VDLS_TWO_SIDED
     nDotL = abs(nDotL);
 #endif
-    result += u_kd * attenuation * max(nDotL, 0.0) * u_lightDiffuse[l] * color;
+    result += k.y * attenuation * max(nDotL, 0.0) * u_lightDiffuse[l] * color;
 #if VDLS_SPECULAR
     // Phong: the reflected light direction against the direction to the eye.
     vec3 r = 2.0 * dot(normal, ldir) * normal - ldir;
     float rDotV = dot(r, viewDir);
     if (nDotL > 0.0 && rDotV > 0.0)
     {
-      result += u_ks * attenuation * pow(rDotV, u_specularPower) * u_lightSpecular[l];
+      result += k.z * attenuation * pow(rDotV, k.w) * u_lightSpecular[l];
     }
 #endif
   }
@@ -242,9 +330,9 @@ vec3 g_occupiedBrick = vec3(-1.0);
 
 // The value of layer k's sample at p. False when the sample is skipped: cropped, or in an
 // empty brick or atlas page, k then moving on to the brick's faces (before the loop's step).
-bool fetchValue(vec3 p, vec3 dv, inout int k, out float v)
+bool fetchValue(vec3 p, vec3 dv, inout int k, out Value v)
 {
-  v = 0.0;
+  v = Value(0.0);
   if (cropped(p))
   {
     return false;
@@ -283,7 +371,7 @@ bool fetchValue(vec3 p, vec3 dv, inout int k, out float v)
   return true;
 }
 
-#if VDLS_SHADE || VDLS_GRADIENT_OPACITY
+#if VDLS_GRADIENTS && VDLS_COMPONENTS == 1
 // The index-space gradient at the sample last fetched (at p).
 vec3 gradientAt(vec3 p)
 {
@@ -305,42 +393,197 @@ vec3 gradientAt(vec3 p)
 }
 #endif
 
+#if VDLS_SHADE
+// The sample's view-space position (positional lights only).
+vec3 viewPosition(vec3 p)
+{
+#if VDLS_POSITIONAL
+  return u_indexToView * p + u_indexToViewOrigin;
+#else
+  return vec3(0.0);
+#endif
+}
+#endif
+
+#if VDLS_COMPONENTS > 1
+// The centre of row `row` of the colour table.
+float tableRow(int row)
+{
+  return (float(row) + 0.5) / float(VDLS_TABLE_ROWS);
+}
+
+// Gradient opacity of component c (its index-space gradient g) through gradient row `row`.
+float componentGradientOpacity(int c, vec3 g, int row)
+{
+  float gLength = length(u_gradientToPhysical * g) * abs(u_toDataScale[c]);
+  return texture(u_gradientOpacityTable,
+    vec2((gLength - u_gradientOffset[c]) * u_gradientScale[c],
+      (float(row) + 0.5) / float(VDLS_GRADIENT_ROWS))).r;
+}
+
+// Several components: a sample's colour (not premultiplied), as VTK's mapper combines them.
+vec4 sampleColor(vec4 v, vec3 p, vec3 viewDir)
+{
+  vec4 x = v * u_toTableScale + u_toTableBias;
+#if VDLS_GRADIENTS
+  vec4 gx, gy, gz;
+  gradientsIndex(p, gx, gy, gz);
+#endif
+#if VDLS_SHADE
+  vec3 pView = viewPosition(p);
+#endif
+#if VDLS_COMPONENT_MODE == VDLS_INDEPENDENT
+  // Each component through its own row, gradient opacity and shading; the premultiplied
+  // colours weighted by ComponentWeight, the opacity sum(a^2) / sum(a w) (VTK's rule; at
+  // most 1 here: VTK's exceeds 1 with small weights).
+  vec3 premultiplied = vec3(0.0);
+  float total = 0.0;
+  float squares = 0.0;
+  for (int c = 0; c < VDLS_COMPONENTS; ++c)
+  {
+    if (u_weights[c] <= 0.0)
+    {
+      continue;
+    }
+    vec4 color = texture(u_colorTable, vec2(x[c], tableRow(c)));
+#if VDLS_GRADIENT_OPACITY
+    color.a *= componentGradientOpacity(c, vec3(gx[c], gy[c], gz[c]), c);
+#endif
+    if (color.a <= 0.0)
+    {
+      continue;
+    }
+#if VDLS_SHADE
+    color.rgb = shade(u_shading[c], color.rgb,
+      u_gradientToView * vec3(gx[c], gy[c], gz[c]) * sign(u_toDataScale[c]), viewDir, pView);
+#endif
+    total += color.a * u_weights[c];
+    premultiplied += color.rgb * color.a * u_weights[c];
+    squares += color.a * color.a;
+  }
+  if (total <= 0.0)
+  {
+    return vec4(0.0);
+  }
+  float alpha = min(1.0, squares / total);
+  return vec4(premultiplied / alpha, alpha);
+#else
+  // Dependent components: the opacity of the last through row 1; the colour of the first
+  // through row 0 (LA) or the first three direct (RGBA); gradients of the first (VTK's).
+  vec4 color;
+  color.a = texture(u_colorTable, vec2(x[VDLS_COMPONENTS - 1], tableRow(1))).a;
+#if VDLS_COMPONENT_MODE == VDLS_LA
+  color.rgb = texture(u_colorTable, vec2(x[0], tableRow(0))).rgb;
+#else
+  color.rgb = clamp(x.rgb, 0.0, 1.0);
+#endif
+#if VDLS_GRADIENT_OPACITY
+  color.a *= componentGradientOpacity(0, vec3(gx[0], gy[0], gz[0]), 0);
+#endif
+  if (color.a <= 0.0)
+  {
+    return color;
+  }
+#if VDLS_SHADE
+  color.rgb = shade(u_shading[0], color.rgb,
+    u_gradientToView * vec3(gx[0], gy[0], gz[0]) * sign(u_toDataScale[0]), viewDir, pView);
+#endif
+  return color;
+#endif
+}
+
+#else
+// One component: the colour and opacity of value v (table coordinate x) before gradient
+// opacity and shading; gIndex: the sample's gradient when they need it.
+vec4 classifyValue(float v, float x, vec3 p, vec3 gIndex)
+{
+#if VDLS_TF2D == VDLS_TF2D_GRADIENT
+  // VTK's second axis: |g| (the image's space, data units, x mean spacing) over a quarter
+  // of the scalar range.
+  float y = length(u_gradientToPhysical * gIndex) * abs(u_valueToData.x) * u_gradientRange.x;
+  return texture(u_transfer2D, vec2(x, y));
+#elif VDLS_TF2D == VDLS_TF2D_ARRAY
+  float y = texture(u_yAxis, volumeCoordinate(p)).r * u_yToUnit.x + u_yToUnit.y;
+  return texture(u_transfer2D, vec2(x, y));
+#else
+  return texture(u_colorTable, vec2(x, 0.5));
+#endif
+}
+
 // A sample's colour (not premultiplied): classification of value v, gradient opacity, and
-// shading by the one light loop (shade()). Alpha 0: transparent, nothing else computed.
+// shading by the one light loop (shade()); with a label map, the label's colour blended in.
+// Alpha 0: transparent, nothing else computed.
 vec4 sampleColor(float v, vec3 p, vec3 viewDir)
 {
-  vec4 c = classify(v);
+  float x = v * u_valueToTable.x + u_valueToTable.y;
+#if VDLS_MASK == VDLS_MASK_LABEL
+  float label = u_maskBlend > 0.0 ? labelAt(p) : 0.0;
+#else
+  const float label = 0.0;
+#endif
+#if VDLS_TF2D == VDLS_TF2D_GRADIENT
+  vec3 gIndex = gradientAt(p);
+  vec4 c = classifyValue(v, x, p, gIndex);
+#else
+  vec4 c = classifyValue(v, x, p, vec3(0.0));
 #if !VDLS_GRADIENT_OPACITY
-  if (c.a <= 0.0)
+  if (c.a <= 0.0 && label == 0.0)
   {
     return c;
   }
 #endif
-#if VDLS_GRADIENT_OPACITY || VDLS_SHADE
+#if VDLS_GRADIENTS
   vec3 gIndex = gradientAt(p);
 #endif
-#if VDLS_GRADIENT_OPACITY
+#endif
+#if VDLS_GRADIENT_OPACITY || VDLS_LABEL_GRADIENT_OPACITY
   // VTK's convention: the gradient in the image's own space (without the vtkVolume
   // matrix), in data units, times the mean |spacing| (folded into u_gradientRange.x).
   float gLength = length(u_gradientToPhysical * gIndex) * abs(u_valueToData.x);
+#endif
+#if VDLS_GRADIENT_OPACITY
   c.a *= texture(u_gradientOpacityTable,
     vec2((gLength - u_gradientRange.y) * u_gradientRange.x, 0.5)).r;
+#endif
+#if VDLS_SHADE
+  // Direction only: the sign of the data scale decides which way "dense" is.
+  vec3 gView = u_gradientToView * gIndex * sign(u_valueToData.x);
+  vec3 pView = viewPosition(p);
+#endif
+#if VDLS_MASK == VDLS_MASK_LABEL
+  if (label > 0.0)
+  {
+    // VTK's label map: the label's colour (shaded, with the label's gradient opacity),
+    // blended with the unlabelled colour: (1 - f) unlabelled + f label.
+    vec4 l = texture(u_labelTable, vec2(x, (label + 0.5) / u_labelRows));
+#if VDLS_LABEL_GRADIENT_OPACITY
+    l.a *= texture(u_labelGradientTable,
+      vec2(gLength * u_labelGradientScale, (label + 0.5) / u_labelRows)).r;
+#endif
+#if VDLS_SHADE
+    if (l.a > 0.0)
+    {
+      l.rgb = shade(u_shading[0], l.rgb, gView, viewDir, pView);
+    }
+    if (c.a > 0.0)
+    {
+      c.rgb = shade(u_shading[0], c.rgb, gView, viewDir, pView);
+    }
+#endif
+    vec4 unlabelled = c.a > 0.0 ? c : vec4(0.0);
+    return u_maskBlend * l + (1.0 - u_maskBlend) * unlabelled;
+  }
+#endif
   if (c.a <= 0.0)
   {
     return c;
   }
-#endif
 #if VDLS_SHADE
-  // Direction only: the sign of the data scale decides which way "dense" is.
-#if VDLS_POSITIONAL
-  vec3 pView = u_indexToView * p + u_indexToViewOrigin;
-#else
-  vec3 pView = vec3(0.0);
-#endif
-  c.rgb = shade(c.rgb, u_gradientToView * gIndex * sign(u_valueToData.x), viewDir, pView);
+  c.rgb = shade(u_shading[0], c.rgb, gView, viewDir, pView);
 #endif
   return c;
 }
+#endif
 
 #if VDLS_BLEND == VDLS_BLEND_ISOSURFACE
 // Whether the segment between two samples (texture values v0, v1) crosses an iso value;
@@ -386,10 +629,10 @@ vec4 compositeSegment(Ray ray, vec3 viewDir, inout float evaluated, inout float 
 #endif
   {
     vec3 p = ray.entry + float(k) * ray.dv; // direct positions: no drift over layers
-    float v;
+    Value v;
     bool fetched = fetchValue(p, ray.dv, k, v);
     evaluated += fetched ? 1.0 : 0.0;
-    if (!fetched || isnan(v))
+    if (!fetched || invalid(v))
     {
 #if VDLS_BLEND == VDLS_BLEND_ISOSURFACE
       havePrevious = false;
