@@ -113,8 +113,13 @@ Cell data (the mapper's scalar mode selecting a cell array): one value per cell 
 cell's centre (cell i at index coordinate i + 0.5), nearest or trilinear between the centres,
 clamped to the edge cells, as VTK's mapper reads a cell texture.
 
+Several components (composite only), masks and 2D transfer functions follow the mapper's
+definitions: see _classify_components, _classify_labels, _read_mask and _read_transfer_2d
+(opacities are corrected for the step in every table, label and 2D ones included, which
+VTK's mapper does only for its 1D tables).
+
 Not covered: iso-surface blending, opaque geometry in the scene, ImageSampleDistance other
-than 1, multiple components. Speed settings are not imitated: the reference has
+than 1. Speed settings are not imitated: the reference has
 no jittering, and no early ray termination (it stops a ray when its transmittance falls
 below 1e-7), so a mapper's termination threshold (vtkVDLSVolumeMapper 0.99 by default,
 VTK's 1 - 1/255) shows as error against it.
@@ -233,18 +238,25 @@ class _Field:
     (voxel i at coordinate i), trilinear or nearest, clamped to the edge voxels."""
 
     def __init__(self, values, gradients, linear, offset=0.0):
-        self.dims = np.array(values.shape[::-1])  # nx, ny, nz
+        if values.ndim == 3:
+            values = values[..., None]
+        self.components = values.shape[3]
+        self.dims = np.array(values.shape[2::-1])  # nx, ny, nz
         self.offset = offset  # cell data: voxel i at index coordinate i + 0.5
-        chans = [values]
+        # Channels: the components, then each component's gradient (x, y, z).
+        chans = [values[..., c] for c in range(self.components)]
         if gradients:
-            nz, ny, nx = values.shape
-            for axis, n in ((2, nx), (1, ny), (0, nz)):
-                up = np.take(values, np.minimum(np.arange(n) + 1, n - 1), axis=axis)
-                down = np.take(values, np.maximum(np.arange(n) - 1, 0), axis=axis)
-                # 0.5 (f(p + e) - f(p - e)) of the interpolated field equals the interpolated
-                # difference of the edge-clamped shifted volumes: it is linear in the voxels.
-                with np.errstate(invalid="ignore"):
-                    chans.append(0.5 * (up - down))
+            nz, ny, nx = values.shape[:3]
+            for c in range(self.components):
+                for axis, n in ((2, nx), (1, ny), (0, nz)):
+                    v = values[..., c]
+                    up = np.take(v, np.minimum(np.arange(n) + 1, n - 1), axis=axis)
+                    down = np.take(v, np.maximum(np.arange(n) - 1, 0), axis=axis)
+                    # 0.5 (f(p + e) - f(p - e)) of the interpolated field equals the
+                    # interpolated difference of the edge-clamped shifted volumes: it is
+                    # linear in the voxels.
+                    with np.errstate(invalid="ignore"):
+                        chans.append(0.5 * (up - down))
         self.data = np.stack([c.ravel() for c in chans], axis=1)
         self.linear = linear
 
@@ -310,15 +322,33 @@ class Scene:
         self.cell_data = int(flag) == 1
         grid = [max(d - 1, 1) for d in dims] if self.cell_data else list(dims)
         raw = numpy_support.vtk_to_numpy(scalars)
-        values = raw.astype(np.float64).reshape(grid[2], grid[1], grid[0])
+        self.components = scalars.GetNumberOfComponents()
+        values = raw.astype(np.float64).reshape(grid[2], grid[1], grid[0], self.components)
+        self.integer_scale = 1.0
         if vtk_integer_scaling and raw.dtype.name in _INT_SCALING:
-            values = values * _INT_SCALING[raw.dtype.name]
+            self.integer_scale = _INT_SCALING[raw.dtype.name]
+            values = values * self.integer_scale
         values[~np.isfinite(values)] = np.nan
-        finite = values[np.isfinite(values)]
-        lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 0.0)
-        if not hi > lo:
-            hi = lo + 1e-6
+        self.ranges = []
+        for c in range(self.components):
+            finite = values[..., c][np.isfinite(values[..., c])]
+            lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 0.0)
+            if not hi > lo:
+                hi = lo + 1e-6
+            self.ranges.append((lo, hi))
+        lo, hi = self.ranges[0]
         self.lo, self.hi = lo, hi
+        if self.components == 1:
+            values = values[..., 0]
+            self.mode = "single"
+        elif prop.GetIndependentComponents():
+            self.mode = "independent"
+        elif self.components in (2, 4):
+            self.mode = "la" if self.components == 2 else "rgba"
+        else:
+            raise ValueError("dependent components need 2 or 4 components")
+        if self.mode != "single" and self.blend != 0:
+            raise NotImplementedError("several components: composite blending only")
 
         # Transfer functions.
         if prop.GetColorChannels(0) == 1:
@@ -353,7 +383,12 @@ class Scene:
         self.ks, self.power = prop.GetSpecular(0), prop.GetSpecularPower(0)
         if interpolation is None:
             interpolation = "linear" if prop.GetInterpolationType() == 1 else "nearest"
-        need_gradient = self.shade or self.gradient_opacity is not None
+        self._read_components(prop, range_type, native)
+        self._read_mask(mapper, image, prop, range_type, native, interpolation)
+        self._read_transfer_2d(mapper, image, prop, interpolation, vtk_integer_scaling)
+        need_gradient = self.shade or self.gradient_opacity is not None or \
+            any(c["gradient_opacity"] is not None for c in self.per_component) or \
+            self.label_gradient or (self.table_2d is not None and self.y_field is None)
         self.field = _Field(values, need_gradient, interpolation == "linear",
                             offset=0.5 if self.cell_data else 0.0)
 
@@ -443,6 +478,122 @@ class Scene:
             self.ambient = sum(l.GetIntensity() * np.array(l.GetAmbientColor()) for l in on)
         self.two_sided = bool(renderer.GetTwoSidedLighting())
         self.background = np.array(renderer.GetBackground(), dtype=np.float64)
+
+    def _read_components(self, prop, range_type, native):
+        """Several components: per component (independent) or per role (LA, RGBA) the
+        functions, ranges, unit distances, weights and shading coefficients."""
+        self.per_component = []
+        if self.mode == "single":
+            return
+        n = self.components
+        last = n - 1
+        for c in range(n):
+            independent = self.mode == "independent"
+            f = c if independent else 0
+            lo, hi = self.ranges[c]
+            entry = {"weight": prop.GetComponentWeight(c) if independent else 1.0,
+                     "ka": prop.GetAmbient(f), "kd": prop.GetDiffuse(f),
+                     "ks": prop.GetSpecular(f), "power": prop.GetSpecularPower(f),
+                     "color": None, "opacity": None, "gradient_opacity": None}
+            if independent or (self.mode == "la" and c == 0):
+                if prop.GetColorChannels(f) == 1:
+                    g = piecewise(prop.GetGrayTransferFunction(f), lo, hi)
+                    entry["color"] = Function1D(g.xs, np.repeat(np.clip(g.ys, 0, 1), 3, axis=1))
+                else:
+                    entry["color"] = color(prop.GetRGBTransferFunction(f), lo, hi)
+            if independent or c == last:
+                entry["opacity"] = piecewise(prop.GetScalarOpacity(f), lo, hi,
+                                             native=range_type("ScalarOpacity") == native)
+                entry["unit"] = prop.GetScalarOpacityUnitDistance(c)
+            if (independent or c == 0) and prop.HasGradientOpacity(f):
+                g = prop.GetGradientOpacity(f)
+                # Dependent components: the first component's gradient, as VTK's mapper
+                # takes it, over a quarter of its range, read against a quarter of the last
+                # component's range.
+                top = self.ranges[c if independent else last]
+                entry["gradient_range"] = (0.0, 0.25 * (top[1] - top[0]))
+                entry["gradient_scale"] = 1.0 if independent else \
+                    (top[1] - top[0]) / (hi - lo)
+                if range_type("GradientOpacity") == native and g.GetSize() > 0:
+                    entry["gradient_range"] = tuple(g.GetRange())
+                    entry["gradient_scale"] = 1.0
+                entry["gradient_opacity"] = piecewise(g, *entry["gradient_range"])
+            self.per_component.append(entry)
+
+    def _read_mask(self, mapper, image, prop, range_type, native, interpolation):
+        """MaskInput: a binary mask (samples whose nearest mask voxel is not above 0 are
+        skipped) or a label map (one component, composite): label L's functions (or the
+        property's where it has none), blended as f label + (1 - f) unlabelled."""
+        self.mask_field = None
+        self.labels = {}
+        self.label_gradient = False
+        mask = mapper.GetMaskInput() if hasattr(mapper, "GetMaskInput") else None
+        if mask is None:
+            return
+        m = numpy_support.vtk_to_numpy(mask.GetPointData().GetScalars()).astype(np.float64)
+        dims = mask.GetDimensions()
+        self.mask_field = _Field(m.reshape(dims[2], dims[1], dims[0]), False, False)
+        self.mask_label = mapper.GetMaskType() == 1 and self.mode == "single" and self.blend == 0
+        self.mask_blend = min(1.0, max(0.0, mapper.GetMaskBlendFactor()))
+        if not self.mask_label:
+            return
+        lo, hi = self.lo, self.hi
+        for label in range(1, 4096):
+            c = prop.GetLabelColor(label)
+            o = prop.GetLabelScalarOpacity(label)
+            g = prop.GetLabelGradientOpacity(label)
+            if c is None and o is None and g is None:
+                continue
+            self.labels[label] = (
+                color(c, lo, hi) if c is not None else self.color,
+                piecewise(o, lo, hi, native=range_type("ScalarOpacity") == native)
+                if o is not None else self.opacity,
+                piecewise(g, 0.0, 0.25 * (hi - lo)) if g is not None else None)
+            self.label_gradient = self.label_gradient or g is not None
+
+    def _read_transfer_2d(self, mapper, image, prop, interpolation, vtk_integer_scaling):
+        """TransferFunctionMode 2D: the RGBA image over (value normalised over the range,
+        gradient magnitude x mean spacing over [0, a quarter of the range]) or (value, the
+        Transfer2DYAxisArray normalised over its range), read bilinearly between texel
+        centres (nearest with nearest interpolation), opacity corrected for the step."""
+        self.table_2d = None
+        self.y_field = None
+        if prop.GetTransferFunctionMode() != 1:
+            return
+        tf = prop.GetTransferFunction2D()
+        w, h, _ = tf.GetDimensions()
+        self.table_2d = np.clip(numpy_support.vtk_to_numpy(
+            tf.GetPointData().GetScalars()).astype(np.float64).reshape(h, w, 4), 0.0, 1.0)
+        self.table_2d_linear = interpolation == "linear"
+        name = mapper.GetTransfer2DYAxisArray()
+        if name:
+            a = image.GetPointData().GetArray(name)
+            y = numpy_support.vtk_to_numpy(a)
+            scale = _INT_SCALING.get(y.dtype.name, 1.0) if vtk_integer_scaling else 1.0
+            y = y.astype(np.float64) * scale
+            lo, hi = float(np.nanmin(y)), float(np.nanmax(y))
+            hi = hi if hi > lo else lo + 1e-6
+            dims = image.GetDimensions()
+            self.y_field = _Field(((y - lo) / (hi - lo)).reshape(dims[2], dims[1], dims[0]),
+                                  False, interpolation == "linear")
+
+    def _lookup_2d(self, x, y):
+        """The 2D table at normalised coordinates (x, y): (M, 4)."""
+        t = self.table_2d
+        h, w, _ = t.shape
+        u = np.clip(x, 0.0, 1.0) * w - 0.5
+        v = np.clip(y, 0.0, 1.0) * h - 0.5
+        if not self.table_2d_linear:
+            i = np.clip(np.floor(u + 0.5), 0, w - 1).astype(np.int64)
+            j = np.clip(np.floor(v + 0.5), 0, h - 1).astype(np.int64)
+            return t[j, i]
+        u, v = np.clip(u, 0, w - 1), np.clip(v, 0, h - 1)
+        i0 = np.minimum(np.floor(u), max(w - 2, 0)).astype(np.int64)
+        j0 = np.minimum(np.floor(v), max(h - 2, 0)).astype(np.int64)
+        i1, j1 = np.minimum(i0 + 1, w - 1), np.minimum(j0 + 1, h - 1)
+        fu, fv = (u - i0)[:, None], (v - j0)[:, None]
+        return (t[j0, i0] * (1 - fu) + t[j0, i1] * fu) * (1 - fv) + \
+            (t[j1, i0] * (1 - fu) + t[j1, i1] * fu) * fv
 
     def _read_clipping(self, mapper):
         """The mapper's clipping planes as index-space half-spaces dot(m, q) + c >= 0 (kept
@@ -556,35 +707,138 @@ class Scene:
         return a, d, t_entry, t_exit, world_per_t
 
     # ---------------------------------------------------------------------------------
-    def _classify(self, v, step, ray_dir_view, grad, p_view=None):
+    def _gradient_weight(self, grad, scale=1.0):
+        """|g| in the image's physical space x mean spacing (VTK's gradient-opacity axis)."""
+        with np.errstate(invalid="ignore"):
+            gw = np.linalg.norm(grad @ self.gradient_to_physical.T, axis=1) * \
+                self.mean_spacing * scale
+        return np.where(np.isfinite(gw), gw, 0.0)
+
+    def _correct(self, a, step, unit):
+        if self.blend != 0:
+            return a
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(a >= 1.0, 1.0, -np.expm1(np.log1p(-a) * (step / unit)))
+
+    def _classify(self, v, step, ray_dir_view, grad, p_view=None, labels=None, y=None):
         """Colour and opacity (corrected for the per-sample world step `step`) of samples
-        (p_view: their view-space positions, for positional lights)."""
+        (p_view: their view-space positions, for positional lights; labels: the label map's
+        value at each; y: the 2D transfer function's second array at each)."""
+        if self.components > 1:
+            return self._classify_components(v, step, ray_dir_view, grad, p_view)
         ok = np.isfinite(v)
         vv = np.where(ok, v, self.lo)
-        rgb = self.color(vv)
-        a = np.clip(self.opacity(vv)[:, 0], 0.0, 1.0)
-        if self.gradient_opacity is not None:
-            with np.errstate(invalid="ignore"):
-                gw = np.linalg.norm(grad @ self.gradient_to_physical.T, axis=1) * \
-                    self.mean_spacing
-            gw = np.clip(np.where(np.isfinite(gw), gw, 0.0), *self.gradient_range)
+        if self.table_2d is not None:
+            x = (vv - self.lo) / (self.hi - self.lo)
+            if y is None:
+                y = self._gradient_weight(grad) / (0.25 * (self.hi - self.lo))
+            rgba = self._lookup_2d(x, y)
+            rgb, a = rgba[:, :3], rgba[:, 3]
+        else:
+            rgb = self.color(vv)
+            a = np.clip(self.opacity(vv)[:, 0], 0.0, 1.0)
+        if self.gradient_opacity is not None and self.table_2d is None:
+            gw = np.clip(self._gradient_weight(grad), *self.gradient_range)
             a = a * self.gradient_opacity(gw)[:, 0]
-        if self.blend == 0:
-            with np.errstate(divide="ignore", invalid="ignore"):
-                a = np.where(a >= 1.0, 1.0, -np.expm1(np.log1p(-a) * (step / self.unit)))
-        a = np.where(ok, a, 0.0)
+        a = np.where(ok, self._correct(a, step, self.unit), 0.0)
+        if labels is not None:
+            return self._classify_labels(vv, ok, step, ray_dir_view, grad, p_view, labels, rgb, a)
         if self.shade:
             rgb = self._shade(rgb, grad, ray_dir_view, p_view)
         rgb = np.where(ok[:, None], rgb, 0.0)
         return rgb, a
 
-    def _shade(self, rgb, grad, view_dir, p_view=None):
+    def _classify_labels(self, vv, ok, step, view_dir, grad, p_view, labels, rgb, a):
+        """A label map over the unlabelled colour (rgb, a): a sample labelled L (1 .. the
+        largest label with functions) takes f x label L's colour + (1 - f) x the unlabelled
+        one (where that shows), both shaded; label L's gradient opacity only its own."""
+        if self.shade:
+            rgb = self._shade(rgb, grad, view_dir, p_view)
+        largest = max(self.labels) if self.labels else 0
+        f = self.mask_blend
+        out_rgb, out_a = rgb.copy(), a.copy()
+        for label in range(1, largest + 1):
+            sel = (labels == label) & ok
+            if f <= 0.0 or not np.any(sel):
+                continue
+            cf, of, gf = self.labels.get(label, (self.color, self.opacity, None))
+            lr = cf(vv[sel])
+            la = np.clip(of(vv[sel])[:, 0], 0.0, 1.0)
+            if gf is not None:
+                gw = np.clip(self._gradient_weight(grad[sel]), 0.0, 0.25 * (self.hi - self.lo))
+                la = la * gf(gw)[:, 0]
+            la = self._correct(la, step[sel] if np.ndim(step) else step, self.unit)
+            if self.shade:
+                lr = self._shade(lr, grad[sel], view_dir[sel],
+                                 p_view[sel] if p_view is not None else None)
+            shows = (a[sel] > 0.0)[:, None]
+            out_rgb[sel] = f * lr + (1.0 - f) * np.where(shows, rgb[sel], 0.0)
+            out_a[sel] = f * la + (1.0 - f) * np.where(shows[:, 0], a[sel], 0.0)
+        return np.where(ok[:, None], out_rgb, 0.0), out_a
+
+    def _classify_components(self, v, step, view_dir, grad, p_view):
+        """Several components (composite): independent, each through its own functions,
+        gradient opacity and shading, combined as VTK's mapper: premultiplied colour
+        sum(c_i a_i w_i), opacity sum(a_i^2) / sum(a_i w_i) (at most 1); LA: colour of the
+        first, opacity of the second; RGBA: the first three normalised over their ranges
+        as the colour, opacity of the fourth; dependent components shade and take gradient
+        opacity with the first component's gradient (VTK's)."""
+        ok = np.all(np.isfinite(v), axis=1)
+        n = self.components
+        vv = np.stack([np.where(ok, v[:, c], self.ranges[c][0]) for c in range(n)], axis=1)
+
+        def gradient_opacity(e, c):
+            if e["gradient_opacity"] is None:
+                return 1.0
+            gw = np.clip(self._gradient_weight(grad[:, c], e["gradient_scale"]),
+                         *e["gradient_range"])
+            return e["gradient_opacity"](gw)[:, 0]
+
+        def shade(rgb, e, c):
+            if not self.shade:
+                return rgb
+            return self._shade(rgb, grad[:, c], view_dir, p_view,
+                               (e["ka"], e["kd"], e["ks"], e["power"]))
+
+        if self.mode == "independent":
+            premultiplied = np.zeros((len(v), 3))
+            total = np.zeros(len(v))
+            squares = np.zeros(len(v))
+            for c, e in enumerate(self.per_component):
+                if e["weight"] <= 0.0:
+                    continue
+                a = np.clip(e["opacity"](vv[:, c])[:, 0], 0.0, 1.0) * gradient_opacity(e, c)
+                a = self._correct(a, step, e["unit"])
+                rgb = shade(e["color"](vv[:, c]), e, c)
+                premultiplied += rgb * (a * e["weight"])[:, None]
+                total += a * e["weight"]
+                squares += a * a
+            with np.errstate(divide="ignore", invalid="ignore"):
+                alpha = np.where(total > 0, np.minimum(1.0, squares / total), 0.0)
+                rgb = np.where((alpha > 0)[:, None], premultiplied / alpha[:, None], 0.0)
+        else:
+            first, last = self.per_component[0], self.per_component[-1]
+            a = np.clip(last["opacity"](vv[:, n - 1])[:, 0], 0.0, 1.0) * \
+                gradient_opacity(first, 0)
+            alpha = self._correct(a, step, last["unit"])
+            if self.mode == "la":
+                rgb = first["color"](vv[:, 0])
+            else:
+                rgb = np.clip(np.stack([(vv[:, c] - self.ranges[c][0]) /
+                                        (self.ranges[c][1] - self.ranges[c][0])
+                                        for c in range(3)], axis=1), 0.0, 1.0)
+            rgb = shade(rgb, first, 0)
+        alpha = np.where(ok, alpha, 0.0)
+        return np.where(ok[:, None], rgb, 0.0), alpha
+
+    def _shade(self, rgb, grad, view_dir, p_view=None, coefficients=None):
         with np.errstate(invalid="ignore", divide="ignore"):
             g = grad @ self.gradient_to_view.T
             length = np.linalg.norm(g, axis=1)
             valid = length > 0  # False for NaN too: ambient only, as the shader
             normal = np.where(valid[:, None], -g / np.where(valid, length, 1.0)[:, None], 0.0)
-        result = self.ka * self.ambient * rgb
+        ka, kd, ks, power = coefficients or (self.ka, self.kd, self.ks, self.power)
+        result = ka * self.ambient * rgb
         for direction, diffuse, specular, spot in self.lights:
             ldir = view_dir if not np.any(direction) else np.broadcast_to(direction, rgb.shape)
             attenuation = np.ones(len(rgb))
@@ -602,14 +856,14 @@ class Scene:
             ndotl = np.sum(normal * ldir, axis=1)
             lit_ndotl = np.abs(ndotl) if self.two_sided else ndotl
             lit = valid & (lit_ndotl > 0)
-            result = result + np.where(lit, self.kd * attenuation * lit_ndotl, 0.0)[:, None] * \
+            result = result + np.where(lit, kd * attenuation * lit_ndotl, 0.0)[:, None] * \
                 diffuse * rgb
             r = 2.0 * ndotl[:, None] * normal - ldir
             rdotv = np.sum(r * view_dir, axis=1)
             spec = lit & (rdotv > 0)
             with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-                term = np.where(spec, self.ks * attenuation *
-                                np.power(np.where(spec, rdotv, 1.0), self.power), 0.0)
+                term = np.where(spec, ks * attenuation *
+                                np.power(np.where(spec, rdotv, 1.0), power), 0.0)
             result = result + term[:, None] * specular
         return np.clip(result, 0.0, 1.0)
 
@@ -778,11 +1032,24 @@ class Scene:
                 valid[valid] = keep
                 p, rr = p[keep], rr[keep]
             s = self.field(p)
-            v = s[:, 0]
-            grad = s[:, 1:4] if s.shape[1] > 1 else None
+            nc = self.components
+            v = s[:, 0] if nc == 1 else s[:, :nc]
+            grad = None
+            if s.shape[1] > nc:
+                grad = s[:, 1:4] if nc == 1 else s[:, nc:].reshape(-1, nc, 3)
+            extra = {}
+            if self.mask_field is not None:
+                m = self.mask_field(p)[:, 0]
+                if self.mask_label:
+                    extra["labels"] = np.rint(m)
+                else:
+                    v = v.copy()
+                    v[m <= 0.0] = np.nan  # a binary mask skips the sample
+            if self.y_field is not None:
+                extra["y"] = self.y_field(p)[:, 0]
             if self.blend == 0:
                 p_view = p @ self.index_to_view_affine[:3, :3].T + self.index_to_view_affine[:3, 3]
-                rgb, alpha = self._classify(v, st[valid], view_dir[rr], grad, p_view)
+                rgb, alpha = self._classify(v, st[valid], view_dir[rr], grad, p_view, **extra)
                 a_mat = np.zeros(kk.shape)
                 a_mat[valid] = alpha
                 c_mat = np.zeros(kk.shape + (3,))

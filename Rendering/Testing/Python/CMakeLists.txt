@@ -25,5 +25,7 @@ vdls_add_python_test(VDLSRendering.TestVDLSImages
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSImages.py")
 vdls_add_python_test(VDLSRendering.TestVDLSTranslucent
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSTranslucent.py")
+vdls_add_python_test(VDLSRendering.TestVDLSDataKinds
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSDataKinds.py")
 vdls_add_python_test(VDLSRendering.TestVDLSCellData
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSCellData.py")
