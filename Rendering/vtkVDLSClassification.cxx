@@ -162,8 +162,9 @@ vtkMTimeType vtkVDLSClassification::FunctionsTime(vtkVolumeProperty* p, int comp
   vtkMTimeType t = p->GetMTime();
   for (int c = 0; c < components; ++c)
   {
+    // (GetGradientOpacity() would create a default function: only when there is one.)
     for (vtkObject* o : { static_cast<vtkObject*>(p->GetScalarOpacity(c)),
-           static_cast<vtkObject*>(p->GetGradientOpacity(c)),
+           p->HasGradientOpacity(c) ? static_cast<vtkObject*>(p->GetGradientOpacity(c)) : nullptr,
            p->GetColorChannels(c) == 1 ? static_cast<vtkObject*>(p->GetGrayTransferFunction(c))
                                        : static_cast<vtkObject*>(p->GetRGBTransferFunction(c)) })
     {
@@ -218,8 +219,8 @@ bool vtkVDLSClassification::Update(vtkOpenGLRenderWindow* context, const Request
   return true;
 }
 
-bool vtkVDLSClassification::BuildRow(vtkColorTransferFunction* color,
-  vtkPiecewiseFunction* opacity, const double range[2], double unitDistance, const Request& r)
+bool vtkVDLSClassification::BuildRow(vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity,
+  const double range[2], double unitDistance, const Request& r)
 {
   this->Builder->SetNumberOfEntries(this->Entries);
   this->Builder->SetRange(range[0], range[1]);
@@ -344,7 +345,8 @@ bool vtkVDLSClassification::BuildRows(vtkOpenGLRenderWindow* context, const Requ
     this->GradientRanges.push_back(gr);
     for (int e = 0; f && e < gw; ++e)
     {
-      go[4 * (i * gw + e)] = static_cast<float>(f->GetValue(gr[0] + (gr[1] - gr[0]) * e / (gw - 1.0)));
+      go[4 * (i * gw + e)] =
+        static_cast<float>(f->GetValue(gr[0] + (gr[1] - gr[0]) * e / (gw - 1.0)));
     }
   }
   this->GradientOpacityTable =
@@ -374,7 +376,8 @@ bool vtkVDLSClassification::BuildLabels(vtkOpenGLRenderWindow* context, const Re
   const int largest = labels.empty() ? 0 : std::max(0, *labels.rbegin());
   if (largest > 4095)
   {
-    this->Error = "label " + std::to_string(largest) + " has functions; labels up to 4095 are supported";
+    this->Error =
+      "label " + std::to_string(largest) + " has functions; labels up to 4095 are supported";
     return false;
   }
   this->LabelRows = largest + 1;
@@ -400,8 +403,8 @@ bool vtkVDLSClassification::BuildLabels(vtkOpenGLRenderWindow* context, const Re
   }
   this->CountVisible(this->LabelVisiblePrefix, anyAlpha);
   // Labels are read at the voxel's own label: rows are never filtered into each other.
-  this->LabelTable = vdls::MakeFloatTexture(context, this->Entries, this->LabelRows, 4, false, false,
-    table.data());
+  this->LabelTable =
+    vdls::MakeFloatTexture(context, this->Entries, this->LabelRows, 4, false, false, table.data());
   if (!this->LabelTable)
   {
     this->Error = "cannot create the label table (float textures)";
@@ -425,7 +428,8 @@ bool vtkVDLSClassification::BuildLabels(vtkOpenGLRenderWindow* context, const Re
     vtkPiecewiseFunction* f = p->GetLabelGradientOpacity(label);
     for (int e = 0; f && e < gw; ++e)
     {
-      go[static_cast<size_t>(label) * gw + e] = static_cast<float>(f->GetValue(top * e / (gw - 1.0)));
+      go[static_cast<size_t>(label) * gw + e] =
+        static_cast<float>(f->GetValue(top * e / (gw - 1.0)));
     }
   }
   this->LabelGradientTable =
@@ -448,8 +452,8 @@ bool vtkVDLSClassification::Build2D(vtkOpenGLRenderWindow* context, const Reques
   {
     image->GetDimensions(dims);
   }
-  if (!rgba || rgba->GetNumberOfComponents() != 4 || dims[2] != 1 || dims[0] < 1 ||
-    dims[1] < 1 || rgba->GetNumberOfTuples() != static_cast<vtkIdType>(dims[0]) * dims[1] ||
+  if (!rgba || rgba->GetNumberOfComponents() != 4 || dims[2] != 1 || dims[0] < 1 || dims[1] < 1 ||
+    rgba->GetNumberOfTuples() != static_cast<vtkIdType>(dims[0]) * dims[1] ||
     (rgba->GetDataType() != VTK_FLOAT && rgba->GetDataType() != VTK_DOUBLE))
   {
     this->Error = "TransferFunctionMode 2D needs the property's TransferFunction2D: a 2D "
@@ -491,8 +495,8 @@ bool vtkVDLSClassification::Build2D(vtkOpenGLRenderWindow* context, const Reques
   this->CountVisible(this->VisiblePrefix[0], this->RowAlpha[0]);
   const std::array<double, 2> range = Ordered(r.Ranges[0]);
   this->GradientRanges.assign(1, { { 0.0, 0.25 * (range[1] - range[0]) } });
-  this->Transfer2DTable = vdls::MakeFloatTexture(
-    context, dims[0], dims[1], 4, false, r.Linear, table.data());
+  this->Transfer2DTable =
+    vdls::MakeFloatTexture(context, dims[0], dims[1], 4, false, r.Linear, table.data());
   if (!this->Transfer2DTable)
   {
     this->Error = "cannot create the 2D transfer function texture (float textures)";

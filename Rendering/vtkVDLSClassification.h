@@ -73,10 +73,10 @@ public:
     double SampleDistance = 1.0;
     int Correction = 0; ///< vtkVDLSTransferFunctionTable::Correction for the opacities
     bool NativeColor = false, NativeOpacity = false, NativeGradient = false;
-    bool Linear = true;        ///< linear interpolation (else nearest)
-    bool OpacityOnly = false;  ///< one component, only the opacity is read (one channel)
-    bool LabelMap = false;     ///< the label tables are read
-    bool Transfer2D = false;   ///< the property's 2D transfer function replaces the 1D ones
+    bool Linear = true;       ///< linear interpolation (else nearest)
+    bool OpacityOnly = false; ///< one component, only the opacity is read (one channel)
+    bool LabelMap = false;    ///< the label tables are read
+    bool Transfer2D = false;  ///< the property's 2D transfer function replaces the 1D ones
     bool operator==(const Request& o) const;
   };
 

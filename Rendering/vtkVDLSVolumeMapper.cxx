@@ -408,6 +408,54 @@ vtkDataArray* vtkVDLSVolumeMapper::ValidateScalars(vtkImageData* input, bool& ce
   return scalars;
 }
 
+vtkDataArray* vtkVDLSVolumeMapper::ReduceComponents(vtkDataArray* scalars, vtkVolume* vol)
+{
+  const int n = scalars->GetNumberOfComponents();
+  if (this->VectorMode == DISABLED || n < 2 || !vol->GetProperty() ||
+    !vol->GetProperty()->GetIndependentComponents())
+  {
+    return scalars;
+  }
+  const int component = std::min(this->VectorComponent, n - 1);
+  if (this->Reduced && this->ReducedFrom == scalars && this->ReducedTime == scalars->GetMTime() &&
+    this->ReducedMode[0] == this->VectorMode && this->ReducedMode[1] == component)
+  {
+    return this->Reduced;
+  }
+  const vtkIdType tuples = scalars->GetNumberOfTuples();
+  if (this->VectorMode == COMPONENT)
+  {
+    this->Reduced = vtkSmartPointer<vtkDataArray>::Take(scalars->NewInstance());
+    this->Reduced->SetNumberOfComponents(1);
+    this->Reduced->SetNumberOfTuples(tuples);
+    this->Reduced->CopyComponent(0, scalars, component);
+  }
+  else
+  {
+    // The magnitude in double, stored as float (double data: as double).
+    this->Reduced = vtkSmartPointer<vtkDataArray>::Take(
+      vtkDataArray::CreateDataArray(scalars->GetDataType() == VTK_DOUBLE ? VTK_DOUBLE : VTK_FLOAT));
+    this->Reduced->SetNumberOfTuples(tuples);
+    std::vector<double> t(static_cast<size_t>(n));
+    for (vtkIdType i = 0; i < tuples; ++i)
+    {
+      scalars->GetTuple(i, t.data());
+      double sum = 0.0;
+      for (double v : t)
+      {
+        sum += v * v;
+      }
+      this->Reduced->SetComponent(i, 0, std::sqrt(sum));
+    }
+  }
+  this->Reduced->SetName(scalars->GetName());
+  this->ReducedFrom = scalars;
+  this->ReducedTime = scalars->GetMTime();
+  this->ReducedMode[0] = this->VectorMode;
+  this->ReducedMode[1] = component;
+  return this->Reduced;
+}
+
 void vtkVDLSVolumeMapper::ErrorOnce(const std::string& message)
 {
   if (this->ErrorsGiven.insert(message).second)
@@ -1087,6 +1135,7 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   {
     return false;
   }
+  f.Scalars = this->ReduceComponents(f.Scalars, vol);
   f.Blend = ToLayerBlend(this->BlendMode);
   if (f.Blend < 0)
   {
@@ -1989,6 +2038,8 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "GPUVolumeRayCastMapperOverridden: "
      << vtkVDLSVolumeMapper::GetGPUVolumeRayCastMapperOverridden() << "\n";
   os << indent << "LayersPerPass: " << this->LayersPerPass << "\n";
+  os << indent << "VectorMode: " << this->VectorMode << "\n";
+  os << indent << "VectorComponent: " << this->VectorComponent << "\n";
   os << indent << "TraversalOrder: "
      << (this->TraversalOrder == BACK_TO_FRONT ? "BackToFront" : "FrontToBack") << "\n";
   os << indent << "PlainMean: " << this->PlainMean << "\n";

@@ -119,6 +119,26 @@ public:
   ///@}
 
 
+  /** vtkSmartVolumeMapper's vector modes (ParaView colours vectors by them). */
+  enum VectorModes
+  {
+    DISABLED = -1, ///< the components as they are (independent, LA or RGBA)
+    MAGNITUDE = 0, ///< the vectors' magnitude, one component
+    COMPONENT = 1  ///< one component of the vectors, VectorComponent
+  };
+
+  ///@{
+  /**
+   * As vtkSmartVolumeMapper (default DISABLED): with independent components, draw the
+   * magnitude of the input's vectors or one of their components instead of the components
+   * (computed once per change of the data, on the CPU).
+   */
+  vtkSetClampMacro(VectorMode, int, DISABLED, COMPONENT);
+  vtkGetMacro(VectorMode, int);
+  vtkSetClampMacro(VectorComponent, int, 0, 3);
+  vtkGetMacro(VectorComponent, int);
+  ///@}
+
   ///@{
   /**
    * Layers evaluated per layer pass (segmented ray traversal; default 128, chosen by the
@@ -349,6 +369,12 @@ protected:
   vtkDataArray* ValidateScalars(vtkImageData* input, bool& cells);
 
 
+  /**
+   * With VectorMode MAGNITUDE or COMPONENT and independent components of `scalars`: the
+   * one-component array to draw (kept while the input is unchanged); otherwise `scalars`.
+   */
+  vtkDataArray* ReduceComponents(vtkDataArray* scalars, vtkVolume* vol);
+
   /** A vtkWarningMacro naming `setting`, once per mapper and setting. */
   void WarnOnce(const std::string& setting, const std::string& message);
 
@@ -418,6 +444,8 @@ protected:
   double ImageSampleDistanceLastRender = 1;
   std::unique_ptr<vdls::ReductionModel> Timing; ///< frame times, for the interactive reduction
   int LayersPerPass = 128;
+  int VectorMode = DISABLED;
+  int VectorComponent = 0;
   int TraversalOrder = FRONT_TO_BACK;
   bool PlainMean = false;
   bool HalfFloatAccumulation = false;
@@ -474,6 +502,10 @@ private:
   vtkSmartPointer<vtkVDLSImageTarget> ImageTarget;
   vtkSmartPointer<vtkVDLSPeelPass> Peel;
   vtkSmartPointer<vtkVDLSClassification> Classification;
+  vtkSmartPointer<vtkDataArray> Reduced; ///< VectorMode's one-component array
+  vtkDataArray* ReducedFrom = nullptr;   // compared, never dereferenced
+  vtkMTimeType ReducedTime = 0;
+  int ReducedMode[2] = { DISABLED, 0 };
   vtkSmartPointer<vtkVDLSVolumeTexture> MaskVolume;
   vtkSmartPointer<vtkVDLSVolumeTexture> YAxisVolume;
   vtkSmartPointer<vtkTextureObject> Depth;

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkVDLSVolumeRepresentation.h"
 
+#include "vtkColorTransferFunction.h"
 #include "vtkInformation.h"
 #include "vtkObjectFactory.h"
 #include "vtkVDLSVolumeMapper.h"
+#include "vtkVolumeProperty.h"
 
 vtkStandardNewMacro(vtkVDLSVolumeRepresentation);
 
@@ -44,9 +46,26 @@ void vtkVDLSVolumeRepresentation::SetRequestedRenderMode(int mode)
 void vtkVDLSVolumeRepresentation::UpdateMapperParameters()
 {
   this->Superclass::UpdateMapperParameters();
+  vtkVDLSVolumeMapper* mapper = this->GetVDLSMapper();
   const bool yArray =
     this->UseTransfer2D && !this->UseGradientForTransfer2D && !this->ColorArray2Name.empty();
-  this->GetVDLSMapper()->SetTransfer2DYAxisArray(yArray ? this->ColorArray2Name.c_str() : nullptr);
+  mapper->SetTransfer2DYAxisArray(yArray ? this->ColorArray2Name.c_str() : nullptr);
+  // The colour map's vector mode (Magnitude, a component), as the base class gives it to
+  // ParaView's own mappers: with independent components only (dependent ones, and the
+  // separate opacity array's two components, are drawn as they are).
+  vtkColorTransferFunction* ctf =
+    this->Property ? this->Property->GetRGBTransferFunction(0) : nullptr;
+  if (ctf && !this->UseTransfer2D && this->Property->GetIndependentComponents())
+  {
+    mapper->SetVectorMode(ctf->GetVectorMode() == vtkScalarsToColors::MAGNITUDE
+        ? vtkVDLSVolumeMapper::MAGNITUDE
+        : vtkVDLSVolumeMapper::COMPONENT);
+    mapper->SetVectorComponent(ctf->GetVectorComponent());
+  }
+  else
+  {
+    mapper->SetVectorMode(vtkVDLSVolumeMapper::DISABLED);
+  }
 }
 
 vtkVDLSVolumeMapper* vtkVDLSVolumeRepresentation::GetVDLSMapper()

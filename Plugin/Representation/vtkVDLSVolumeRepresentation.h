@@ -19,15 +19,18 @@
  * (vtkDualDepthPeelingPass, the view's DepthPeelingForVolumes); vtkVDLSVolumeMapper takes
  * part in it as VTK's GPU ray caster does (see vtkVDLSPeelPass).
  *
- * Only one-component point scalars of a vtkImageData are drawn (the mapper's limits:
- * no cell data, no multi-component or 2D transfer functions). The rest of ParaView's "Volume
+ * Point and cell arrays of one to four components are drawn as "Volume" draws them: the
+ * colour map's vector mode (Magnitude or a component) goes to the mapper as the base class
+ * gives it to ParaView's own mappers, Map Scalars off draws 2 or 4 components as LA or RGBA,
+ * the separate opacity array arrives as LA, and the 2D transfer function with its Y-axis
+ * array. The rest of ParaView's "Volume
  * Rendering" settings reach the mapper as they reach VTK's for "Volume": blend mode, iso
  * values, shading, scalar opacity unit distance, the crop box (Cropping, CroppingOrigin,
  * CroppingScale; the mapper crops as VTK's does) and the slice function (on the volume
  * property, where vtkGPUVolumeRayCastMapper reads it). The base class gives the global
  * illumination settings and the 2D transfer function's Y-axis array only to ParaView's own
- * mappers; this class gives them to vtkVDLSVolumeMapper, which warns once that it does not
- * draw them. The render mode has no effect (there is one mapper): a mode other than Smart or
+ * mappers; this class gives them to vtkVDLSVolumeMapper (which warns once that it does not
+ * draw the global illumination). The render mode has no effect (there is one mapper): a mode other than Smart or
  * GPU Based gets a one-time warning.
  */
 #ifndef vtkVDLSVolumeRepresentation_h

@@ -78,6 +78,7 @@ if (TEST VDLSPlugin.VolumeRepresentationMPI)
 endif ()
 
 vdls_add_plugin_test(VDLSPlugin.ParaViewDropIn 1 TestVDLSParaViewDropIn.py)
+vdls_add_plugin_test(VDLSPlugin.Vectors 1 TestVDLSParaViewVectors.py)
 
 # ParaView's "Volume Rendering" group shown for "VDLS Volume" (the panel's decorators,
 # evaluated on the proxies) and its settings reaching vtkVDLSVolumeMapper.

@@ -27,10 +27,10 @@ def check(image, expected):
         t.fail("something was drawn for bad input '%s'" % expected)
 
 
-three = vtk.vtkImageData()
-three.SetDimensions(8, 8, 8)
-three.AllocateScalars(vtk.VTK_FLOAT, 3)
-check(three, "components")
+five = vtk.vtkImageData()  # 1 to 4 components are drawn (as VTK's mapper)
+five.SetDimensions(8, 8, 8)
+five.AllocateScalars(vtk.VTK_FLOAT, 5)
+check(five, "components")
 
 cells = vtk.vtkImageData()  # cell scalars with a value per point, not per cell
 cells.SetDimensions(8, 8, 8)

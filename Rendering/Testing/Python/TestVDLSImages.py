@@ -222,8 +222,9 @@ programs = []
 
 
 def on_update(caller, event, program=None):
-    # A user's uniform: here one of VDLS's own, the diffuse coefficient, set to 0.
-    programs.append(program.SetUniformf("u_kd", 0.0))
+    # A user's uniform: here one of VDLS's own, the shading coefficients (ambient,
+    # diffuse, specular, power), with the diffuse one set to 0.
+    programs.append(program.SetUniform4fv("u_shading", 1, [0.1, 0.0, 0.0, 1.0]))
 
 
 on_update.CallDataType = vtk.VTK_OBJECT

@@ -41,12 +41,6 @@ def plane():
     return p
 
 
-def label_mask(m, v, r, w):
-    mask = vtk.vtkImageData()
-    mask.DeepCopy(IMAGE)
-    m.SetMaskInput(mask)
-
-
 def many_lights(m, v, r, w):
     """More lights than any context's fragment uniforms hold (32 components each)."""
     v.GetProperty().SetAmbient(0.0)
@@ -90,9 +84,6 @@ def translucent_sphere(m, v, r, w):
 # (setting named in the message, how to set it)
 warned = (
     ("UseDepthPass", lambda m, v, r, w: m.UseDepthPassOn()),
-    ("MaskInput", label_mask),
-    ("Transfer2DYAxisArray", lambda m, v, r, w: m.SetTransfer2DYAxisArray("Gradient")),
-    ("TransferFunctionMode", lambda m, v, r, w: v.GetProperty().SetTransferFunctionModeTo2D()),
     ("GlobalIlluminationReach", lambda m, v, r, w: m.SetGlobalIlluminationReach(0.5)),
     ("VolumetricScatteringBlending",
      lambda m, v, r, w: m.SetVolumetricScatteringBlending(1.0)),
