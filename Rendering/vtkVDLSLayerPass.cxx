@@ -558,6 +558,12 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
   }
   p->SetUniform2f("u_valueToTable", this->Current.ValueToTable);
   p->SetUniform2f("u_finalColor", this->Current.FinalColor);
+  if (this->Current.Components > 1)
+  {
+    p->SetUniform4f("u_toTableScale", this->Current.ToTableScale);
+    p->SetUniform4f("u_toTableBias", this->Current.ToTableBias);
+    p->SetUniform4f("u_weights", this->Current.Weights);
+  }
   const int pick = this->Current.PickMode;
   const bool depthImage = this->Current.DepthImage && pick == PICK_NONE;
   const bool picked = pick != PICK_NONE || depthImage; // reads the picked samples

@@ -640,11 +640,31 @@ bool vtkVDLSVolumeMapper::SetUpData(vtkVolume* vol, Frame& f)
         << f.Components << "; nothing is drawn.");
       return false;
     }
-    if (f.Blend != vtkVDLSLayerPass::COMPOSITE)
+    // Independent components in every blend mode but iso-surface and slice (as VTK's
+    // mapper); dependent ones composite only. Average: over the whole AverageIPScalarRange
+    // (each component's mean over the same samples).
+    const bool independent = f.ComponentMode == vtkVDLSClassification::INDEPENDENT;
+    bool wholeRange = true; // every component's values lie in the range
+    for (int c = 0; c < f.Components; ++c)
     {
-      vdlsErrorOnce("Scalars with " << f.Components << " components are drawn with composite "
-                                    << "blending only, not blend mode " << this->BlendMode
-                                    << "; nothing is drawn.");
+      const double* r = f.Scalars->GetRange(c);
+      wholeRange = wholeRange && this->AverageIPScalarRange[0] <= r[0] &&
+        this->AverageIPScalarRange[1] >= r[1];
+    }
+    const bool drawn = f.Blend == vtkVDLSLayerPass::COMPOSITE ||
+      (independent &&
+        (f.Blend == vtkVDLSLayerPass::MAXIMUM || f.Blend == vtkVDLSLayerPass::MINIMUM ||
+          f.Blend == vtkVDLSLayerPass::ADDITIVE ||
+          (f.Blend == vtkVDLSLayerPass::AVERAGE && wholeRange)));
+    if (!drawn)
+    {
+      vdlsErrorOnce("Scalars with "
+        << f.Components << " " << (independent ? "independent" : "dependent")
+        << " components are drawn with "
+        << (independent ? "composite, maximum, minimum, additive and average (with every value "
+                          "inside AverageIPScalarRange) blending"
+                        : "composite blending")
+        << ", not blend mode " << this->BlendMode << "; nothing is drawn.");
       return false;
     }
   }

@@ -680,25 +680,30 @@ vec4 compositeSegment(Ray ray, vec3 viewDir, inout float evaluated, inout float 
 
 #elif VDLS_BLEND == VDLS_BLEND_MAXIMUM || VDLS_BLEND == VDLS_BLEND_MINIMUM
 // Maximum / minimum intensity: the extreme value; the resolve pass classifies it.
+// Several (independent) components: each component's extreme, the resolve pass combines.
 vec4 extremeSegment(Ray ray, inout float evaluated, inout float pickLayer)
 {
 #if VDLS_BLEND == VDLS_BLEND_MAXIMUM
-  float extreme = -VDLS_NO_VALUE;
+  Value extreme = Value(-VDLS_NO_VALUE);
 #else
-  float extreme = VDLS_NO_VALUE;
+  Value extreme = Value(VDLS_NO_VALUE);
 #endif
   for (int k = ray.first; k < ray.end; ++k)
   {
     vec3 p = ray.entry + float(k) * ray.dv;
-    float v = sampleValue(p);
-#if VDLS_BLEND == VDLS_BLEND_MAXIMUM
-    bool better = v > extreme;
-#else
-    bool better = v < extreme;
-#endif
-    if (!isnan(v) && !cropped(p) && better)
+    Value v = sampleValue(p);
+    if (invalid(v) || cropped(p))
     {
-      extreme = v;
+      continue;
+    }
+#if VDLS_BLEND == VDLS_BLEND_MAXIMUM
+    Value next = max(extreme, v);
+#else
+    Value next = min(extreme, v);
+#endif
+    if (next != extreme)
+    {
+      extreme = next;
       pickLayer = float(k);
     }
   }
@@ -710,17 +715,41 @@ vec4 extremeSegment(Ray ray, inout float evaluated, inout float pickLayer)
 // Sums over the normalised value s (VTK's convention), blended additively across passes.
 // Average: (sum of opacity x s, number of samples in the range), or with the paper's
 // plain mean (sum of s, number of samples). Additive: sum of opacity x s.
+// Several (independent) components: the weighted sum over the components of opacity x s
+// (linear, so the components combine per sample; average: over the same samples, the mapper
+// requires the whole AverageIPScalarRange).
 vec4 sumSegment(Ray ray, inout float evaluated, inout float pickLayer)
 {
   vec4 sum = vec4(0.0);
   for (int k = ray.first; k < ray.end; ++k)
   {
     vec3 p = ray.entry + float(k) * ray.dv;
-    float v = sampleValue(p);
-    if (isnan(v) || cropped(p))
+    Value v = sampleValue(p);
+    if (invalid(v) || cropped(p))
     {
       continue;
     }
+#if VDLS_COMPONENTS > 1
+    vec4 x = v * u_toTableScale + u_toTableBias;
+    float total = 0.0;
+    bool shows = false;
+    for (int c = 0; c < VDLS_COMPONENTS; ++c)
+    {
+      float opacity = texture(u_colorTable, vec2(x[c], tableRow(c))).a;
+      shows = shows || (opacity > 0.0 && u_weights[c] > 0.0);
+#if VDLS_PLAIN_MEAN && VDLS_BLEND == VDLS_BLEND_AVERAGE
+      total += u_weights[c] * x[c];
+#else
+      total += u_weights[c] * opacity * x[c];
+#endif
+    }
+    if (pickLayer < 0.0 && shows)
+    {
+      pickLayer = float(k);
+    }
+    sum += vec4(total, 1.0, 0.0, 0.0);
+    continue;
+#else
     float sn = v * u_valueToTable.x + u_valueToTable.y;
     float opacity = opacityOf(v);
     if (pickLayer < 0.0 && opacity > 0.0)
@@ -739,6 +768,7 @@ vec4 sumSegment(Ray ray, inout float evaluated, inout float pickLayer)
     }
 #else
     sum += vec4(opacity * sn, 1.0, 0.0, 0.0);
+#endif
 #endif
   }
   evaluated += float(ray.end - ray.first); // every layer of the segment is read

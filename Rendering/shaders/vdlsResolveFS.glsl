@@ -10,6 +10,11 @@ uniform vec4 u_viewport;
 uniform sampler2D u_colorTable;
 uniform vec2 u_valueToTable;
 uniform vec2 u_finalColor; // window, level (VTK's FinalColorWindow / Level)
+#if VDLS_COMPONENTS > 1
+uniform vec4 u_toTableScale; // per component: value -> table coordinate
+uniform vec4 u_toTableBias;
+uniform vec4 u_weights;      // ComponentWeight
+#endif
 #if VDLS_PICK || VDLS_DEPTH_IMAGE
 uniform sampler2D u_pickLayers; // 1 + the picked sample's layer per ray, 0: none
 uniform sampler2D u_entry;
@@ -111,29 +116,42 @@ vec4 resolve()
   vec2 pos = (gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw * size - 0.5;
   vec2 base = floor(pos);
   vec2 f = pos - base;
-  float sum = 0.0;
-  float weight = 0.0;
+  // (Per component: several independent components each keep their extreme.)
+  vec4 sum = vec4(0.0);
+  vec4 weight = vec4(0.0);
   for (int j = 0; j < 2; ++j)
   {
     for (int i = 0; i < 2; ++i)
     {
       ivec2 texel = clamp(ivec2(base) + ivec2(i, j), ivec2(0), ivec2(size) - 1);
-      float v = texelFetch(u_accumulation, texel, 0).r;
+      vec4 v = texelFetch(u_accumulation, texel, 0);
       float w = (i == 0 ? 1.0 - f.x : f.x) * (j == 0 ? 1.0 - f.y : f.y);
-      if (abs(v) < 0.1 * VDLS_NO_VALUE && w > 1e-6)
-      {
-        sum += w * v;
-        weight += w;
-      }
+      vec4 has = step(abs(v), vec4(0.1 * VDLS_NO_VALUE)) * float(w > 1e-6);
+      sum += has * w * v;
+      weight += has * w;
     }
   }
-  if (weight <= 0.0)
+  if (weight.r <= 0.0)
   {
     discard;
   }
-  acc.r = sum / weight;
+#if VDLS_COMPONENTS > 1
+  // Each component's extreme through its own row, premultiplied and weighted (VTK's sum;
+  // the opacity at most 1).
+  vec4 x = sum / max(weight, vec4(1e-30)) * u_toTableScale + u_toTableBias;
+  vec4 c = vec4(0.0);
+  for (int k = 0; k < VDLS_COMPONENTS; ++k)
+  {
+    vec4 t = texture(u_colorTable, vec2(x[k], (float(k) + 0.5) / float(VDLS_TABLE_ROWS)));
+    c += u_weights[k] * vec4(t.rgb * t.a, t.a);
+  }
+  c.a = min(c.a, 1.0);
+  return finalColor(c);
+#else
+  acc.r = sum.r / weight.r;
   vec4 c = texture(u_colorTable, vec2(acc.r * u_valueToTable.x + u_valueToTable.y, 0.5));
   return finalColor(vec4(c.rgb * c.a, c.a));
+#endif
 #elif VDLS_BLEND == VDLS_BLEND_AVERAGE
   // Mean of the sums: grey, opaque (as VTK).
   if (acc.g <= 0.0)

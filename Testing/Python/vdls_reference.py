@@ -347,8 +347,10 @@ class Scene:
             self.mode = "la" if self.components == 2 else "rgba"
         else:
             raise ValueError("dependent components need 2 or 4 components")
-        if self.mode != "single" and self.blend != 0:
-            raise NotImplementedError("several components: composite blending only")
+        if self.mode not in ("single", "independent") and self.blend != 0:
+            raise NotImplementedError("dependent components: composite blending only")
+        if self.mode == "independent" and self.blend == 6:
+            raise NotImplementedError("several components: no slice blending")
 
         # Transfer functions.
         if prop.GetColorChannels(0) == 1:
@@ -831,6 +833,40 @@ class Scene:
         alpha = np.where(ok, alpha, 0.0)
         return np.where(ok[:, None], rgb, 0.0), alpha
 
+    def _accumulate_components(self, ra, kk, valid, v, st, extreme, total, number):
+        """Several independent components, maximum / minimum (each component's extreme),
+        additive and average (the weighted sum over the components of opacity x s: linear,
+        so it sums per sample; average over the whole AverageIPScalarRange only)."""
+        nc = self.components
+        vm = np.full(kk.shape + (nc,), np.nan)
+        vm[valid] = v
+        if self.blend in (1, 2):
+            with np.errstate(all="ignore"), warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN rows
+                seg = np.nanmax(vm, axis=1) if self.blend == 1 else np.nanmin(vm, axis=1)
+            old = extreme[ra]
+            pick = np.fmax if self.blend == 1 else np.fmin
+            extreme[ra] = np.where(np.isnan(old), seg, pick(old, seg))
+            return
+        if self.blend == 3 and any(self.average_range[0] > lo / self.integer_scale or
+                                   self.average_range[1] < hi / self.integer_scale
+                                   for lo, hi in self.ranges):
+            raise NotImplementedError("several components: average over a partial range")
+        ok = np.all(np.isfinite(vm), axis=2)
+        w = np.zeros(kk.shape)
+        for c, e in enumerate(self.per_component):
+            lo, hi = self.ranges[c]
+            x = np.where(ok, vm[..., c], lo)
+            sn = (x - lo) / (hi - lo)
+            alpha = np.clip(e["opacity"](x.ravel())[:, 0], 0, 1).reshape(x.shape)
+            if self.blend == 3:
+                term = sn if self.plain_mean else alpha * sn
+            else:
+                term = np.minimum(1.0, alpha * (st / e["unit"])) * sn
+            w += e["weight"] * term
+        total[ra] += np.sum(np.where(ok, w, 0.0), axis=1)
+        number[ra] += np.sum(ok, axis=1)
+
     def _shade(self, rgb, grad, view_dir, p_view=None, coefficients=None):
         with np.errstate(invalid="ignore", divide="ignore"):
             g = grad @ self.gradient_to_view.T
@@ -1001,7 +1037,8 @@ class Scene:
                             -along / np.linalg.norm(along, axis=1)[:, None])
         acc = np.zeros((m, 3))
         trans = np.ones(m)
-        extreme = np.full(m, np.nan)
+        nc = self.components
+        extreme = np.full(m, np.nan) if nc == 1 else np.full((m, nc), np.nan)
         total = np.zeros(m)
         number = np.zeros(m)
         weighted = np.zeros(m)  # average over pieces of unequal steps: weighted by the step
@@ -1061,6 +1098,9 @@ class Scene:
                 acc[ra] += np.sum(t_before[:, :, None] * c_mat, axis=1)
                 trans[ra] = t_before[:, -1] * one_minus[:, -1]
                 active = ra[(trans[ra] > termination) & (n[ra] > ks[-1] + 1)]
+            elif nc > 1:
+                self._accumulate_components(ra, kk, valid, v, st, extreme, total, number)
+                active = ra[n[ra] > ks[-1] + 1]
             else:
                 vm = np.full(kk.shape, np.nan)
                 vm[valid] = v
@@ -1102,6 +1142,19 @@ class Scene:
         if self.blend == 0:
             return over(acc, 1.0 - trans)
         out = np.tile(bg, (m, 1))
+        if self.blend in (1, 2) and nc > 1:
+            # Each component's extreme through its own functions, premultiplied, weighted
+            # and summed (VTK's combination; the opacity at most 1).
+            got = np.any(np.isfinite(extreme), axis=1)
+            premultiplied, alpha = np.zeros((m, 3)), np.zeros(m)
+            for c, e in enumerate(self.per_component):
+                ok = np.isfinite(extreme[:, c])
+                x = np.where(ok, extreme[:, c], self.ranges[c][0])
+                a = np.where(ok, np.clip(e["opacity"](x)[:, 0], 0, 1), 0.0) * e["weight"]
+                premultiplied += e["color"](x) * a[:, None]
+                alpha += a
+            out[got] = over(premultiplied[got], np.minimum(alpha[got], 1.0))
+            return out
         if self.blend in (1, 2):
             got = np.isfinite(extreme)
             e = extreme[got]

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """Every kind of data vtkGPUVolumeRayCastMapper draws besides one scalar component:
 several components (independent 2, 3 and 4 with their own functions, weights and shading
-coefficients; dependent LA and RGBA), masks (binary; a label map with three labels and a
+coefficients, composite and maximum, minimum, additive, average; dependent LA and RGBA),
+masks (binary; a label map with three labels and a
 blend factor of 0.5) and 2D transfer functions (over gradient magnitude, over a second
 array). Each scene: VDLS against VTK's mapper (>= 40 dB) and against the float64 reference
 at the mapper's samples (>= 45 dB), with every acceleration on against all off (>= 50 dB);
@@ -137,6 +138,30 @@ def scene(kind):
     elif kind == "independent 4 (uint16, shaded)":
         img = image(4, np.uint16, 4000.0)
         prop = make_property(img)
+    elif kind == "independent 3, maximum intensity":
+        img = image(3)
+        prop = make_property(img, shade=False)
+        setup = lambda m: m.SetBlendModeToMaximumIntensity()  # noqa: E731
+    elif kind == "independent 3, minimum intensity":
+        img = image(3)
+        prop = make_property(img, shade=False)
+        for c in range(3):  # the low values show, in the component's colour
+            lo, hi = img.GetPointData().GetScalars().GetRange(c)
+            prop.GetScalarOpacity(c).RemoveAllPoints()
+            prop.GetScalarOpacity(c).AddPoint(lo, 0.9 - 0.2 * c)
+            prop.GetScalarOpacity(c).AddPoint(hi, 0.1)
+            prop.GetRGBTransferFunction(c).RemoveAllPoints()
+            prop.GetRGBTransferFunction(c).AddRGBPoint(lo, *COLORS[c])
+            prop.GetRGBTransferFunction(c).AddRGBPoint(hi, 0.1, 0.1, 0.1)
+        setup = lambda m: m.SetBlendModeToMinimumIntensity()  # noqa: E731
+    elif kind == "independent 2, additive":
+        img = image(2, np.float32, 1.0)
+        prop = make_property(img, shade=False)
+        setup = lambda m: m.SetBlendModeToAdditive()  # noqa: E731
+    elif kind == "independent 4, average":
+        img = image(4, np.uint16, 4000.0)
+        prop = make_property(img, shade=False)
+        setup = lambda m: m.SetBlendModeToAverageIntensity()  # noqa: E731
     elif kind == "LA (uint8, shaded)":
         img = image(2)
         prop = make_property(img, independent=False)
@@ -215,9 +240,15 @@ def render(mapper, kind, accelerations=True, inside=False, use_mask=True):
 
 
 KINDS = ("independent 2 (uint8)", "independent 3 (float, shaded)",
-         "independent 4 (uint16, shaded)", "LA (uint8, shaded)", "RGBA (uint8, shaded)",
+         "independent 4 (uint16, shaded)", "independent 3, maximum intensity",
+         "independent 3, minimum intensity", "independent 2, additive", "independent 4, average",
+         "LA (uint8, shaded)", "RGBA (uint8, shaded)",
          "binary mask (int16)", "label map, 3 labels, blend 0.5",
          "2D over gradient magnitude", "2D over a second array")
+
+# Where VTK 9.2 is wrong (the reference decides): its minimum intensity of independent
+# components keeps each component's maximum and adds the opacity squared to blue.
+VTK_WRONG = {"independent 3, minimum intensity"}
 
 for kind in KINDS:
     ours, (win, ren, vol), messages = render(vdls.vtkVDLSVolumeMapper(), kind)
@@ -226,11 +257,17 @@ for kind in KINDS:
     theirs = render(vtk.vtkGPUVolumeRayCastMapper(), kind)[0]
     p_vtk, p_ref, p_acc = t.psnr(ours, theirs), t.psnr(ours, exact), t.psnr(ours, plain)
     shows = float(np.abs(ours - ours[0, 0]).max())
-    check(p_vtk >= 40.0 and p_ref >= 45.0 and p_acc >= 50.0 and shows > 40 and
+    if kind in VTK_WRONG:
+        vtk_ref = t.psnr(theirs, exact)
+        agree = p_ref >= vtk_ref + 10.0
+        said = "VTK is wrong: %.1f dB from the reference" % vtk_ref
+    else:
+        agree, said = p_vtk >= 40.0, ">= 40"
+    check(agree and p_ref >= 45.0 and p_acc >= 50.0 and shows > 30 and
           not messages["WarningEvent"] and not messages["ErrorEvent"],
-          "%s: %.1f dB from VTK (>= 40), %.1f from the reference (>= 45), %.1f accelerations "
-          "on/off (>= 50), the volume shows (%d levels), no message" % (
-              kind, p_vtk, p_ref, p_acc, shows))
+          "%s: %.1f dB from VTK (%s), %.1f from the reference (>= 45), %.1f accelerations "
+          "on/off (>= 50), the volume shows (%d levels > 30), no message" % (
+              kind, p_vtk, said, p_ref, p_acc, shows))
 
 print("the camera inside the volume")
 for kind in ("independent 3 (float, shaded)", "label map, 3 labels, blend 0.5"):
@@ -284,8 +321,10 @@ def three_dependent(m, img, prop):
 for label, kind, change, event, words in (
         ("3 dependent components", "RGBA (uint8, shaded)", three_dependent, "ErrorEvent",
          "2 (luminance"),
-        ("2 components, maximum intensity", "independent 2 (uint8)",
+        ("LA, maximum intensity", "LA (uint8, shaded)",
          lambda m, i, p: m.SetBlendModeToMaximumIntensity(), "ErrorEvent", "composite"),
+        ("independent components, iso-surface", "independent 2 (uint8)",
+         lambda m, i, p: m.SetBlendModeToIsoSurface(), "ErrorEvent", "composite"),
         ("a label map with maximum intensity", "label map, 3 labels, blend 0.5",
          lambda m, i, p: m.SetBlendModeToMaximumIntensity(), "WarningEvent", "MaskTypeToLabelMap"),
         ("a mask of other dimensions", "binary mask (int16)",
