@@ -17,7 +17,6 @@ import vtk
 
 import vdls
 from vdls import phantoms, pictures
-from vdls import render as render_module
 
 
 def transfer_functions():
@@ -116,8 +115,7 @@ def render(mapper, image, size):
     camera.Zoom(1.25)
     renderer.ResetCameraClippingRange()
     window.Render()
-    out = render_module.grab(window)
-    return out
+    return pictures.grab(window)
 
 
 def main(argv=None):
@@ -139,7 +137,7 @@ def main(argv=None):
         reference = render(classes[other](), image, args.size)
         print("PSNR %s against %s: %.2f dB" % (args.mapper, other,
                                                 pictures.psnr(picture, reference)))
-    render_module.write_image(picture, args.output)
+    pictures.write_image(picture, args.output)
     print("wrote", args.output)
     return 0
 

@@ -15,7 +15,7 @@ import sys
 import vtk
 
 import vdls
-from vdls import phantoms, render, scenes
+from vdls import phantoms, pictures, scenes
 
 
 def band(lo, hi, eps=1.0):
@@ -106,7 +106,7 @@ def main(argv=None):
         renderer.ResetCameraClippingRange()
     window.Render()
 
-    render.write_image(render.grab(window), args.output)
+    pictures.write_image(pictures.grab(window), args.output)
     print("wrote", args.output)
     return 0
 

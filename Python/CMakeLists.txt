@@ -2,12 +2,18 @@
 # The pure-Python part of the package vdls, beside the wrapped modules.
 set(vdls_python_files
   __init__.py
+  datasets.py
   demo.py
+  errors.py
   phantoms.py
   pictures.py
+  presets.py
+  progress.py
+  readers.py
   render.py
   scenes.py
-  volumefiles.py)
+  volumefiles.py
+  vtidecoder.py)
 
 set(_vdls_py_dir "${CMAKE_BINARY_DIR}/${VDLS_PYTHON_DESTINATION}/vdls")
 set(_vdls_py_outputs)

@@ -9,6 +9,10 @@ if (VDLS_WRAP_PYTHON)
   vdls_add_python_test(vdlsPython.TestImageCompare
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestImageCompare.py"
     BASELINE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baseline")
+  # The package's modules import each other one way round (no cycle; render.py by none).
+  vdls_add_python_test(vdlsPython.TestPackageImports
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPackageImports.py"
+    ARGS "${CMAKE_SOURCE_DIR}/Python")
   vdls_add_python_test(vdlsPython.TestDemo
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestDemo.py")
   # The command-line launcher on every volume format, and the Python examples.

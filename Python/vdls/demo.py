@@ -10,24 +10,16 @@ import sys
 import time
 
 import vtk
-from vtkmodules.util import numpy_support
 
 import vdls
 from vdls import phantoms, scenes
-from vdls.render import Progress
+from vdls.pictures import grab, psnr, write_image
+from vdls.progress import Progress, observer
 
 
 def head_transfer_functions():
     """Colour and opacity of the demo head (also used by the examples)."""
     return scenes.ct_transfer_functions(0.0, 255.0)
-
-
-def progress_printer(label, progress):
-    """A ProgressEvent observer that shows `label: NN%` on `progress` (a vdls.render
-    Progress: rewritten in place on a terminal, one line per step elsewhere)."""
-    def report(obj, _event):
-        progress.show("%s: %3d%%" % (label, int(100 * obj.GetProgress())))
-    return report
 
 
 def timed_frames(window, renderer, frames):
@@ -38,22 +30,6 @@ def timed_frames(window, renderer, frames):
         renderer.GetActiveCamera().Azimuth(360.0 / frames)
         window.Render()
     return (time.perf_counter() - t0) / frames
-
-
-def grab(window):
-    g = vtk.vtkWindowToImageFilter()
-    g.SetInput(window)
-    g.SetInputBufferTypeToRGB()
-    g.ReadFrontBufferOff()
-    g.Update()
-    return g.GetOutput()
-
-
-def psnr(a, b):
-    x = numpy_support.vtk_to_numpy(a.GetPointData().GetScalars()).astype(float)
-    y = numpy_support.vtk_to_numpy(b.GetPointData().GetScalars()).astype(float)
-    mse = ((x - y) ** 2).mean()
-    return float("inf") if mse == 0 else 10 * __import__("math").log10(255.0 ** 2 / mse)
 
 
 def main(argv=None):
@@ -71,7 +47,7 @@ def main(argv=None):
     regions.SetInputData(image)
     regions.GenerateGeometryOff()
     progress = Progress(sys.stdout)
-    regions.AddObserver("ProgressEvent", progress_printer("homo-regions", progress))
+    regions.AddObserver("ProgressEvent", observer("homo-regions", progress))
     t0 = time.perf_counter()
     regions.Update()
     t_regions = time.perf_counter() - t0
@@ -98,10 +74,7 @@ def main(argv=None):
     print("VDLS / VTK GPU speed: %.2fx; PSNR of VDLS against VTK GPU: %.2f dB"
           % (results["VTK GPU"][0] / results["VDLS"][0], p))
 
-    writer = vtk.vtkPNGWriter()
-    writer.SetFileName(args.output)
-    writer.SetInputData(results["VDLS"][2])
-    writer.Write()
+    write_image(results["VDLS"][2], args.output)
     print("wrote", args.output)
     return 0
 

@@ -5,36 +5,77 @@ and a window, so that examples, tests and benchmarks render the same things.
     win, ren, vol = scenes.make_scene(vdls.vtkVDLSVolumeMapper(), image, "composite")
 """
 
-import vtk
+import os
 
-# The blend-mode setters by name, shared with the command line.
-from vdls.render import BLEND_SETTERS  # noqa: E402,F401
+from vtkmodules.vtkFiltersSources import vtkSphereSource
+from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderer,
+                                         vtkRenderWindow, vtkVolume, vtkVolumeProperty)
+from vtkmodules.vtkRenderingVolume import (vtkFixedPointVolumeRayCastMapper,
+                                           vtkGPUVolumeRayCastMapper)
+# The OpenGL implementations behind the abstract render window and GPU mapper. Not `import
+# vtk`: that loads every module, vtkIOMPIImage too, whose factory then makes vtkNrrdReader a
+# vtkPNrrdReader that reads nothing without MPI.
+import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
+import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401
+
+from vdls.errors import InputError
+from vdls.presets import ct_transfer_functions, grey_ramp
+
+# The blend modes by name, as the command lines spell them, and their mapper setters.
+BLEND_SETTERS = {
+    "composite": "SetBlendModeToComposite",
+    "maximum": "SetBlendModeToMaximumIntensity",
+    "minimum": "SetBlendModeToMinimumIntensity",
+    "average": "SetBlendModeToAverageIntensity",
+    "additive": "SetBlendModeToAdditive",
+    "isosurface": "SetBlendModeToIsoSurface",
+}
+
+# The mappers by the command lines' names.
+MAPPERS = ("vdls", "gpu", "fixed")
 
 
-def ct_transfer_functions(lo=0.0, hi=255.0):
-    """Colour and opacity for the CT-like phantom (skin, soft tissue, lesions, bone)."""
-    def at(f):
-        return lo + f * (hi - lo)
-    color = vtk.vtkColorTransferFunction()
-    for f, r, g, b in ((0.0, 0, 0, 0), (0.22, 0.55, 0.25, 0.15), (0.37, 0.9, 0.55, 0.45),
-                       (0.65, 1.0, 0.85, 0.3), (0.82, 1.0, 1.0, 0.95), (1.0, 1.0, 1.0, 1.0)):
-        color.AddRGBPoint(at(f), r, g, b)
-    opacity = vtk.vtkPiecewiseFunction()
-    for f, a in ((0.0, 0.0), (0.16, 0.0), (0.22, 0.05), (0.35, 0.0), (0.59, 0.0), (0.65, 0.5),
-                 (0.78, 0.15), (0.82, 0.3), (1.0, 0.3)):
-        opacity.AddPoint(at(f), a)
-    return color, opacity
+def make_mapper(kind, blend="composite", sample_distance=None):
+    """The mapper `kind` (vdls: vtkVDLSVolumeMapper, gpu: vtkGPUVolumeRayCastMapper, fixed:
+    vtkFixedPointVolumeRayCastMapper) set to `blend`; a given `sample_distance` (world
+    units) turns AutoAdjustSampleDistances off."""
+    if kind == "vdls":
+        import vdls
+        mapper = vdls.vtkVDLSVolumeMapper()
+    elif kind == "gpu":
+        mapper = vtkGPUVolumeRayCastMapper()
+    else:
+        mapper = vtkFixedPointVolumeRayCastMapper()
+    getattr(mapper, BLEND_SETTERS[blend])()
+    if sample_distance is not None:
+        mapper.SetAutoAdjustSampleDistances(0)
+        mapper.SetSampleDistance(sample_distance)
+        if kind == "fixed":
+            mapper.SetInteractiveSampleDistance(sample_distance)
+    return mapper
 
 
-def grey_ramp(lo, hi):
-    """The paper's semi-transparent filter: R = G = B = alpha = D (normalised)."""
-    color = vtk.vtkColorTransferFunction()
-    color.AddRGBPoint(lo, 0, 0, 0)
-    color.AddRGBPoint(hi, 1, 1, 1)
-    opacity = vtk.vtkPiecewiseFunction()
-    opacity.AddPoint(lo, 0.0)
-    opacity.AddPoint(hi, 1.0)
-    return color, opacity
+def check_display(window):
+    """InputError where `window` is an X window and no X display can be opened: VTK 9.2's
+    vtkXOpenGLRenderWindow aborts the process then (an EGL or OSMesa build needs none)."""
+    if window.GetClassName() != "vtkXOpenGLRenderWindow":
+        return
+    display = os.environ.get("DISPLAY")
+    if not display:
+        raise InputError("no X display to render with (DISPLAY is not set; run under "
+                         "xvfb-run, or set DISPLAY)")
+    try:
+        import ctypes
+        xlib = ctypes.CDLL("libX11.so.6")
+    except OSError:
+        return                    # VTK opens it its own way
+    xlib.XOpenDisplay.restype = ctypes.c_void_p
+    xlib.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    xlib.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    connection = xlib.XOpenDisplay(display.encode())
+    if not connection:
+        raise InputError("cannot open the X display %s to render with" % display)
+    xlib.XCloseDisplay(connection)
 
 
 def make_property(image, blend="composite", shade=True, interpolation="linear", iso=None):
@@ -43,7 +84,7 @@ def make_property(image, blend="composite", shade=True, interpolation="linear", 
         color, opacity = ct_transfer_functions(lo, hi)
     else:
         color, opacity = grey_ramp(lo, hi)
-    prop = vtk.vtkVolumeProperty()
+    prop = vtkVolumeProperty()
     prop.SetColor(color)
     prop.SetScalarOpacity(opacity)
     if interpolation == "linear":
@@ -65,26 +106,26 @@ def make_scene(mapper, image, blend="composite", size=256, shade=True, azimuth=3
     here)."""
     mapper.SetInputData(image)
     getattr(mapper, BLEND_SETTERS[blend])()
-    volume = vtk.vtkVolume()
+    volume = vtkVolume()
     volume.SetMapper(mapper)
     volume.SetProperty(make_property(image, blend, shade, interpolation))
-    renderer = vtk.vtkRenderer()
+    renderer = vtkRenderer()
     renderer.AddVolume(volume)
     renderer.SetBackground(*background)
     if opaque:
         b = image.GetBounds()
-        sphere = vtk.vtkSphereSource()
+        sphere = vtkSphereSource()
         sphere.SetCenter(b[1], 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]))
         sphere.SetRadius(0.35 * (b[1] - b[0]))
         sphere.SetThetaResolution(48)
         sphere.SetPhiResolution(48)
-        m = vtk.vtkPolyDataMapper()
+        m = vtkPolyDataMapper()
         m.SetInputConnection(sphere.GetOutputPort())
-        actor = vtk.vtkActor()
+        actor = vtkActor()
         actor.SetMapper(m)
         actor.GetProperty().SetColor(0.3, 0.6, 1.0)
         renderer.AddActor(actor)
-    window = vtk.vtkRenderWindow()
+    window = vtkRenderWindow()
     window.SetOffScreenRendering(1 if offscreen else 0)
     window.SetSize(size, size)
     window.SetMultiSamples(multisamples)

@@ -54,7 +54,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.append(os.path.join(HERE, "..", "Python"))  # vdls_bruteforce, if not on PYTHONPATH
 
 import vdls_bruteforce as reference  # noqa: E402
-from mni_template import fetch_mni, load_mni  # noqa: E402
+from vdls.datasets import cache_dir, fetch_mni, load_mni  # noqa: E402
 
 import vdls  # noqa: E402
 from vdls import phantoms  # noqa: E402
@@ -315,7 +315,7 @@ def make_report(results, skipped, notes, args):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--output", metavar="FILE.md", help="also write the table here")
-    parser.add_argument("--cache", default=os.path.join(os.path.expanduser("~"), ".cache", "vdls"),
+    parser.add_argument("--cache", default=cache_dir(),
                         help="where the nilearn wheel and the template go (default %(default)s)")
     parser.add_argument("--skip-mni", action="store_true", help="leave out the MNI template")
     parser.add_argument("--skip-float", action="store_true", help="leave out the float32 volume")

@@ -57,12 +57,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.append(os.path.join(HERE, "..", "Python"))  # vdls_testing, if not on PYTHONPATH
 
 import vtk  # noqa: E402
-from vtkmodules.util import numpy_support  # noqa: E402
 from vtkmodules.util.misc import calldata_type  # noqa: E402
 from vtkmodules.util.vtkConstants import VTK_OBJECT  # noqa: E402
 
 import vdls  # noqa: E402
-from vdls import phantoms, scenes  # noqa: E402
+from vdls import phantoms, pictures, scenes  # noqa: E402
+from vdls.pictures import psnr  # noqa: E402
 import vdls_testing  # noqa: E402
 from BenchMappers import gl_renderer_string, timed_render  # noqa: E402 (beside this script)
 
@@ -163,8 +163,7 @@ class View:
 
     def grab(self):
         """The colour buffer of the last render, without rendering again."""
-        return vdls_testing.to_numpy(vdls_testing.capture(self.window, render=False)).astype(
-            np.float64)
+        return pictures.grab(self.window)
 
     def fixed_picture(self, camera):
         """The still picture of the same mapper kind with AutoAdjustSampleDistances off at the
@@ -184,11 +183,6 @@ class View:
     def close(self):
         self.window.MakeCurrent()
         self.window.Finalize()
-
-
-def psnr(a, b):
-    mse = float(np.mean((a - b) ** 2))
-    return float("inf") if mse == 0 else 10.0 * np.log10(255.0 ** 2 / mse)
 
 
 def base_camera(view, zoom):

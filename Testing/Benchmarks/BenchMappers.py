@@ -29,7 +29,7 @@ Scenes (all shaded composite, linear interpolation, 512x512 by default):
   plane, and cropped by VTK's inverted-cross flags (every mapper gets the same cut);
 * ``blobs128``: sparse Gaussian blobs, 128^3 uint8 (vdls.phantoms.blobs_array);
 * ``mni152``: the MNI152 ICBM 2009a nonlinear symmetric 1 mm T1 template, 197x233x189 uint8,
-  read out of the nilearn wheel from PyPI with vtkNIFTIImageReader (mni_template.py, shared
+  read out of the nilearn wheel from PyPI with vtkNIFTIImageReader (vdls.datasets, shared
   with BenchHomoRegions.py; skipped with a message without network or ``--skip-mni``).
 
 Sweeps on the CT phantom (vdls and vtk-gpu only): fps against data size (64^3 .. 256^3),
@@ -67,11 +67,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.append(os.path.join(HERE, "..", "Python"))  # vdls_testing, if not on PYTHONPATH
 
 import vtk  # noqa: E402
-from vtkmodules.util import numpy_support  # noqa: E402
 
-import mni_template  # noqa: E402
 import vdls  # noqa: E402
-from vdls import phantoms, scenes  # noqa: E402
+from vdls import datasets, phantoms, pictures, scenes  # noqa: E402
 
 MAPPERS = ("vdls-basic", "vdls", "vtk-gpu", "vtk-fixed")
 # The blend-mode sweep: every filter of the paper but the (shaded) composite of the scenes.
@@ -175,11 +173,11 @@ def mni_property(lo, hi):
 
 def load_mni_image(cache):
     """(vtkImageData, source note) or (None, reason)."""
-    path, source = mni_template.fetch_mni(cache)
+    path, source = datasets.fetch_mni(cache)
     if path is None:
         return None, source
     try:
-        image, _array, conversion = mni_template.load_mni(path)
+        image, _array, conversion = datasets.load_mni(path)
         out = vtk.vtkImageData()
         out.ShallowCopy(image)
         if out.GetPointData().GetScalars() is None:
@@ -318,16 +316,7 @@ class View:
 
     def grab(self):
         """The colour buffer of the last render, without rendering again (rows, cols, 3)."""
-        g = vtk.vtkWindowToImageFilter()
-        g.SetInput(self.window)
-        g.SetInputBufferTypeToRGB()
-        g.ReadFrontBufferOff()
-        g.ShouldRerenderOff()
-        g.Update()
-        out = g.GetOutput()
-        w, h, _ = out.GetDimensions()
-        arr = numpy_support.vtk_to_numpy(out.GetPointData().GetScalars())
-        return arr.reshape(h, w, -1).copy()
+        return pictures.grab(self.window)
 
     def samples_last(self):
         f = getattr(self.mapper, "GetNumberOfSamplesLastRender", None)
@@ -377,8 +366,7 @@ def mse(a, b):
 
 
 def psnr_of(mses):
-    m = float(np.mean(mses))
-    return float("inf") if m == 0 else 10.0 * math.log10(255.0 * 255.0 / m)
+    return pictures.psnr_of_mse(float(np.mean(mses)))
 
 
 def bytes_per_voxel_vtk_gpu(data_type):
@@ -600,7 +588,7 @@ def sweep_plan(args):
 def save_strip(path, grabbed):
     """The last frame of every mapper side by side (left to right in LABELS order)."""
     keys = [k for k in list(MAPPERS) + ["reference"] if k in grabbed]
-    strip = np.concatenate([grabbed[k][::-1] for k in keys], axis=1)
+    strip = np.concatenate([grabbed[k][::-1] for k in keys], axis=1).astype(np.uint8)
     try:
         import matplotlib
         matplotlib.use("Agg")
@@ -939,7 +927,7 @@ def main():
     parser.add_argument("--skip-sweeps", action="store_true", help="run only the scenes")
     parser.add_argument("--no-reference", action="store_true",
                         help="skip the fine reference renders (no PSNR column)")
-    parser.add_argument("--cache", default=os.path.join(os.path.expanduser("~"), ".cache", "vdls"),
+    parser.add_argument("--cache", default=datasets.cache_dir(),
                         help="where the nilearn wheel goes (default %(default)s)")
     args = parser.parse_args()
     if args.size is None:

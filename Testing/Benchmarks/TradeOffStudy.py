@@ -31,7 +31,7 @@ import vtk
 import vdls
 import vdls_reference
 import vdls_testing as t
-from vdls import phantoms, scenes
+from vdls import phantoms, pictures, scenes
 
 
 def progress(msg):
@@ -106,13 +106,7 @@ def auto_reduction(mapper, image, reference, size, frames, fraction):
         times.append(timed())
         picks.append(picked())
     # The last timed frame's picture, without rendering again, and what it was drawn with.
-    grab = vtk.vtkWindowToImageFilter()
-    grab.SetInput(window)
-    grab.SetInputBufferTypeToRGB()
-    grab.ReadFrontBufferOff()
-    grab.ShouldRerenderOff()
-    grab.Update()
-    picture = t.to_numpy(grab.GetOutput())
+    picture = pictures.grab(window)
     isd, sd = picks[-1]
     err = np.abs(picture - reference)
     return (full, budget, statistics.median(times), vdls_reference.psnr(picture, reference),

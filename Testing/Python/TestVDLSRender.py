@@ -124,7 +124,7 @@ for name in FORMATS:
             t.fail("vdls-render %s: no %r on stderr:\n%s" % (name, expected, err))
     pictures[name] = check_picture(out)
     if "decoder" in err:
-        print("  (%s: VTK's XML reader failed; read by vdls.render's decoder)" % name)
+        print("  (%s: VTK's XML reader failed; read by vdls.vtidecoder)" % name)
 
 reference = pictures["head.vti"]
 worst = float("inf")
@@ -228,7 +228,7 @@ check_picture(path("rgb1.png"))
 
 # --- Progress: "\r" updates on a terminal, one line per step elsewhere (issue #15) --------
 import io  # noqa: E402
-from vdls.render import Progress  # noqa: E402
+from vdls.progress import Progress  # noqa: E402
 
 for tty, expected in ((True, "\rreading a:   0%\rreading a:  50%\rreading a: 100%\n"
                               "\rrendering...\rrendering... frame 1/2\rrendering... frame 2/2\n"),

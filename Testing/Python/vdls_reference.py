@@ -133,6 +133,8 @@ import vtkmodules.vtkCommonCore
 from vtkmodules.util import numpy_support
 from vtkmodules.vtkRenderingCore import vtkAbstractMapper
 
+from vdls.pictures import psnr  # noqa: F401 (the package's one PSNR, R.psnr in the tests)
+
 _INT_SCALING = {
     "uint8": 256.0 / 255.0,
     "int8": 128.0 / 127.0,
@@ -873,11 +875,6 @@ def render(renderer, volume, sample_distance=None, placement="midpoint", size=No
         else:
             sample_distance = mapper.GetSampleDistance()
     return scene.render(sample_distance, placement, **kw)
-
-
-def psnr(a, b, peak=255.0):
-    mse = np.mean((np.asarray(a, np.float64) - np.asarray(b, np.float64)) ** 2)
-    return float("inf") if mse == 0 else 10.0 * math.log10(peak * peak / mse)
 
 
 def convergence(renderer, volume, distances, **kw):

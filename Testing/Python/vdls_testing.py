@@ -10,10 +10,14 @@ import os
 import sys
 
 import numpy as np
-from vtkmodules.util import numpy_support
 from vtkmodules.vtkImagingCore import vtkImageExtractComponents
 from vtkmodules.vtkIOImage import vtkPNGReader, vtkPNGWriter
-from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+
+from vdls import pictures
+# The package's PSNR and picture conversions, under the names the tests use.
+from vdls.pictures import as_array as to_numpy  # noqa: F401
+from vdls.pictures import psnr  # noqa: F401
+from vdls.pictures import to_image as array_to_image  # noqa: F401
 
 BASELINE_DIR = os.environ.get("VDLS_BASELINE_DIR", os.path.join(os.getcwd(), "Baseline"))
 OUTPUT_DIR = os.environ.get("VDLS_TEST_OUTPUT_DIR", os.getcwd())
@@ -26,18 +30,7 @@ class ImageMismatch(AssertionError):
 def capture(window, render=True):
     """The window's colour buffer as an RGB vtkImageData (of a new render, or with
     render=False of the last one)."""
-    if render:
-        window.Render()
-    grab = vtkWindowToImageFilter()
-    grab.SetInput(window)
-    grab.SetInputBufferTypeToRGB()
-    grab.ReadFrontBufferOff()
-    grab.SetShouldRerender(render)
-    grab.Update()
-    image = grab.GetOutput()
-    out = type(image)()
-    out.DeepCopy(image)
-    return out
+    return pictures.to_image(pictures.grab(window, render=render))
 
 
 def psnr_against_fresh(window, volume, make_mapper):
@@ -59,14 +52,6 @@ def psnr_against_fresh(window, volume, make_mapper):
     return psnr(now, scratch)
 
 
-def to_numpy(image):
-    """An image's scalars as a float array [rows, cols, components], row 0 at the bottom."""
-    dims = image.GetDimensions()
-    scalars = image.GetPointData().GetScalars()
-    arr = numpy_support.vtk_to_numpy(scalars).astype(np.float64)
-    return arr.reshape(dims[1], dims[0], -1)
-
-
 def read_png(path):
     reader = vtkPNGReader()
     reader.SetFileName(path)
@@ -86,16 +71,6 @@ def write_png(image, path):
     writer.SetFileName(path)
     writer.SetInputData(image)
     writer.Write()
-
-
-def psnr(a, b, peak=255.0):
-    """PSNR in dB between two images (vtkImageData or arrays of the same shape)."""
-    a = to_numpy(a) if not isinstance(a, np.ndarray) else a.astype(np.float64)
-    b = to_numpy(b) if not isinstance(b, np.ndarray) else b.astype(np.float64)
-    if a.shape != b.shape:
-        raise ValueError("shape mismatch %s vs %s" % (a.shape, b.shape))
-    mse = np.mean((a - b) ** 2)
-    return float("inf") if mse == 0 else 10.0 * np.log10(peak * peak / mse)
 
 
 def image_error(test, baseline):
@@ -135,17 +110,6 @@ def compare(test, name, threshold, baseline_dir=None):
         write_png(array_to_image(diff.astype(np.uint8)), os.path.join(OUTPUT_DIR, name + ".diff.png"))
     raise ImageMismatch("%s: RMS error %.3f > threshold %.3f (max channel error %.0f); "
                         "test image in %s" % (name, rms, threshold, worst, out_test))
-
-
-def array_to_image(arr):
-    """An array [rows, cols, components] as vtkImageData (row 0 at the bottom)."""
-    from vtkmodules.vtkCommonDataModel import vtkImageData
-    rows, cols, comps = arr.shape
-    image = vtkImageData()
-    image.SetDimensions(cols, rows, 1)
-    data = numpy_support.numpy_to_vtk(np.ascontiguousarray(arr).reshape(-1, comps), deep=True)
-    image.GetPointData().SetScalars(data)
-    return image
 
 
 def fail(message):
