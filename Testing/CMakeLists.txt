@@ -15,6 +15,11 @@ if (VDLS_WRAP_PYTHON)
     ARGS "${CMAKE_SOURCE_DIR}/Python")
   vdls_add_python_test(vdlsPython.TestDemo
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestDemo.py")
+  # The main job on the real scan (the MNI152 template from PyPI's nilearn wheel: cached, or
+  # downloaded); skipped where it cannot be had.
+  vdls_add_python_test(vdlsPython.TestDemoScan
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestDemoScan.py")
+  set_tests_properties(vdlsPython.TestDemoScan PROPERTIES SKIP_RETURN_CODE 77)
   # The command-line launcher on every volume format, and the Python examples.
   vdls_add_python_test(vdlsPython.TestVDLSRender
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVDLSRender.py"

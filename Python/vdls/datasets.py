@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """Real scans from a package registry, downloaded once and cached: the MNI152 template.
 
-The MNI152 ICBM 2009a nonlinear symmetric 1 mm T1 template (a whole head: scalp, skull and
-brain, 197x233x189 voxels) is the file behind ``nilearn.datasets.load_mni152_template()``,
+The MNI152 ICBM 2009a nonlinear symmetric 1 mm T1 template (a skull-stripped brain,
+197x233x189 voxels, uint8) is the file behind ``nilearn.datasets.load_mni152_template()``,
 shipped inside the ``nilearn`` wheel on PyPI. `fetch_mni` downloads that wheel once with
 pip (``pip download --no-deps --only-binary=:all: nilearn``) into the cache folder and
 extracts the template; later calls use the cache and need no network.

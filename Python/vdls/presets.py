@@ -13,6 +13,9 @@ Presets (``PRESETS``):
   (bone from about 150 HU; soft tissue from -160 to 240 HU).
 * ``mr``: relative to the scalar range (an opacity ramp from 10 % of the range, warm
   grey colours).
+* ``mr-brain``: relative, for a skull-stripped T1 brain such as the MNI152 template
+  (`vdls.datasets`): the cortex opaque, pink-grey, shaded, white matter cream below it;
+  CSF and the background (under 38 % of the range) transparent.
 * ``grey-ramp``: relative, the paper's semi-transparent filter R = G = B = alpha = D over
   the whole range (the default for maximum, minimum, average and additive).
 """
@@ -24,7 +27,7 @@ from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumePrope
 
 from vdls.errors import InputError
 
-PRESETS = ("ct-head", "ct-bone", "ct-soft-tissue", "mr", "grey-ramp")
+PRESETS = ("ct-head", "ct-bone", "ct-soft-tissue", "mr", "mr-brain", "grey-ramp")
 
 
 def ct_transfer_functions(lo=0.0, hi=255.0):
@@ -76,6 +79,14 @@ def preset_functions(name, lo, hi):
                            (1.0, 1.0, 0.97, 0.92)):
             color.AddRGBPoint(at(f), r, g, b)
         for f, a in ((0.0, 0.0), (0.1, 0.0), (0.5, 0.25), (1.0, 0.6)):
+            opacity.AddPoint(at(f), a)
+        return color, opacity, None
+    if name == "mr-brain":
+        # T1, 8-bit MNI152: CSF below ~90, grey matter ~130-175, white matter ~200-230.
+        for f, r, g, b in ((0.0, 0, 0, 0), (0.35, 0.45, 0.25, 0.22), (0.55, 0.78, 0.55, 0.5),
+                           (0.68, 0.88, 0.7, 0.62), (0.8, 0.97, 0.93, 0.85), (1.0, 1, 1, 0.97)):
+            color.AddRGBPoint(at(f), r, g, b)
+        for f, a in ((0.0, 0.0), (0.38, 0.0), (0.55, 0.5), (0.7, 0.8), (1.0, 0.9)):
             opacity.AddPoint(at(f), a)
         return color, opacity, None
     if name == "ct-bone":

@@ -28,6 +28,8 @@ Transfer-function presets (``--preset``):
   (bone from about 150 HU; soft tissue from -160 to 240 HU).
 * ``mr``: relative to the scalar range (an opacity ramp from 10 % of the range, warm
   grey colours).
+* ``mr-brain``: relative, for a skull-stripped T1 brain (the MNI152 template of
+  ``vdls.demo``): the cortex opaque and shaded, white matter below it.
 * ``grey-ramp``: relative, the paper's semi-transparent filter R = G = B = alpha = D over
   the whole range (the default for maximum, minimum, average and additive).
 
@@ -79,8 +81,8 @@ def build_parser():
     parser = argparse.ArgumentParser(
         prog=PROG, description=doc[0].split(": ", 1)[1],
         epilog="Presets: ct-head (relative to the scalar range; default for composite and "
-               "isosurface), ct-bone and ct-soft-tissue (Hounsfield units), mr and grey-ramp "
-               "(relative; grey-ramp is the default for the other blends).")
+               "isosurface), ct-bone and ct-soft-tissue (Hounsfield units), mr, mr-brain "
+               "and grey-ramp (relative; grey-ramp is the default for the other blends).")
     parser.add_argument("input", help="volume file: " + " ".join(sorted(READERS)))
     parser.add_argument("-o", "--output", help="image file to write (.png; default "
                         "<input stem>.png in the current directory)")

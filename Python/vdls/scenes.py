@@ -145,3 +145,24 @@ def make_scene(mapper, image, blend="composite", size=256, shade=True, azimuth=3
         camera.SetViewAngle(70)
     renderer.ResetCameraClippingRange()
     return window, renderer, volume
+
+
+def look_at(renderer, bounds, view_up_axis=2, azimuth=0.0, elevation=0.0, zoom=1.0):
+    """Points the renderer's camera at the centre of `bounds` from the +y side (the front
+    of a head in RAS coordinates) with +z (view_up_axis 2) or +y (1: then from +z) up, turned
+    by `azimuth` and `elevation` degrees, the whole box in view, zoomed by `zoom`."""
+    c = [0.5 * (bounds[2 * i] + bounds[2 * i + 1]) for i in range(3)]
+    camera = renderer.GetActiveCamera()
+    camera.SetFocalPoint(*c)
+    if view_up_axis == 2:
+        camera.SetPosition(c[0], c[1] + 1.0, c[2])
+        camera.SetViewUp(0, 0, 1)
+    else:
+        camera.SetPosition(c[0], c[1], c[2] + 1.0)
+        camera.SetViewUp(0, 1, 0)
+    renderer.ResetCamera(bounds)
+    camera.Azimuth(azimuth)
+    camera.Elevation(elevation)
+    camera.OrthogonalizeViewUp()
+    camera.Zoom(zoom)
+    renderer.ResetCameraClippingRange()
