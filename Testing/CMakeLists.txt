@@ -24,6 +24,10 @@ if (VDLS_WRAP_PYTHON)
   vdls_add_python_test(vdlsPython.TestVDLSRender
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVDLSRender.py"
     ARGS "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/vdls-render")
+  # The interactive viewer vdls-view, driven by a recorded interaction.
+  vdls_add_python_test(vdlsPython.TestVDLSView
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVDLSView.py"
+    ARGS "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/vdls-view")
   # Damaged files (a seeded corpus of mutations of every format) through the launcher.
   vdls_add_python_test(vdlsPython.TestVDLSBadFiles
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVDLSBadFiles.py"

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """The Python package vdls imports one way round: the graph of its modules' imports of each
 other (read from the sources with `ast`, imports inside functions included) has no cycle,
-and no module of the package imports the command line `vdls.render`. Every module of the
+and no module of the package imports the command lines `vdls.render` and `vdls.view`. Every module of the
 source folder is one that Python/CMakeLists.txt copies into the build.
 
     python3 TestPackageImports.py <source>/Python
@@ -16,7 +16,7 @@ import vdls_testing as t
 
 PYTHON_DIR = sys.argv[1]
 PACKAGE_DIR = os.path.join(PYTHON_DIR, "vdls")
-COMMAND_LINES = ("render",)      # what nothing in the package may import
+COMMAND_LINES = ("render", "view")  # what nothing in the package may import
 
 
 def module_name(filename):
