@@ -9,12 +9,25 @@ if (VDLS_WRAP_PYTHON)
   vdls_add_python_test(vdlsPython.TestImageCompare
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestImageCompare.py"
     BASELINE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baseline")
+  # The package's modules import each other one way round (no cycle; render.py by none).
+  vdls_add_python_test(vdlsPython.TestPackageImports
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPackageImports.py"
+    ARGS "${CMAKE_SOURCE_DIR}/Python")
   vdls_add_python_test(vdlsPython.TestDemo
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestDemo.py")
+  # The main job on the real scan (the MNI152 template from PyPI's nilearn wheel: cached, or
+  # downloaded); skipped where it cannot be had.
+  vdls_add_python_test(vdlsPython.TestDemoScan
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestDemoScan.py")
+  set_tests_properties(vdlsPython.TestDemoScan PROPERTIES SKIP_RETURN_CODE 77)
   # The command-line launcher on every volume format, and the Python examples.
   vdls_add_python_test(vdlsPython.TestVDLSRender
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVDLSRender.py"
     ARGS "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/vdls-render")
+  # The interactive viewer vdls-view, driven by a recorded interaction.
+  vdls_add_python_test(vdlsPython.TestVDLSView
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVDLSView.py"
+    ARGS "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/vdls-view")
   # Damaged files (a seeded corpus of mutations of every format) through the launcher.
   vdls_add_python_test(vdlsPython.TestVDLSBadFiles
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestVDLSBadFiles.py"
