@@ -115,15 +115,70 @@ def default_preset(blend):
     return "ct-head" if blend in ("composite", "isosurface") else "grey-ramp"
 
 
+# The colour of each independent component when no preset is given (fluorescence-like).
+CHANNEL_COLORS = ((1.0, 0.3, 0.2), (0.3, 1.0, 0.35), (0.35, 0.5, 1.0), (1.0, 0.95, 0.4))
+
+
+def channel_functions(c, lo, hi):
+    """Component `c`'s own colour ramp, its opacity rising from 10 % of [lo, hi]."""
+    color = vtkColorTransferFunction()
+    color.AddRGBPoint(lo, 0.0, 0.0, 0.0)
+    color.AddRGBPoint(hi, *CHANNEL_COLORS[c % len(CHANNEL_COLORS)])
+    opacity = vtkPiecewiseFunction()
+    opacity.AddPoint(lo, 0.0)
+    opacity.AddPoint(lo + 0.1 * (hi - lo), 0.0)
+    opacity.AddPoint(hi, 0.6)
+    return color, opacity
+
+
+def components_property(scalars, mode, blend, preset=None, window=None, shade=True):
+    """The volume property of a 2-4 component array `scalars`: `mode` "independent" (each
+    component over its own range, with `preset`'s functions, or the `window` ramp, or by
+    default its own colour ramp, CHANNEL_COLORS), "la" (2 components: the colours of
+    `preset` on the first, its opacity on the second) or "rgba" (4 components: colour direct,
+    `preset`'s opacity, default a ramp, on the fourth). Returns (property, (lo, hi)): the
+    first component's range."""
+    n = scalars.GetNumberOfComponents()
+    if mode == "la" and n != 2 or mode == "rgba" and n != 4:
+        raise InputError("--rgba needs 4 components (RGBA) or 2 (luminance, alpha); the "
+                         "scalars have %d" % n)
+    prop = vtkVolumeProperty()
+    prop.SetIndependentComponents(mode == "independent")
+    prop.SetInterpolationTypeToLinear()
+    prop.SetShade(1 if shade else 0)
+
+    def functions(c):
+        lo, hi = scalars.GetRange(c)
+        hi = hi if hi > lo else lo + 1.0
+        if window is not None:
+            return grey_ramp(*window)
+        if preset is None and mode != "la":
+            return channel_functions(c, lo, hi) if mode == "independent" else grey_ramp(lo, hi)
+        return preset_functions(preset or default_preset(blend), lo, hi)[:2]
+
+    if mode == "independent":
+        for c in range(n):
+            color, opacity = functions(c)
+            prop.SetColor(c, color)
+            prop.SetScalarOpacity(c, opacity)
+    else:
+        prop.SetColor(0, functions(0)[0])
+        prop.SetScalarOpacity(0, functions(n - 1)[1])
+    lo, hi = scalars.GetRange(0)
+    return prop, (lo, hi)
+
+
 def volume_property(image, blend, preset=None, window=None, shade=True, iso=None,
-                    prog="vdls"):
+                    prog="vdls", scalars=None):
     """The volume property of `image` for `blend`: preset `preset` (None: `default_preset`)
     or a grey ramp over `window` = (lo, hi) in data units, linear interpolation, shading,
     and for iso-surfaces the value `iso` (default 60 % of the scalar range). Without a
     preset an iso-surface is opaque and takes its colour from the table. A preset in
     Hounsfield units that misses the data range gives a warning on stderr (prefixed
-    `prog`). Returns (property, (lo, hi)): the data range used."""
-    lo, hi = image.GetPointData().GetScalars().GetRange()
+    `prog`). `scalars`: the array drawn (default the point scalars). Returns (property,
+    (lo, hi)): the data range used."""
+    scalars = scalars if scalars is not None else image.GetPointData().GetScalars()
+    lo, hi = scalars.GetRange()
     if hi <= lo:
         hi = lo + 1.0
     if window is not None:

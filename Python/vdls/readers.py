@@ -27,7 +27,6 @@ from vtkmodules.util.misc import calldata_type
 from vtkmodules.util.vtkConstants import VTK_STRING
 from vtkmodules.vtkCommonCore import vtkLogger, vtkOutputWindow, vtkStringOutputWindow
 from vtkmodules.vtkCommonDataModel import vtkImageData
-from vtkmodules.vtkImagingCore import vtkImageExtractComponents
 from vtkmodules.vtkIOImage import (vtkMetaImageReader, vtkNIFTIImageReader, vtkNrrdReader,
                                    vtkSLCReader)
 from vtkmodules.vtkIOLegacy import vtkDataSetReader, vtkStructuredPointsReader
@@ -90,14 +89,17 @@ def check_input(path):
     reader_for(path)
 
 
-def read_volume(path, progress, array=None, component=None):
-    """Reads `path` into a vtkImageData with one point-scalar component.
+def read_volume(path, progress, array=None, component=None, cells=False, components=False):
+    """Reads `path` into a vtkImageData with one point-scalar component (with `cells`: the
+    active cell scalars, or cell array `array`, made the active cell scalars; with
+    `components`: 1 to 4 components kept as they are unless `component` picks one).
 
     Reader progress events are shown as a percentage. Raises InputError for a missing
     file, an unknown ending, a file whose header or data is damaged or cut short (checked
     before reading, `vdls.volumefiles`, and after: VTK's errors and warnings, the reader's
     error code, the image against the header), a reader that crashed or produced no image,
-    an image without point scalars, and multi-component scalars without `component`.
+    an image without point scalars, and multi-component scalars without `component` (unless
+    `components`).
     """
     check_input(path)
     try:
@@ -155,22 +157,25 @@ def read_volume(path, progress, array=None, component=None):
                          "samples along each axis%s"
                          % (path, reader_name, dims[0], dims[1], dims[2], detail))
 
-    point_data = image.GetPointData()
+    where = "cell" if cells else "point"
+    data = image.GetCellData() if cells else image.GetPointData()
     if array is not None:
-        data = point_data.GetArray(array)
-        if data is None:
-            raise InputError("%s: no point array named %r (point arrays: %s)"
-                             % (path, array, array_names(point_data) or "none"))
-        point_data.SetActiveScalars(array)
-    scalars = point_data.GetScalars()
+        if data.GetArray(array) is None:
+            raise InputError("%s: no %s array named %r (%s arrays: %s)"
+                             % (path, where, array, where, array_names(data) or "none"))
+        data.SetActiveScalars(array)
+    scalars = data.GetScalars()
     if scalars is None:
-        names = array_names(point_data)
+        names = array_names(data)
         if names:
-            raise InputError("%s: the image has no active point scalars; pick one of the "
-                             "point arrays with --array NAME: %s" % (path, names))
-        cell = image.GetCellData().GetNumberOfArrays()
-        raise InputError("%s: the image has no point scalars%s" % (
-            path, " (only cell data; the mappers need point data)" if cell else ""))
+            raise InputError("%s: the image has no active %s scalars; pick one of the "
+                             "%s arrays with --array NAME: %s" % (path, where, where, names))
+        other = image.GetPointData() if cells else image.GetCellData()
+        hint = ""
+        if other.GetNumberOfArrays():
+            hint = " (only point data: leave out --cell-data)" if cells else \
+                " (only cell data: render it with --cell-data)"
+        raise InputError("%s: the image has no %s scalars%s" % (path, where, hint))
 
     ncomp = scalars.GetNumberOfComponents()
     if component is not None:
@@ -178,15 +183,17 @@ def read_volume(path, progress, array=None, component=None):
             raise InputError("%s: --component %d is out of range: the scalars have %d "
                              "component%s" % (path, component, ncomp, "s" * (ncomp > 1)))
         if ncomp > 1:
-            extract = vtkImageExtractComponents()
-            extract.SetInputData(image)
-            extract.SetComponents(component)
-            extract.Update()
-            image = extract.GetOutput()
-    elif ncomp > 1:
+            one = scalars.NewInstance()
+            one.SetName(scalars.GetName())
+            one.SetNumberOfComponents(1)
+            one.SetNumberOfTuples(scalars.GetNumberOfTuples())
+            one.CopyComponent(0, scalars, component)
+            data.SetScalars(one)  # replaces the array of the same name
+    elif ncomp > 1 and not (components and ncomp <= 4):
         raise InputError("%s: the scalars %r have %d components; render one of them with "
-                         "--component K (0..%d)"
-                         % (path, scalars.GetName() or "", ncomp, ncomp - 1))
+                         "--component K (0..%d)%s"
+                         % (path, scalars.GetName() or "", ncomp, ncomp - 1,
+                            "" if ncomp > 4 else ", or all of them (the default)"))
     return image
 
 

@@ -16,8 +16,15 @@ header declares (positive sizes within limits and memory, a known element type, 
 the declared bytes of data); VTK's readers run in a child process, so that a crash inside
 one is reported as an error; the errors and warnings VTK emits while reading, the reader's
 error code and the image read against the header are checked afterwards. A file that does
-not pass is an error that names the file and the fault, never a picture. The volume needs one point-scalar component (``--array`` picks a
-point array by name, ``--component`` one component of a multi-component array).
+not pass is an error that names the file and the fault, never a picture.
+
+What is drawn: the active point scalars, or ``--array NAME``; ``--cell-data`` takes them
+from the cell data instead (one value per cell). An array of 2 to 4 components is drawn as
+independent components (each over its own range, in its own colour, or with ``--preset``'s
+functions), ``--component K`` draws one of them, ``--rgba`` draws 4 components as RGBA
+colour (opacity from the fourth) or 2 as luminance and alpha. ``--mask FILE`` reads a mask
+volume of the same dimensions: binary (outside it is transparent), or with ``--labels`` a
+label map (each label value its own colour, blended in by ``--mask-blend F``).
 
 Transfer-function presets (``--preset``):
 
@@ -44,14 +51,15 @@ import sys
 import time
 import traceback
 
-from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
+from vtkmodules.vtkRenderingCore import (vtkColorTransferFunction, vtkRenderer, vtkRenderWindow,
+                                         vtkVolume)
 # The OpenGL implementations behind the abstract render window and GPU mapper.
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401
 
 from vdls.errors import InputError
 from vdls.pictures import grab, write_image
-from vdls.presets import PRESETS, volume_property
+from vdls.presets import PRESETS, components_property, volume_property
 from vdls.progress import Progress
 from vdls.readers import READERS, as_text, check_input, output_stem, read_volume
 from vdls.scenes import BLEND_SETTERS, MAPPERS, check_display, make_mapper
@@ -74,6 +82,43 @@ def positive_float(text):
     if not value > 0:
         raise argparse.ArgumentTypeError("must be positive, got %s" % text)
     return value
+
+
+def component_mode(scalars, rgba):
+    """independent, la or rgba for the 2-4 component `scalars` (`rgba`: --rgba given)."""
+    if not rgba:
+        return "independent"
+    return "rgba" if scalars.GetNumberOfComponents() == 4 else "la"
+
+
+# Label colours of --labels (label 1, 2, ...; repeated past the last).
+LABEL_COLORS = ((0.9, 0.25, 0.2), (0.25, 0.8, 0.3), (0.3, 0.45, 0.95), (0.95, 0.8, 0.2),
+                (0.7, 0.35, 0.85), (0.2, 0.8, 0.8))
+
+
+def mask_volume(mapper, prop, image, args, progress):
+    """--mask FILE (--labels, --mask-blend): the mask volume on `mapper`, its labels' colours
+    on `prop`."""
+    if args.mapper == "fixed":
+        raise InputError("--mapper fixed has no masks")
+    mask = read_volume(args.mask, progress)
+    if mask.GetDimensions() != image.GetDimensions():
+        raise InputError("%s: the mask is %s, the volume %s: they must have the same "
+                         "dimensions" % (args.mask, "x".join(map(str, mask.GetDimensions())),
+                                         "x".join(map(str, image.GetDimensions()))))
+    mapper.SetMaskInput(mask)
+    if not args.labels:
+        mapper.SetMaskTypeToBinary()
+        return
+    mapper.SetMaskTypeToLabelMap()
+    mapper.SetMaskBlendFactor(args.mask_blend)
+    top = int(min(mask.GetPointData().GetScalars().GetRange()[1], 255))
+    lo, hi = image.GetPointData().GetScalars().GetRange()
+    for label in range(1, top + 1):
+        color = vtkColorTransferFunction()
+        color.AddRGBPoint(lo, *LABEL_COLORS[(label - 1) % len(LABEL_COLORS)])
+        color.AddRGBPoint(hi, *LABEL_COLORS[(label - 1) % len(LABEL_COLORS)])
+        prop.SetLabelColor(label, color)
 
 
 def build_parser():
@@ -114,6 +159,18 @@ def build_parser():
                              "vtkFixedPointVolumeRayCastMapper")
     parser.add_argument("--array", metavar="NAME", help="point array to render (default: "
                         "the active scalars)")
+    parser.add_argument("--cell-data", action="store_true",
+                        help="draw a cell array (the active cell scalars, or --array NAME)")
+    parser.add_argument("--rgba", action="store_true",
+                        help="dependent components: 4 as RGBA colour (opacity from the "
+                             "fourth), 2 as luminance and alpha")
+    parser.add_argument("--mask", metavar="FILE",
+                        help="mask volume of the same dimensions (binary: outside it is "
+                             "transparent)")
+    parser.add_argument("--labels", action="store_true",
+                        help="the mask is a label map: each label its own colour")
+    parser.add_argument("--mask-blend", type=float, default=1.0, metavar="F",
+                        help="label map blend factor (0: labels unseen, 1: label colours)")
     parser.add_argument("--component", type=int, metavar="K",
                         help="component of multi-component scalars to render")
     parser.add_argument("--background", nargs=3, type=float, default=(0.1, 0.1, 0.15),
@@ -140,11 +197,25 @@ def render(args, progress):
     if args.mapper == "fixed" and args.blend not in FIXED_BLENDS:
         raise InputError("--mapper fixed has no %s blend (it has: %s)"
                          % (args.blend, ", ".join(FIXED_BLENDS)))
-    image = read_volume(args.input, progress, args.array, args.component)
+    image = read_volume(args.input, progress, args.array, args.component, cells=args.cell_data,
+                        components=True)
     mapper = make_mapper(args.mapper, args.blend, args.sample_distance)
-    prop, (lo, hi) = volume_property(image, args.blend, args.preset, args.window, args.shade,
-                                     args.iso, prog=PROG)
+    data = image.GetCellData() if args.cell_data else image.GetPointData()
+    scalars = data.GetScalars()
+    if scalars.GetNumberOfComponents() > 1 or args.rgba:
+        if args.mapper == "fixed" and not args.rgba:
+            raise InputError("--mapper fixed draws several components only as --rgba")
+        prop, (lo, hi) = components_property(scalars, component_mode(scalars, args.rgba),
+                                             args.blend, args.preset, args.window, args.shade)
+    else:
+        prop, (lo, hi) = volume_property(image, args.blend, args.preset, args.window,
+                                         args.shade, args.iso, prog=PROG, scalars=scalars)
     mapper.SetInputData(image)
+    if args.cell_data:
+        mapper.SetScalarModeToUseCellFieldData()
+        mapper.SelectScalarArray(scalars.GetName())
+    if args.mask:
+        mask_volume(mapper, prop, image, args, progress)
 
     volume = vtkVolume()
     volume.SetMapper(mapper)

@@ -197,6 +197,41 @@ w.SetFileName(path("rgb.vti"))
 w.SetInputData(rgb)
 w.Write()
 
+
+
+def write_vti(data, name):
+    w = vtkXMLImageDataWriter()
+    w.SetFileName(path(name))
+    w.SetInputData(data)
+    w.SetDataModeToBinary()
+    w.Write()
+
+
+def with_scalars(values, name, components=1, cell=False):
+    out = vtkImageData()
+    out.SetDimensions(image.GetDimensions())
+    array = numpy_support.numpy_to_vtk(np.ascontiguousarray(values).reshape(-1, components))
+    array.SetName(name)
+    (out.GetCellData() if cell else out.GetPointData()).SetScalars(array)
+    return out
+
+
+five = np.stack([voxels] * 5, axis=1)
+write_vti(with_scalars(five, "five", 5), "five.vti")
+rgba = np.stack([voxels, 255 - voxels, voxels // 2, voxels], axis=1).astype(np.uint8)
+write_vti(with_scalars(rgba, "rgba", 4), "rgba.vti")
+head_cells = numpy_support.vtk_to_numpy(
+    phantoms.ct_head((31, 31, 31)).GetPointData().GetScalars())
+write_vti(with_scalars(head_cells, "density", cell=True), "head-cells.vti")
+half = np.zeros((nz, ny, nx), np.uint8)
+half[:, :, : nx // 2] = 1
+half[: nz // 2, :, nx // 2:] = 2
+write_vti(with_scalars(half.ravel(), "mask"), "mask.vti")
+small = vtkImageData()
+small.SetDimensions(8, 8, 8)
+small.AllocateScalars(3, 1)  # VTK_UNSIGNED_CHAR
+write_vti(small, "small-mask.vti")
+
 with open(path("broken.vti"), "w") as f:
     f.write("this is not XML\n")
 with open(path("head.xyz"), "w") as f:
@@ -208,7 +243,10 @@ BAD = [
     (["broken.vti"], "produced no image"),
     (["sphere.vtk"], "POLYDATA, not image data"),
     (["cells.vti"], "no point scalars"),
-    (["rgb.vti"], "have 3 components; render one of them with --component K"),
+    (["five.vti"], "have 5 components; render one of them with --component K"),
+    (["head.vti", "--rgba"], "--rgba needs 4 components"),
+    (["head.vti", "--mask", "small-mask.vti"], "same dimensions"),
+    (["head.vti", "--cell-data"], "only point data"),
     (["rgb.vti", "--component", 3], "out of range"),
     (["head.vti", "--mapper", "fixed", "--blend", "average"], "has no average blend"),
     (["head.vti", "-o", "head.gif"], "must be a .png"),
@@ -224,7 +262,30 @@ for args, message in BAD:
 rc, _, err = run("rgb.vti", "--component", 1, "--size", SIZE[0], SIZE[1], "-o", "rgb1.png")
 if rc != 0:
     t.fail("--component 1 failed (exit %d):\n%s" % (rc, err))
-check_picture(path("rgb1.png"))
+one = check_picture(path("rgb1.png"))
+
+# --- Several components, cell data, masks (issue #13) ------------------------------------
+print("several components, cell data, masks:")
+kinds = {}
+for name, args in (("rgb-all", ["rgb.vti"]), ("rgba", ["rgba.vti", "--rgba"]),
+                   ("cells", ["head-cells.vti", "--cell-data"]),
+                   ("masked", ["head.vti", "--mask", "mask.vti"]),
+                   ("labels", ["head.vti", "--mask", "mask.vti", "--labels", "--mask-blend", 0.5]),
+                   ("gpu-labels", ["head.vti", "--mask", "mask.vti", "--labels", "--mask-blend",
+                                   0.5, "--mapper", "gpu"])):
+    rc, _, err = run(*args, "--size", SIZE[0], SIZE[1], "-o", name + ".png")
+    if rc != 0:
+        t.fail("vdls-render %s failed (exit %d):\n%s" % (" ".join(map(str, args)), rc, err))
+    kinds[name] = check_picture(path(name + ".png"))
+for a, b, other in (("rgb-all", "--component 1", one), ("masked", "the unmasked head", reference),
+                    ("labels", "the binary mask", kinds["masked"])):
+    p = t.psnr(kinds[a], other)
+    if not p < 30.0:
+        t.fail("%s is the same picture as %s (%.1f dB)" % (a, b, p))
+p = t.psnr(kinds["labels"], kinds["gpu-labels"])
+print("label map, VDLS against VTK's mapper: %.1f dB" % p)
+if p < 35.0:
+    t.fail("the label map differs from VTK's (%.1f dB < 35)" % p)
 
 # --- Progress: "\r" updates on a terminal, one line per step elsewhere (issue #15) --------
 import io  # noqa: E402
