@@ -5,8 +5,11 @@
  *
  * A vtkGPUVolumeRayCastMapper (so code typed on that class, vtkSmartVolumeMapper through the
  * object-factory override, and ParaView take it) that is its own ray caster: no VTK volume
- * shader. Input: vtkImageData point or cell scalars, one component (8-, 16-, 32-bit integers,
- * float, double). Every ray's samples are organised in layers: a ray set-up pass rasterizes
+ * shader. Input: vtkImageData point or cell scalars of 1 to 4 components (8-, 16-, 32-bit
+ * integers, float, double): independent components (each with its own functions, weights and
+ * shading coefficients, combined as VTK's mapper does), or dependent LA and RGBA; a mask
+ * (MaskInput: binary, or a label map with the property's label functions); 2D transfer
+ * functions over gradient magnitude or a second array (vtkVDLSClassification). Every ray's samples are organised in layers: a ray set-up pass rasterizes
  * the proxy box into two float buffers, the layer sample texture (entry point) and the
  * delta vector texture (step and sample count); layer passes then evaluate LayersPerPass
  * layers of every ray per draw (segmented ray traversal), with an early outside-volume test
@@ -37,8 +40,8 @@
  *
  * Settings of VTK's mapper, volume and property that it does not honour are reported once
  * per mapper and setting with a warning that names the setting and says what is drawn
- * instead (see the README's drop-in table); several components and vtkMultiVolume are
- * errors (nothing drawn). Point and cell scalars are drawn, as the scalar mode selects them.
+ * instead (see the README's drop-in table); vtkMultiVolume is an error (nothing drawn).
+ * Point and cell scalars are drawn, as the scalar mode selects them.
  */
 #ifndef vtkVDLSVolumeMapper_h
 #define vtkVDLSVolumeMapper_h
