@@ -28,6 +28,25 @@ vtkSmartPointer<vtkTextureObject> MakeFloatTexture(vtkOpenGLRenderWindow* contex
   return ok ? t : nullptr;
 }
 
+vtkSmartPointer<vtkTextureObject> MakeFloatTexture3D(
+  vtkOpenGLRenderWindow* context, const int dims[3], const float* data)
+{
+  auto t = vtkSmartPointer<vtkTextureObject>::New();
+  t->SetContext(context);
+  t->SetInternalFormat(GL_R32F);
+  t->SetFormat(GL_RED);
+  t->SetDataType(GL_FLOAT);
+  t->SetMinificationFilter(vtkTextureObject::Nearest);
+  t->SetMagnificationFilter(vtkTextureObject::Nearest);
+  t->SetWrapS(vtkTextureObject::ClampToEdge);
+  t->SetWrapT(vtkTextureObject::ClampToEdge);
+  t->SetWrapR(vtkTextureObject::ClampToEdge);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  const bool ok =
+    t->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_FLOAT, const_cast<float*>(data));
+  return ok ? t : nullptr;
+}
+
 void ActivateDrawBuffers(vtkOpenGLFramebufferObject* framebuffer, int count, int first)
 {
   if (count == 1)

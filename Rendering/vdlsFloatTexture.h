@@ -26,6 +26,13 @@ vtkSmartPointer<vtkTextureObject> MakeFloatTexture(vtkOpenGLRenderWindow* contex
   int height, int components, bool half = false, bool linear = false, const float* data = nullptr);
 
 /**
+ * A 3D one-channel 32-bit float texture of `dims` texels (x fastest), nearest, clamped to
+ * its edge, holding `data`; null when the context cannot make it.
+ */
+vtkSmartPointer<vtkTextureObject> MakeFloatTexture3D(
+  vtkOpenGLRenderWindow* context, const int dims[3], const float* data);
+
+/**
  * Draws into the color attachments `first` .. `first + count - 1` of the bound `framebuffer`.
  * vtkOpenGLFramebufferObject::ActivateDrawBuffers alone can leave a newly bound framebuffer
  * drawing into its first attachment only: VTK 9.2's state cache refreshes only the first

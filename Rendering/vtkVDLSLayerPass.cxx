@@ -94,6 +94,7 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_TERMINATION " << (s.EarlyRayTermination ? 1 : 0) << "\n"
     << "#define VDLS_COUNT 1\n"
     << "#define VDLS_BRICKS " << (s.Occupancy ? 1 : 0) << "\n"
+    << "#define VDLS_EXTREMES " << (s.Extremes ? 1 : 0) << "\n"
     << "#define VDLS_ATLAS " << (s.Atlas ? 1 : 0) << "\n"
     << "#define VDLS_ATLAS_PACKED " << (s.AtlasPacked ? 1 : 0) << "\n"
     << "#define VDLS_LIGHTS " << s.NumberOfLights << "\n"
@@ -399,7 +400,13 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     p->SetUniformf("u_atlasValueScale", s.AtlasValueScale);
     p->SetUniform2f("u_atlasGrid", s.AtlasGrid);
   }
-  if (s.Occupancy || s.Atlas)
+  if (s.Extremes)
+  {
+    s.Extremes->Activate();
+    p->SetUniformi("u_extremes", s.Extremes->GetTextureUnit());
+    p->SetUniformf("u_globalExtreme", s.GlobalExtreme);
+  }
+  if (s.Occupancy || s.Atlas || s.Extremes)
   {
     p->SetUniformf("u_brickSize", s.BrickSize);
   }
@@ -531,8 +538,8 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
     this->OpacitySoFar->Deactivate();
   }
   const Settings& c = this->Current;
-  for (vtkTextureObject* t : { c.Volume, c.ColorTable, c.Occupancy, c.Pages, c.Atlas, c.MaskVolume,
-         c.LabelTable, c.LabelGradientTable, c.Transfer2DTable, c.YAxis })
+  for (vtkTextureObject* t : { c.Volume, c.ColorTable, c.Occupancy, c.Extremes, c.Pages, c.Atlas,
+         c.MaskVolume, c.LabelTable, c.LabelGradientTable, c.Transfer2DTable, c.YAxis })
   {
     if (t)
     {

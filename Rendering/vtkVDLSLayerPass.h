@@ -96,7 +96,9 @@ public:
     bool HalfFloat = false;
     bool EarlyRayTermination = false;
     float TerminationAlpha = 1.0f;
-    vtkTextureObject* Occupancy = nullptr; ///< min-max bricks (composite), or null
+    vtkTextureObject* Occupancy = nullptr; ///< min-max bricks (composite, additive), or null
+    vtkTextureObject* Extremes = nullptr;  ///< per-brick maximum / minimum (those modes)
+    float GlobalExtreme = 0.0f;            ///< the data's maximum / minimum, texture units
     vtkTextureObject* Pages = nullptr;     ///< gradient atlas pages (shaded composite), or null
     vtkTextureObject* Atlas = nullptr;     ///< gradient atlas texels, with Pages
     float InvAtlasDims[3] = { 1, 1, 1 };

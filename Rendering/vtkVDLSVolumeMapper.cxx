@@ -839,11 +839,10 @@ std::unique_ptr<vdls::BrickMap> ComputeBricks(
 }
 }
 
-vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(const Frame& f)
+bool vtkVDLSVolumeMapper::UpdateBricks(const Frame& f)
 {
   vtkDataArray* scalars = f.Scalars;
   const int* dims = f.Dims;
-  const double* valueScale = f.ValueScale;
   if (this->Bricks.empty() || this->BricksArray != scalars ||
     this->BricksTime != scalars->GetMTime() || this->Bricks[0]->BrickSize != this->BrickSize ||
     static_cast<int>(this->Bricks.size()) != f.Components)
@@ -855,12 +854,58 @@ vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(const Frame& f)
       if (!this->Bricks.back())
       {
         this->Bricks.clear();
-        return nullptr;
+        return false;
       }
     }
     this->BricksArray = scalars;
     this->BricksTime = scalars->GetMTime();
     this->OccupancyBuiltFor = OccupancyKey();
+    this->ExtremesBuiltFor = -1;
+  }
+  return true;
+}
+
+vtkTextureObject* vtkVDLSVolumeMapper::UpdateExtremes(const Frame& f, float& global)
+{
+  if (!this->UpdateBricks(f))
+  {
+    return nullptr;
+  }
+  const vdls::BrickMap& bricks = *this->Bricks[0];
+  const bool maximum = f.Blend == vtkVDLSLayerPass::MAXIMUM;
+  // Texture units, as the shader compares them; a brick without a finite voxel never wins.
+  const double* vd = this->Volume->GetValueToData(0);
+  double best = maximum ? -VTK_DOUBLE_MAX : VTK_DOUBLE_MAX;
+  std::vector<float> extremes(bricks.Min.size());
+  for (size_t b = 0; b < extremes.size(); ++b)
+  {
+    const double v = maximum ? bricks.Max[b] : bricks.Min[b];
+    const bool finite = bricks.Max[b] >= bricks.Min[b];
+    const double t = finite ? (v - vd[1]) / vd[0] : (maximum ? -1e30 : 1e30);
+    extremes[b] = static_cast<float>(t);
+    if (finite)
+    {
+      best = maximum ? std::max(best, t) : std::min(best, t);
+    }
+  }
+  global = static_cast<float>(best);
+  const int key = maximum ? 1 : 2;
+  if (this->Extremes && this->Extremes->GetContext() == f.Context && this->ExtremesBuiltFor == key)
+  {
+    return this->Extremes;
+  }
+  this->Extremes = vdls::MakeFloatTexture3D(f.Context, bricks.Bricks.data(), extremes.data());
+  this->ExtremesBuiltFor = this->Extremes ? key : -1;
+  return this->Extremes;
+}
+
+vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(const Frame& f)
+{
+  const int* dims = f.Dims;
+  const double* valueScale = f.ValueScale;
+  if (!this->UpdateBricks(f))
+  {
+    return nullptr;
   }
   vtkDataArray* mask = f.MaskScalars;
   if (mask &&
@@ -1462,7 +1507,19 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   {
     return false;
   }
-  if (this->BrickSkipping && blend == vtkVDLSLayerPass::COMPOSITE && !f.CellData)
+  // (Over point scalars of one component: maximum and minimum skip the bricks that cannot
+  // beat the ray's extreme, additive the transparent ones, without a region test or mask,
+  // whose skipped samples it would count.)
+  if (this->BrickSkipping && !f.CellData && f.Components == 1 &&
+    (blend == vtkVDLSLayerPass::MAXIMUM || blend == vtkVDLSLayerPass::MINIMUM))
+  {
+    s.Extremes = this->UpdateExtremes(f, s.GlobalExtreme);
+    s.BrickSize = static_cast<float>(this->BrickSize);
+  }
+  const bool additiveBricks = blend == vtkVDLSLayerPass::ADDITIVE && f.Components == 1 &&
+    !f.Clip.NeedsRegionTest && f.MaskMode == vtkVDLSLayerPass::MASK_NONE;
+  if (this->BrickSkipping && (blend == vtkVDLSLayerPass::COMPOSITE || additiveBricks) &&
+    !f.CellData)
   {
     s.Occupancy = this->UpdateOccupancy(f);
     // Adaptive: with (nearly) every brick visible there is nothing to skip, only lookups.
@@ -2040,7 +2097,7 @@ void vtkVDLSVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   this->Classification->ReleaseGraphicsResources(window);
   this->MaskVolume->ReleaseGraphicsResources(window);
   this->YAxisVolume->ReleaseGraphicsResources(window);
-  for (auto* t : { &this->Depth, &this->Occupancy })
+  for (auto* t : { &this->Depth, &this->Occupancy, &this->Extremes })
   {
     if (*t)
     {

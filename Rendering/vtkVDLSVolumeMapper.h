@@ -417,6 +417,15 @@ protected:
    */
   vtkTextureObject* UpdateOccupancy(const Frame& f);
 
+  /** The min-max bricks of the current data (per component); false after an error. */
+  bool UpdateBricks(const Frame& f);
+
+  /**
+   * Maximum and minimum intensity: the per-brick maximum (minimum) in texture units, and the
+   * data's (`global`), or null after an error.
+   */
+  vtkTextureObject* UpdateExtremes(const Frame& f, float& global);
+
   /** Copies the opaque geometry's depth of the renderer's viewport, when there is any. */
   vtkTextureObject* CaptureDepth(
     vtkRenderer* ren, vtkOpenGLRenderWindow* context, const int viewport[4]);
@@ -527,7 +536,9 @@ private:
   vtkMTimeType MaskBricksTime = 0;
   OccupancyKey OccupancyBuiltFor;
   vtkSmartPointer<vtkTextureObject> Occupancy;
-  std::vector<unsigned char> OccupancyBytes; // per brick, 255: visible
+  vtkSmartPointer<vtkTextureObject> Extremes; ///< per-brick maximum or minimum
+  int ExtremesBuiltFor = -1;                  ///< 1 maximum, 2 minimum
+  std::vector<unsigned char> OccupancyBytes;  // per brick, 255: visible
   double OccupiedBrickFraction = 1.0;
   vtkSmartPointer<vtkVDLSGradientAtlasTexture> GradientAtlas;
 };

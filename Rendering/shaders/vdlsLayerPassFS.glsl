@@ -15,7 +15,10 @@
 // VDLS_TERMINATION: early ray termination from the rays' opacity so far, refreshed every
 // few passes: rays past the threshold are discarded, the others stop inside their segment.
 // The second output counts the samples evaluated (blended additively).
-// VDLS_BRICKS: composite rays skip the empty min-max bricks they cross.
+// VDLS_BRICKS: composite rays skip the empty min-max bricks they cross (additive ones the
+// transparent bricks: they add nothing).
+// VDLS_EXTREMES: maximum (minimum) intensity rays skip the bricks whose largest (smallest)
+// value cannot beat the ray's extreme so far, and stop at the data's extreme.
 // VDLS_ATLAS: composite rays read value and gradient of the visible bricks from one atlas
 // (vdlsGradientAtlas.h), through a page per brick; empty pages are skipped as VDLS_BRICKS.
 // VDLS_ATLAS_PACKED: its gradients are bytes on a per-brick scale (Byte8).
@@ -82,7 +85,11 @@ uniform float u_atlasValueScale;   // texture units per atlas unit (gradients to
 #if VDLS_BRICKS
 uniform sampler3D u_occupancy; // min-max bricks: 0 where every sample is transparent
 #endif
-#if VDLS_BRICKS || VDLS_ATLAS
+#if VDLS_EXTREMES
+uniform sampler3D u_extremes;  // per brick: its largest (maximum) or smallest value
+uniform float u_globalExtreme; // the data's, texture units
+#endif
+#if VDLS_BRICKS || VDLS_ATLAS || VDLS_EXTREMES
 uniform float u_brickSize;
 // Steps from sample p to the first sample past its brick's faces along `dir`.
 float stepsOutOfBrick(vec3 p, vec3 dir, vec3 brick)
@@ -688,10 +695,34 @@ vec4 extremeSegment(Ray ray, inout float evaluated, inout float pickLayer)
 #else
   Value extreme = Value(VDLS_NO_VALUE);
 #endif
+#if VDLS_EXTREMES
+  vec3 lastBrick = vec3(-1.0);
+#endif
   for (int k = ray.first; k < ray.end; ++k)
   {
     vec3 p = ray.entry + float(k) * ray.dv;
+#if VDLS_EXTREMES
+    // A brick whose extreme does not beat the ray's cannot change it (exact: trilinear
+    // samples lie between the voxels' values, and the brick holds every voxel they read).
+    vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
+    if (brick != lastBrick)
+    {
+      lastBrick = brick;
+      float best = texelFetch(u_extremes, ivec3(brick), 0).r;
+#if VDLS_BLEND == VDLS_BLEND_MAXIMUM
+      bool hopeless = best <= extreme;
+#else
+      bool hopeless = best >= extreme;
+#endif
+      if (hopeless)
+      {
+        k += layersToLeave(p, ray.dv, brick);
+        continue;
+      }
+    }
+#endif
     Value v = sampleValue(p);
+    evaluated += 1.0;
     if (invalid(v) || cropped(p))
     {
       continue;
@@ -705,9 +736,18 @@ vec4 extremeSegment(Ray ray, inout float evaluated, inout float pickLayer)
     {
       extreme = next;
       pickLayer = float(k);
+#if VDLS_EXTREMES
+#if VDLS_BLEND == VDLS_BLEND_MAXIMUM
+      if (extreme >= u_globalExtreme)
+#else
+      if (extreme <= u_globalExtreme)
+#endif
+      {
+        break; // nothing further can beat the data's extreme
+      }
+#endif
     }
   }
-  evaluated += float(ray.end - ray.first); // every layer of the segment is read
   return vec4(extreme);
 }
 
@@ -721,10 +761,28 @@ vec4 extremeSegment(Ray ray, inout float evaluated, inout float pickLayer)
 vec4 sumSegment(Ray ray, inout float evaluated, inout float pickLayer)
 {
   vec4 sum = vec4(0.0);
+#if VDLS_BRICKS
+  vec3 occupied = vec3(-1.0);
+#endif
   for (int k = ray.first; k < ray.end; ++k)
   {
     vec3 p = ray.entry + float(k) * ray.dv;
+#if VDLS_BRICKS
+    // Additive: a transparent brick adds nothing (its samples still count as met).
+    vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
+    if (brick != occupied)
+    {
+      if (texelFetch(u_occupancy, ivec3(brick), 0).r < 0.5)
+      {
+        sum.g += 1.0;
+        k += layersToLeave(p, ray.dv, brick);
+        continue;
+      }
+      occupied = brick;
+    }
+#endif
     Value v = sampleValue(p);
+    evaluated += 1.0;
     if (invalid(v) || cropped(p))
     {
       continue;
@@ -771,7 +829,6 @@ vec4 sumSegment(Ray ray, inout float evaluated, inout float pickLayer)
 #endif
 #endif
   }
-  evaluated += float(ray.end - ray.first); // every layer of the segment is read
   return sum;
 }
 
