@@ -29,12 +29,13 @@ vtkSmartPointer<vtkTextureObject> MakeFloatTexture(vtkOpenGLRenderWindow* contex
 }
 
 vtkSmartPointer<vtkTextureObject> MakeFloatTexture3D(
-  vtkOpenGLRenderWindow* context, const int dims[3], const float* data)
+  vtkOpenGLRenderWindow* context, const int dims[3], int components, const float* data)
 {
   auto t = vtkSmartPointer<vtkTextureObject>::New();
   t->SetContext(context);
-  t->SetInternalFormat(GL_R32F);
-  t->SetFormat(GL_RED);
+  const bool two = components == 2;
+  t->SetInternalFormat(two ? GL_RG32F : GL_R32F);
+  t->SetFormat(two ? GL_RG : GL_RED);
   t->SetDataType(GL_FLOAT);
   t->SetMinificationFilter(vtkTextureObject::Nearest);
   t->SetMagnificationFilter(vtkTextureObject::Nearest);
@@ -43,7 +44,7 @@ vtkSmartPointer<vtkTextureObject> MakeFloatTexture3D(
   t->SetWrapR(vtkTextureObject::ClampToEdge);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   const bool ok =
-    t->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_FLOAT, const_cast<float*>(data));
+    t->Create3DFromRaw(dims[0], dims[1], dims[2], two ? 2 : 1, VTK_FLOAT, const_cast<float*>(data));
   return ok ? t : nullptr;
 }
 

@@ -26,11 +26,11 @@ vtkSmartPointer<vtkTextureObject> MakeFloatTexture(vtkOpenGLRenderWindow* contex
   int height, int components, bool half = false, bool linear = false, const float* data = nullptr);
 
 /**
- * A 3D one-channel 32-bit float texture of `dims` texels (x fastest), nearest, clamped to
- * its edge, holding `data`; null when the context cannot make it.
+ * A 3D 32-bit float texture of `dims` texels (x fastest) of `components` (1 or 2) channels,
+ * nearest, clamped to its edge, holding `data`; null when the context cannot make it.
  */
 vtkSmartPointer<vtkTextureObject> MakeFloatTexture3D(
-  vtkOpenGLRenderWindow* context, const int dims[3], const float* data);
+  vtkOpenGLRenderWindow* context, const int dims[3], int components, const float* data);
 
 /**
  * Draws into the color attachments `first` .. `first + count - 1` of the bound `framebuffer`.

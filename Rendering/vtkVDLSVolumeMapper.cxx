@@ -873,28 +873,31 @@ vtkTextureObject* vtkVDLSVolumeMapper::UpdateExtremes(const Frame& f, float& glo
   }
   const vdls::BrickMap& bricks = *this->Bricks[0];
   const bool maximum = f.Blend == vtkVDLSLayerPass::MAXIMUM;
-  // Texture units, as the shader compares them; a brick without a finite voxel never wins.
+  // (Smallest, largest) per brick in texture units, as the shader compares them; a brick
+  // without a finite voxel can neither win nor bound (an empty range).
   const double* vd = this->Volume->GetValueToData(0);
-  double best = maximum ? -VTK_DOUBLE_MAX : VTK_DOUBLE_MAX;
-  std::vector<float> extremes(bricks.Min.size());
-  for (size_t b = 0; b < extremes.size(); ++b)
+  double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
+  std::vector<float> extremes(2 * bricks.Min.size());
+  for (size_t b = 0; b < bricks.Min.size(); ++b)
   {
-    const double v = maximum ? bricks.Max[b] : bricks.Min[b];
     const bool finite = bricks.Max[b] >= bricks.Min[b];
-    const double t = finite ? (v - vd[1]) / vd[0] : (maximum ? -1e30 : 1e30);
-    extremes[b] = static_cast<float>(t);
+    const double a = finite ? (bricks.Min[b] - vd[1]) / vd[0] : 1e30;
+    const double z = finite ? (bricks.Max[b] - vd[1]) / vd[0] : -1e30;
+    extremes[2 * b] = static_cast<float>(a);
+    extremes[2 * b + 1] = static_cast<float>(z);
     if (finite)
     {
-      best = maximum ? std::max(best, t) : std::min(best, t);
+      lo = std::min(lo, a);
+      hi = std::max(hi, z);
     }
   }
-  global = static_cast<float>(best);
-  const int key = maximum ? 1 : 2;
+  global = static_cast<float>(maximum ? hi : lo);
+  const int key = 1;
   if (this->Extremes && this->Extremes->GetContext() == f.Context && this->ExtremesBuiltFor == key)
   {
     return this->Extremes;
   }
-  this->Extremes = vdls::MakeFloatTexture3D(f.Context, bricks.Bricks.data(), extremes.data());
+  this->Extremes = vdls::MakeFloatTexture3D(f.Context, bricks.Bricks.data(), 2, extremes.data());
   this->ExtremesBuiltFor = this->Extremes ? key : -1;
   return this->Extremes;
 }

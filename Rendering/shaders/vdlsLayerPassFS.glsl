@@ -86,8 +86,8 @@ uniform float u_atlasValueScale;   // texture units per atlas unit (gradients to
 uniform sampler3D u_occupancy; // min-max bricks: 0 where every sample is transparent
 #endif
 #if VDLS_EXTREMES
-uniform sampler3D u_extremes;  // per brick: its largest (maximum) or smallest value
-uniform float u_globalExtreme; // the data's, texture units
+uniform sampler3D u_extremes;  // per brick: its smallest and largest value (texture units)
+uniform float u_globalExtreme; // the data's maximum (minimum), texture units
 #endif
 #if VDLS_BRICKS || VDLS_ATLAS || VDLS_EXTREMES
 uniform float u_brickSize;
@@ -696,7 +696,7 @@ vec4 extremeSegment(Ray ray, inout float evaluated, inout float pickLayer)
   Value extreme = Value(VDLS_NO_VALUE);
 #endif
 #if VDLS_EXTREMES
-  vec3 lastBrick = vec3(-1.0);
+  int nextBrick = ray.first; // the layer of the first sample past the current brick
 #endif
   for (int k = ray.first; k < ray.end; ++k)
   {
@@ -704,19 +704,21 @@ vec4 extremeSegment(Ray ray, inout float evaluated, inout float pickLayer)
 #if VDLS_EXTREMES
     // A brick whose extreme does not beat the ray's cannot change it (exact: trilinear
     // samples lie between the voxels' values, and the brick holds every voxel they read).
-    vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
-    if (brick != lastBrick)
+    // Looked up once per brick the ray enters (the steps to its faces computed then).
+    if (k >= nextBrick)
     {
-      lastBrick = brick;
-      float best = texelFetch(u_extremes, ivec3(brick), 0).r;
+      vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
+      int inside = int(stepsOutOfBrick(p, ray.dv, brick));
+      vec2 range = texelFetch(u_extremes, ivec3(brick), 0).rg;
 #if VDLS_BLEND == VDLS_BLEND_MAXIMUM
-      bool hopeless = best <= extreme;
+      bool hopeless = range.y <= extreme;
 #else
-      bool hopeless = best >= extreme;
+      bool hopeless = range.x >= extreme;
 #endif
+      nextBrick = k + inside;
       if (hopeless)
       {
-        k += layersToLeave(p, ray.dv, brick);
+        k = nextBrick - 1;
         continue;
       }
     }
