@@ -223,6 +223,55 @@ struct Geometry
 };
 
 //------------------------------------------------------------------------------
+/** Widens [lo, hi] by the finite values of p[0, n) and counts the non-finite ones. */
+template <typename T>
+void AccumulateFiniteRange(const T* p, std::size_t n, T& lo, T& hi, std::int64_t& nonFinite)
+{
+  if constexpr (std::is_floating_point<T>::value)
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const T v = p[i];
+      if (!std::isfinite(v))
+      {
+        ++nonFinite;
+        continue;
+      }
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  else
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      lo = std::min(lo, p[i]);
+      hi = std::max(hi, p[i]);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+template <typename T>
+bool FiniteRangeTyped(const T* p, std::size_t n, std::array<double, 2>& range, std::int64_t* count)
+{
+  T lo = std::numeric_limits<T>::max();
+  T hi = std::numeric_limits<T>::lowest();
+  std::int64_t nonFinite = 0;
+  AccumulateFiniteRange(p, n, lo, hi, nonFinite);
+  if (count)
+  {
+    *count += nonFinite;
+  }
+  if (static_cast<std::size_t>(nonFinite) == n)
+  {
+    return false;
+  }
+  range = { { static_cast<double>(lo), static_cast<double>(hi) } };
+  return true;
+}
+
+//------------------------------------------------------------------------------
 /** Finite min/max and non-finite count of the whole volume. Returns false when aborted. */
 template <typename T>
 bool ScanRange(const T* data, const Geometry& g, Ticker& ticker, HomoRegionSet& out)
@@ -233,29 +282,7 @@ bool ScanRange(const T* data, const Geometry& g, Ticker& ticker, HomoRegionSet& 
   std::int64_t nonFinite = 0;
   for (std::size_t row = 0; row < rows; ++row)
   {
-    const T* p = data + row * g.Nx;
-    if constexpr (std::is_floating_point<T>::value)
-    {
-      for (std::size_t i = 0; i < g.Nx; ++i)
-      {
-        const T v = p[i];
-        if (!std::isfinite(v))
-        {
-          ++nonFinite;
-          continue;
-        }
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-      }
-    }
-    else
-    {
-      for (std::size_t i = 0; i < g.Nx; ++i)
-      {
-        lo = std::min(lo, p[i]);
-        hi = std::max(hi, p[i]);
-      }
-    }
+    AccumulateFiniteRange(data + row * g.Nx, g.Nx, lo, hi, nonFinite);
     if (!ticker.Advance(RangeWork))
     {
       return false;
@@ -294,8 +321,12 @@ public:
   {
   }
 
-  HomoRegionStatus Execute(std::int32_t* labels, HomoRegionSet& out)
+  HomoRegionStatus Execute(const HomoRegionOptions& options, HomoRegionSet& out)
   {
+    std::int32_t* labels = options.LabelOutput;
+    this->FirstSlice = options.FirstSliceLabelOutput;
+    this->LastSlice = options.LastSliceLabelOutput;
+    this->FirstVoxel = options.FirstVoxelOutput;
     const std::size_t slice = this->G.Nx * this->G.Ny;
     std::vector<std::uint16_t> bucketsA(slice);
     std::vector<std::uint16_t> bucketsB(slice);
@@ -320,7 +351,8 @@ public:
     {
       regions += (this->Parent[r] == static_cast<RIdx>(r));
     }
-    if (labels && regions > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+    const bool anyLabels = labels || this->FirstSlice || this->LastSlice;
+    if (anyLabels && regions > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
     {
       out.ErrorMessage = "too many regions for 32-bit voxel labels";
       return HomoRegionStatus::InvalidInput;
@@ -330,6 +362,11 @@ public:
     out.Extent.reserve(regions);
     out.VoxelCount.reserve(regions);
     out.ValueRange.reserve(regions);
+    if (this->FirstVoxel)
+    {
+      this->FirstVoxel->clear();
+      this->FirstVoxel->reserve(regions);
+    }
     if (!this->Finalize(labels, out))
     {
       return HomoRegionStatus::Aborted;
@@ -525,6 +562,10 @@ private:
         const std::size_t row = k * ny + j;
         const T* values = this->Data + row * nx;
         std::int32_t* rowLabels = labels ? labels + row * nx : nullptr;
+        std::int32_t* firstLabels =
+          (k == 0 && this->FirstSlice) ? this->FirstSlice + j * nx : nullptr;
+        std::int32_t* lastLabels =
+          (k + 1 == this->G.Nz && this->LastSlice) ? this->LastSlice + j * nx : nullptr;
         const RIdx end = this->RowStart[row + 1];
         for (RIdx r = this->RowStart[row]; r < end; ++r)
         {
@@ -533,10 +574,7 @@ private:
           const RIdx p = parent[r];
           if (p == NoParent)
           {
-            if (rowLabels)
-            {
-              std::fill(rowLabels + s, rowLabels + e, -1);
-            }
+            this->WriteLabels(rowLabels, firstLabels, lastLabels, s, e, -1);
             continue;
           }
           // Parents precede children, so parent[p] already holds p's final region id.
@@ -568,6 +606,10 @@ private:
                 static_cast<int>(j), static_cast<int>(k), static_cast<int>(k) } });
             out.VoxelCount.push_back(static_cast<std::int64_t>(e - s));
             out.ValueRange.push_back({ { vmin, vmax } });
+            if (this->FirstVoxel)
+            {
+              this->FirstVoxel->push_back(static_cast<std::int64_t>(row * nx + s));
+            }
           }
           else
           {
@@ -584,10 +626,8 @@ private:
             range[1] = std::max(range[1], vmax);
           }
           parent[r] = id;
-          if (rowLabels)
-          {
-            std::fill(rowLabels + s, rowLabels + e, static_cast<std::int32_t>(id));
-          }
+          this->WriteLabels(
+            rowLabels, firstLabels, lastLabels, s, e, static_cast<std::int32_t>(id));
         }
         if (!this->Tick.Advance(FinalWork))
         {
@@ -598,6 +638,22 @@ private:
     return true;
   }
 
+  /** Label value over [s, e) of the row in every label output that holds this row. */
+  static void WriteLabels(std::int32_t* row, std::int32_t* first, std::int32_t* last, std::size_t s,
+    std::size_t e, std::int32_t value)
+  {
+    for (std::int32_t* out : { row, first, last })
+    {
+      if (out)
+      {
+        std::fill(out + s, out + e, value);
+      }
+    }
+  }
+
+  std::int32_t* FirstSlice = nullptr;
+  std::int32_t* LastSlice = nullptr;
+  std::vector<std::int64_t>* FirstVoxel = nullptr;
   const T* Data;
   Geometry G;
   const Bucketer<T>& Buckets;
@@ -700,6 +756,10 @@ HomoRegionSet ComputeTyped(ScalarKind kind, const T* data, const int dims[3], co
   }
   if (voxels == 0)
   {
+    if (options.FirstVoxelOutput)
+    {
+      options.FirstVoxelOutput->clear();
+    }
     ticker.Finish();
     return out;
   }
@@ -712,22 +772,22 @@ HomoRegionSet ComputeTyped(ScalarKind kind, const T* data, const int dims[3], co
   if (smallRuns && shortRows)
   {
     RunLabeler<T, std::uint16_t, std::uint32_t> labeler(data, g, bucketer, valueBuckets, ticker);
-    status = labeler.Execute(options.LabelOutput, out);
+    status = labeler.Execute(options, out);
   }
   else if (smallRuns)
   {
     RunLabeler<T, std::uint32_t, std::uint32_t> labeler(data, g, bucketer, valueBuckets, ticker);
-    status = labeler.Execute(options.LabelOutput, out);
+    status = labeler.Execute(options, out);
   }
   else if (shortRows)
   {
     RunLabeler<T, std::uint16_t, std::uint64_t> labeler(data, g, bucketer, valueBuckets, ticker);
-    status = labeler.Execute(options.LabelOutput, out);
+    status = labeler.Execute(options, out);
   }
   else
   {
     RunLabeler<T, std::uint32_t, std::uint64_t> labeler(data, g, bucketer, valueBuckets, ticker);
-    status = labeler.Execute(options.LabelOutput, out);
+    status = labeler.Execute(options, out);
   }
   out.Status = status;
   if (status != HomoRegionStatus::Success)
@@ -737,6 +797,10 @@ HomoRegionSet ComputeTyped(ScalarKind kind, const T* data, const int dims[3], co
     std::vector<std::array<int, 6>>().swap(out.Extent);
     std::vector<std::int64_t>().swap(out.VoxelCount);
     std::vector<std::array<double, 2>>().swap(out.ValueRange);
+    if (options.FirstVoxelOutput)
+    {
+      std::vector<std::int64_t>().swap(*options.FirstVoxelOutput);
+    }
     return out;
   }
   ticker.Finish();
@@ -1154,6 +1218,40 @@ HomoRegionSet ComputeHomoRegions(ScalarKind kind, const void* scalars, const int
   }
   HomoRegionSet out;
   return Invalid(out, "unknown scalar kind");
+}
+
+//------------------------------------------------------------------------------
+bool ComputeFiniteRange(ScalarKind kind, const void* values, std::size_t count,
+  std::array<double, 2>& range, std::int64_t* nonFinite)
+{
+  if (count == 0 || !values)
+  {
+    return false;
+  }
+  switch (kind)
+  {
+    case ScalarKind::Int8:
+      return FiniteRangeTyped(static_cast<const std::int8_t*>(values), count, range, nonFinite);
+    case ScalarKind::UInt8:
+      return FiniteRangeTyped(static_cast<const std::uint8_t*>(values), count, range, nonFinite);
+    case ScalarKind::Int16:
+      return FiniteRangeTyped(static_cast<const std::int16_t*>(values), count, range, nonFinite);
+    case ScalarKind::UInt16:
+      return FiniteRangeTyped(static_cast<const std::uint16_t*>(values), count, range, nonFinite);
+    case ScalarKind::Int32:
+      return FiniteRangeTyped(static_cast<const std::int32_t*>(values), count, range, nonFinite);
+    case ScalarKind::UInt32:
+      return FiniteRangeTyped(static_cast<const std::uint32_t*>(values), count, range, nonFinite);
+    case ScalarKind::Int64:
+      return FiniteRangeTyped(static_cast<const std::int64_t*>(values), count, range, nonFinite);
+    case ScalarKind::UInt64:
+      return FiniteRangeTyped(static_cast<const std::uint64_t*>(values), count, range, nonFinite);
+    case ScalarKind::Float32:
+      return FiniteRangeTyped(static_cast<const float*>(values), count, range, nonFinite);
+    case ScalarKind::Float64:
+      return FiniteRangeTyped(static_cast<const double*>(values), count, range, nonFinite);
+  }
+  return false;
 }
 
 //------------------------------------------------------------------------------

@@ -105,6 +105,21 @@ struct HomoRegionOptions
   std::int32_t* LabelOutput = nullptr;
 
   /**
+   * Optional labels of the first (k = 0) and of the last (k = nz - 1) xy-slice only, nx*ny each,
+   * as LabelOutput would hold them there: what a slab labelled on its own needs to be joined to
+   * its neighbours (vdlsHomoRegionMerge.h) without a label volume. Written only when non-null;
+   * unspecified unless Status is Success.
+   */
+  std::int32_t* FirstSliceLabelOutput = nullptr;
+  std::int32_t* LastSliceLabelOutput = nullptr;
+
+  /**
+   * Optional: when non-null, receives one entry per region, the index (x-fastest, into this
+   * volume) of the region's first voxel in scan order. Empty unless Status is Success.
+   */
+  std::vector<std::int64_t>* FirstVoxelOutput = nullptr;
+
+  /**
    * Optional progress callback, called from the computing thread roughly 100 times with a
    * non-decreasing fraction in [0, 1] (and once with 1 on success).
    */
@@ -204,6 +219,15 @@ struct HomoRegionSet
  */
 HomoRegionSet ComputeHomoRegions(ScalarKind kind, const void* scalars, const int dims[3],
   const int origin[3], const HomoRegionOptions& options = HomoRegionOptions());
+
+/**
+ * Finite range of @p count values of @p kind (NaN and +/-Inf left out), as ComputeHomoRegions()
+ * finds its DataRange: the extremes in the scalar type, then converted to double. Returns false
+ * (and leaves @p range alone) when no value is finite. Adds the number of non-finite values to
+ * @p nonFinite when it is non-null.
+ */
+bool ComputeFiniteRange(ScalarKind kind, const void* values, std::size_t count,
+  std::array<double, 2>& range, std::int64_t* nonFinite = nullptr);
 
 /**
  * One box per non-empty bucket: the bounding box of the union of the bucket's regions, their

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkHomoRegionFilter.h"
 
+#include "vdlsHomoRegionSlabs.h"
 #include "vdlsHomoRegions.h"
 
 #include "vtkCellArray.h"
@@ -19,11 +20,14 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkSMPTools.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <string>
+#include <thread>
 
 vtkStandardNewMacro(vtkHomoRegionFilter);
 
@@ -249,8 +253,16 @@ std::unique_ptr<vdls::HomoRegionSet> vtkHomoRegionFilter::ComputeRegions(vtkImag
   input->GetDimensions(dims);
   const int* extent = input->GetExtent();
   const int origin[3] = { extent[0], extent[2], extent[4] };
-  return std::make_unique<vdls::HomoRegionSet>(vdls::ComputeHomoRegions(
-    kind, scalars->GetVoidPointer(0), dims, origin, this->GetRegionOptions()));
+  int threads = this->NumberOfThreads;
+  if (threads <= 0)
+  {
+    // VTK's default SMP backend is Sequential (one thread): then one thread per core.
+    const bool sequential = std::string(vtkSMPTools::GetBackend()) == "Sequential";
+    threads = sequential ? static_cast<int>(std::thread::hardware_concurrency())
+                         : vtkSMPTools::GetEstimatedNumberOfThreads();
+  }
+  return std::make_unique<vdls::HomoRegionSet>(vdls::ComputeHomoRegionsInSlabs(
+    kind, scalars->GetVoidPointer(0), dims, origin, this->GetRegionOptions(), threads));
 }
 
 int vtkHomoRegionFilter::RequestData(
@@ -424,6 +436,7 @@ void vtkHomoRegionFilter::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "OutputMode: " << (this->OutputMode == BUCKETS ? "Buckets" : "Regions") << "\n";
   os << indent << "NumberOfBuckets: " << this->NumberOfBuckets << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "BucketRange: " << this->BucketRange[0] << ", " << this->BucketRange[1] << "\n";
   os << indent << "UseBucketRange: " << this->UseBucketRange << "\n";
   os << indent << "GenerateGeometry: " << this->GenerateGeometry << "\n";

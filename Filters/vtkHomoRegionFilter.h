@@ -136,6 +136,18 @@ public:
   vtkGetMacro(MaximumNumberOfGeometryBoxes, vtkIdType);
   ///@}
 
+  ///@{
+  /**
+   * Threads of the homo-region pass (default 0: vtkSMPTools' estimate when a threaded SMP
+   * backend is in use, e.g. VTK_SMP_BACKEND_IN_USE=STDThread with VTK_SMP_MAX_THREADS; with
+   * VTK's default Sequential backend one thread per core). The volume is labelled in z-slabs on
+   * these threads and the slabs' regions are merged (vdls::ComputeHomoRegionsInSlabs); the
+   * result is identical to the single-threaded pass (1).
+   */
+  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
   /**
    * Number of regions (or buckets in Buckets mode) found by the last update.
    */
@@ -181,7 +193,8 @@ protected:
   /**
    * Subclass hook: the regions that RequestData() turns into the output (field data,
    * geometry, GetRegionSet()). The default checks the input with CheckRegionInput() and runs
-   * vdls::ComputeHomoRegions() on the whole image with GetRegionOptions(). Return null after
+   * vdls::ComputeHomoRegionsInSlabs() on the whole image with GetRegionOptions() on
+   * NumberOfThreads threads. Return null after
    * reporting an error to fail the update; a set with Status Aborted gives an empty output.
    * Extents must be in the input's index space (they are mapped to world coordinates with
    * the input's origin, spacing and direction). vtkPHomoRegionFilter overrides it to label
@@ -206,6 +219,7 @@ protected:
 
   int OutputMode = REGIONS;
   int NumberOfBuckets = 256;
+  int NumberOfThreads = 0;
   double BucketRange[2] = { 0.0, 1.0 };
   bool UseBucketRange = false;
   bool GenerateGeometry = true;

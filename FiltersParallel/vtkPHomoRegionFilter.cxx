@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkPHomoRegionFilter.h"
 
+#include "vdlsHomoRegionMerge.h"
 #include "vdlsHomoRegions.h"
 
 #include "vtkCellData.h"
@@ -21,13 +22,11 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <numeric>
 #include <sstream>
-#include <type_traits>
+#include <utility>
 #include <vector>
 
 vtkStandardNewMacro(vtkPHomoRegionFilter);
@@ -255,139 +254,6 @@ Box NonGhostExtent(vtkImageData* image)
   return extent;
 }
 
-template <typename T>
-void FiniteRange(const void* data, size_t n, double& lo, double& hi)
-{
-  const T* p = static_cast<const T*>(data);
-  bool any = false;
-  T tlo = T(), thi = T();
-  for (size_t i = 0; i < n; ++i)
-  {
-    const T v = p[i];
-    if constexpr (std::is_floating_point<T>::value)
-    {
-      if (!std::isfinite(v))
-      {
-        continue;
-      }
-    }
-    if (!any)
-    {
-      tlo = thi = v;
-      any = true;
-    }
-    else
-    {
-      tlo = std::min(tlo, v);
-      thi = std::max(thi, v);
-    }
-  }
-  if (any)
-  {
-    // As the core: the extremes in T, then converted, so that the reduced range is exact.
-    lo = static_cast<double>(tlo);
-    hi = static_cast<double>(thi);
-  }
-}
-
-void FiniteRange(vdls::ScalarKind kind, const void* data, size_t n, double& lo, double& hi)
-{
-  switch (kind)
-  {
-    case vdls::ScalarKind::Int8:
-      FiniteRange<std::int8_t>(data, n, lo, hi);
-      break;
-    case vdls::ScalarKind::UInt8:
-      FiniteRange<std::uint8_t>(data, n, lo, hi);
-      break;
-    case vdls::ScalarKind::Int16:
-      FiniteRange<std::int16_t>(data, n, lo, hi);
-      break;
-    case vdls::ScalarKind::UInt16:
-      FiniteRange<std::uint16_t>(data, n, lo, hi);
-      break;
-    case vdls::ScalarKind::Int32:
-      FiniteRange<std::int32_t>(data, n, lo, hi);
-      break;
-    case vdls::ScalarKind::UInt32:
-      FiniteRange<std::uint32_t>(data, n, lo, hi);
-      break;
-    case vdls::ScalarKind::Int64:
-      FiniteRange<std::int64_t>(data, n, lo, hi);
-      break;
-    case vdls::ScalarKind::UInt64:
-      FiniteRange<std::uint64_t>(data, n, lo, hi);
-      break;
-    case vdls::ScalarKind::Float32:
-      FiniteRange<float>(data, n, lo, hi);
-      break;
-    case vdls::ScalarKind::Float64:
-      FiniteRange<double>(data, n, lo, hi);
-      break;
-  }
-}
-
-// The two axes spanning a face normal to axis a, the first varying fastest.
-void FaceAxes(int a, int& b, int& c)
-{
-  b = a == 0 ? 1 : 0;
-  c = a == 2 ? 1 : 2;
-}
-
-/**
- * Layout of the face labels a rank sends: faces in the order (axis 0 low, axis 0 high, axis 1
- * low, ...), only those that touch another piece (not on the whole extent's boundary). Fills
- * the offset and size of face 2a+s; returns the total.
- */
-long long FaceLayout(const Box& owned, const Box& whole, long long offset[6], long long size[6])
-{
-  long long total = 0;
-  for (int f = 0; f < 6; ++f)
-  {
-    const int a = f / 2;
-    int b, c;
-    FaceAxes(a, b, c);
-    const bool internal =
-      f % 2 == 0 ? owned[2 * a] > whole[2 * a] : owned[2 * a + 1] < whole[2 * a + 1];
-    offset[f] = total;
-    size[f] = IsEmpty(owned) || !internal
-      ? 0
-      : static_cast<long long>(owned[2 * b + 1] - owned[2 * b] + 1) *
-        (owned[2 * c + 1] - owned[2 * c] + 1);
-    total += size[f];
-  }
-  return total;
-}
-
-// Union-find over all ranks' regions; the smaller index becomes the root.
-struct UnionFind
-{
-  std::vector<long long> Parent;
-  explicit UnionFind(long long n)
-    : Parent(static_cast<size_t>(n))
-  {
-    std::iota(this->Parent.begin(), this->Parent.end(), 0LL);
-  }
-  long long Find(long long x)
-  {
-    while (this->Parent[x] != x)
-    {
-      this->Parent[x] = this->Parent[this->Parent[x]]; // path halving
-      x = this->Parent[x];
-    }
-    return x;
-  }
-  void Unite(long long x, long long y)
-  {
-    x = this->Find(x);
-    y = this->Find(y);
-    if (x != y)
-    {
-      this->Parent[std::max(x, y)] = std::min(x, y);
-    }
-  }
-};
-
 enum LocalStatus
 {
   StatusSuccess = 0,
@@ -573,11 +439,11 @@ std::unique_ptr<vdls::HomoRegionSet> vtkPHomoRegionFilter::ComputeRegions(vtkIma
   }
 
   // 3. Global bucketing: the finite range of all owned voxels.
-  double localRange[2] = { std::numeric_limits<double>::infinity(),
-    -std::numeric_limits<double>::infinity() };
+  std::array<double, 2> localRange = { { std::numeric_limits<double>::infinity(),
+    -std::numeric_limits<double>::infinity() } };
   if (ownedVoxels > 0)
   {
-    FiniteRange(kind, ownedData, static_cast<size_t>(ownedVoxels), localRange[0], localRange[1]);
+    vdls::ComputeFiniteRange(kind, ownedData, static_cast<size_t>(ownedVoxels), localRange);
   }
   double globalRange[2];
   controller->AllReduce(&localRange[0], &globalRange[0], 1, vtkCommunicator::MIN_OP);
@@ -599,7 +465,9 @@ std::unique_ptr<vdls::HomoRegionSet> vtkPHomoRegionFilter::ComputeRegions(vtkIma
   // 4. Label the owned box.
   std::vector<std::int32_t> labels(static_cast<size_t>(ownedVoxels));
   const int ownedOrigin[3] = { owned[0], owned[2], owned[4] };
-  vdls::HomoRegionSet local;
+  vdls::HomoRegionPiece piece; // this rank's piece of the merge
+  piece.Box = owned;
+  vdls::HomoRegionSet& local = piece.Regions;
   if (ownedVoxels > 0)
   {
     options.LabelOutput = labels.data();
@@ -628,55 +496,15 @@ std::unique_ptr<vdls::HomoRegionSet> vtkPHomoRegionFilter::ComputeRegions(vtkIma
     return set;
   };
 
-  // First voxel of each region, as an index into the whole extent in x-fastest order.
-  const long long wholeNx = whole[1] - whole[0] + 1, wholeNy = whole[3] - whole[2] + 1;
-  std::vector<long long> first(static_cast<size_t>(regions), -1);
-  long long faceOffset[6], faceSize[6];
-  const long long faceLabels = regions > 0 ? FaceLayout(owned, whole, faceOffset, faceSize) : 0;
-  std::vector<int> faces(static_cast<size_t>(faceLabels));
+  // 5. The first voxel of each region in the whole extent and the labels of the faces that
+  // touch other pieces.
   if (regions > 0)
   {
-    size_t v = 0;
-    for (int k = 0; k < ownedDims[2]; ++k)
-    {
-      for (int j = 0; j < ownedDims[1]; ++j)
-      {
-        const long long row = (owned[0] - whole[0]) +
-          wholeNx * ((owned[2] + j - whole[2]) + wholeNy * (owned[4] + k - whole[4]));
-        for (int i = 0; i < ownedDims[0]; ++i, ++v)
-        {
-          const std::int32_t l = labels[v];
-          if (l >= 0 && first[l] < 0)
-          {
-            first[l] = row + i;
-          }
-        }
-      }
-    }
-    // 5. The labels of the faces that touch other pieces.
-    for (int f = 0; f < 6; ++f)
-    {
-      if (faceSize[f] == 0)
-      {
-        continue;
-      }
-      const int a = f / 2;
-      int b, c;
-      FaceAxes(a, b, c);
-      int ijk[3];
-      ijk[a] = f % 2 == 0 ? 0 : ownedDims[a] - 1;
-      int* out = faces.data() + faceOffset[f];
-      for (ijk[c] = 0; ijk[c] < ownedDims[c]; ++ijk[c])
-      {
-        for (ijk[b] = 0; ijk[b] < ownedDims[b]; ++ijk[b])
-        {
-          *out++ = labels[static_cast<size_t>(ijk[0]) +
-            static_cast<size_t>(ownedDims[0]) *
-              (static_cast<size_t>(ijk[1]) + static_cast<size_t>(ownedDims[1]) * ijk[2])];
-        }
-      }
-    }
+    vdls::MakeHomoRegionPiece(piece, whole, labels.data());
   }
+  const std::vector<std::int64_t>& first = piece.FirstVoxel;
+  std::vector<std::int32_t>& faces = piece.FaceLabels;
+  const long long faceLabels = static_cast<long long>(faces.size());
   std::vector<std::int32_t>().swap(labels);
 
   // 6. Status and sizes to everyone; a failure anywhere fails (or aborts) every rank.
@@ -764,125 +592,40 @@ std::unique_ptr<vdls::HomoRegionSet> vtkPHomoRegionFilter::ComputeRegions(vtkIma
     return result; // regions are output on rank 0 only
   }
 
-  // 8. Rank 0: unite the regions of face-adjacent voxels of equal bucket across pieces.
-  UnionFind sets(totalRegions);
-  auto bucketOf = [&](long long g) { return allInts[static_cast<size_t>(IntsPerRegion * g)]; };
-  for (int pa = 0; pa < processes; ++pa)
+  // 8. Rank 0: the pieces' regions merged across their faces (vdls::MergeHomoRegionPieces, the
+  // merge the threaded pass of vtkHomoRegionFilter uses across its slabs).
+  std::vector<vdls::HomoRegionPiece> pieces(processes);
+  for (int r = 0; r < processes; ++r)
   {
-    const Box& A = ownedBoxes[pa];
-    if (counts[static_cast<size_t>(Counts) * pa + 1] == 0)
+    vdls::HomoRegionPiece& q = pieces[r];
+    q.Box = ownedBoxes[r];
+    const long long n = counts[static_cast<size_t>(Counts) * r + 1];
+    vdls::HomoRegionSet& set = q.Regions;
+    set.Bucket.resize(static_cast<size_t>(n));
+    set.Extent.resize(static_cast<size_t>(n));
+    set.VoxelCount.resize(static_cast<size_t>(n));
+    set.ValueRange.resize(static_cast<size_t>(n));
+    q.FirstVoxel.resize(static_cast<size_t>(n));
+    for (long long l = 0; l < n; ++l)
     {
-      continue;
-    }
-    long long offA[6], sizeA[6];
-    FaceLayout(A, whole, offA, sizeA);
-    for (int a = 0; a < 3; ++a)
-    {
-      if (sizeA[2 * a + 1] == 0)
-      {
-        continue; // the high face along a is on the whole extent's boundary
-      }
-      int b, c;
-      FaceAxes(a, b, c);
-      const int* faceA = allFaces.data() + faceOffsets[pa] + offA[2 * a + 1];
-      const int nbA = A[2 * b + 1] - A[2 * b] + 1;
-      for (int pb = 0; pb < processes; ++pb)
-      {
-        const Box& B = ownedBoxes[pb];
-        if (pb == pa || counts[static_cast<size_t>(Counts) * pb + 1] == 0 ||
-          B[2 * a] != A[2 * a + 1] + 1)
-        {
-          continue;
-        }
-        const int lb = std::max(A[2 * b], B[2 * b]), hb = std::min(A[2 * b + 1], B[2 * b + 1]);
-        const int lc = std::max(A[2 * c], B[2 * c]), hc = std::min(A[2 * c + 1], B[2 * c + 1]);
-        if (lb > hb || lc > hc)
-        {
-          continue;
-        }
-        long long offB[6], sizeB[6];
-        FaceLayout(B, whole, offB, sizeB);
-        const int* faceB = allFaces.data() + faceOffsets[pb] + offB[2 * a];
-        const int nbB = B[2 * b + 1] - B[2 * b] + 1;
-        for (int v = lc; v <= hc; ++v)
-        {
-          const int* rowA = faceA + static_cast<size_t>(v - A[2 * c]) * nbA;
-          const int* rowB = faceB + static_cast<size_t>(v - B[2 * c]) * nbB;
-          for (int u = lb; u <= hb; ++u)
-          {
-            const int la = rowA[u - A[2 * b]], lbl = rowB[u - B[2 * b]];
-            if (la < 0 || lbl < 0)
-            {
-              continue;
-            }
-            const long long ga = regionOffset[pa] + la, gb = regionOffset[pb] + lbl;
-            if (bucketOf(ga) == bucketOf(gb))
-            {
-              sets.Unite(ga, gb);
-            }
-          }
-        }
-      }
-    }
-  }
-  std::vector<int>().swap(allFaces);
-
-  // Merge each set into its root, then number the merged regions by first voxel.
-  struct Merged
-  {
-    int Bucket;
-    std::array<int, 6> Extent;
-    long long Count;
-    long long First;
-    std::array<double, 2> Range;
-  };
-  std::vector<long long> slot(static_cast<size_t>(totalRegions), -1);
-  std::vector<Merged> merged;
-  for (long long g = 0; g < totalRegions; ++g)
-  {
-    const long long* p = &allInts[static_cast<size_t>(IntsPerRegion * g)];
-    const double* q = &allRanges[static_cast<size_t>(2 * g)];
-    const long long rootId = sets.Find(g);
-    if (slot[rootId] < 0)
-    {
-      slot[rootId] = static_cast<long long>(merged.size());
-      Merged m;
-      m.Bucket = static_cast<int>(p[0]);
+      const long long* v = &allInts[static_cast<size_t>(IntsPerRegion * (regionOffset[r] + l))];
+      const double* range = &allRanges[static_cast<size_t>(2 * (regionOffset[r] + l))];
+      set.Bucket[l] = static_cast<int>(v[0]);
       for (int e = 0; e < 6; ++e)
       {
-        m.Extent[e] = static_cast<int>(p[1 + e]);
+        set.Extent[l][e] = static_cast<int>(v[1 + e]);
       }
-      m.Count = p[7];
-      m.First = p[8];
-      m.Range = { { q[0], q[1] } };
-      merged.push_back(m);
-      continue;
+      set.VoxelCount[l] = v[7];
+      q.FirstVoxel[l] = v[8];
+      set.ValueRange[l] = { { range[0], range[1] } };
     }
-    Merged& m = merged[slot[rootId]];
-    for (int a = 0; a < 3; ++a)
-    {
-      m.Extent[2 * a] = std::min(m.Extent[2 * a], static_cast<int>(p[1 + 2 * a]));
-      m.Extent[2 * a + 1] = std::max(m.Extent[2 * a + 1], static_cast<int>(p[2 + 2 * a]));
-    }
-    m.Count += p[7];
-    m.First = std::min(m.First, p[8]);
-    m.Range[0] = std::min(m.Range[0], q[0]);
-    m.Range[1] = std::max(m.Range[1], q[1]);
+    const int* face = allFaces.data() + faceOffsets[r];
+    q.FaceLabels.assign(face, face + faceLengths[r]);
   }
-  std::sort(merged.begin(), merged.end(),
-    [](const Merged& x, const Merged& y) { return x.First < y.First; });
-  const size_t n = merged.size();
-  result->Bucket.resize(n);
-  result->Extent.resize(n);
-  result->VoxelCount.resize(n);
-  result->ValueRange.resize(n);
-  for (size_t r = 0; r < n; ++r)
-  {
-    result->Bucket[r] = merged[r].Bucket;
-    result->Extent[r] = merged[r].Extent;
-    result->VoxelCount[r] = merged[r].Count;
-    result->ValueRange[r] = merged[r].Range;
-  }
+  std::vector<long long>().swap(allInts);
+  std::vector<double>().swap(allRanges);
+  std::vector<int>().swap(allFaces);
+  *result = vdls::MergeHomoRegionPieces(std::move(pieces), std::move(*result));
   return result;
 }
 

@@ -23,10 +23,12 @@
  *    to rank 0 its regions (bucket, extent, voxel count, value range, first voxel in
  *    x-fastest order of the whole extent) and the region labels of the faces of its box that
  *    touch other pieces.
- * 4. Rank 0 unites, with a union-find over all ranks' regions, the regions of every pair of
- *    face-adjacent voxels of equal bucket across two pieces, merges their extents (union),
- *    voxel counts (sum) and value ranges (union), and numbers the merged regions by their
- *    first voxel, which is the serial filter's order.
+ * 4. Rank 0 merges the pieces with vdls::MergeHomoRegionPieces() (Filters/vdlsHomoRegionMerge.h,
+ *    the merge vtkHomoRegionFilter's threaded pass applies to its slabs): a union-find over all
+ *    ranks' regions unites the regions of every pair of face-adjacent voxels of equal bucket
+ *    across two pieces, merges their extents (union), voxel counts (sum) and value ranges
+ *    (union), and numbers the merged regions by their first voxel, which is the serial
+ *    filter's order.
  *
  * The output of rank 0 is therefore the serial output (same regions, same order, same field
  * data and geometry); the other ranks output empty field data arrays and no geometry, and

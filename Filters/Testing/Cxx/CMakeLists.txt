@@ -11,3 +11,15 @@ add_executable(vdlsHomoRegionsCoreTest
 target_include_directories(vdlsHomoRegionsCoreTest PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../..")
 add_test(NAME VDLSFilters-vdlsHomoRegionsCoreTest COMMAND vdlsHomoRegionsCoreTest)
 set_tests_properties(VDLSFilters-vdlsHomoRegionsCoreTest PROPERTIES TIMEOUT 300)
+
+# The piece merge and the threaded slab labelling against the serial core, without VTK or MPI.
+find_package(Threads REQUIRED)
+add_executable(vdlsHomoRegionMergeTest
+  vdlsHomoRegionMergeTest.cxx
+  "${CMAKE_CURRENT_SOURCE_DIR}/../../vdlsHomoRegions.cxx"
+  "${CMAKE_CURRENT_SOURCE_DIR}/../../vdlsHomoRegionMerge.cxx"
+  "${CMAKE_CURRENT_SOURCE_DIR}/../../vdlsHomoRegionSlabs.cxx")
+target_include_directories(vdlsHomoRegionMergeTest PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../..")
+target_link_libraries(vdlsHomoRegionMergeTest PRIVATE Threads::Threads)
+add_test(NAME VDLSFilters-vdlsHomoRegionMergeTest COMMAND vdlsHomoRegionMergeTest)
+set_tests_properties(VDLSFilters-vdlsHomoRegionMergeTest PROPERTIES TIMEOUT 300)

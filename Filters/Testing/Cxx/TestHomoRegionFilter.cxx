@@ -211,5 +211,68 @@ int TestHomoRegionFilter(int, char*[])
     return Fail("query after a failed update");
   }
   std::cout << "TestHomoRegionFilter passed\n";
+  // The threaded pass (slabs on several threads, merged) gives exactly the single-threaded
+  // regions, in the same order, with progress events.
+  {
+    vtkNew<vtkImageData> big;
+    big->SetExtent(3, 98, -4, 75, 0, 69);
+    big->AllocateScalars(VTK_SHORT, 1);
+    auto* v = static_cast<short*>(big->GetScalarPointer());
+    unsigned int seed = 12345;
+    const vtkIdType n = big->GetNumberOfPoints();
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      seed = seed * 1664525u + 1013904223u;
+      const int i = static_cast<int>(p % 96), k = static_cast<int>(p / (96 * 80));
+      v[p] = static_cast<short>(((i + 2 * k) / 9) % 3 * 400 + static_cast<int>(seed >> 30) * 90);
+    }
+    vtkNew<vtkHomoRegionFilter> serial;
+    serial->SetInputData(big);
+    serial->GenerateGeometryOff();
+    serial->SetNumberOfBuckets(40);
+    serial->SetNumberOfThreads(1);
+    serial->Update();
+    vtkNew<vtkHomoRegionFilter> threaded;
+    threaded->SetInputData(big);
+    threaded->GenerateGeometryOff();
+    threaded->SetNumberOfBuckets(40);
+    threaded->SetNumberOfThreads(3);
+    int threadedEvents = 0;
+    vtkNew<vtkCallbackCommand> counter;
+    counter->SetClientData(&threadedEvents);
+    counter->SetCallback(
+      [](vtkObject*, unsigned long, void* data, void*) { ++*static_cast<int*>(data); });
+    threaded->AddObserver(vtkCommand::ProgressEvent, counter);
+    threaded->Update();
+    if (serial->GetNumberOfRegions() < 1000 ||
+      serial->GetNumberOfRegions() != threaded->GetNumberOfRegions())
+    {
+      std::cerr << serial->GetNumberOfRegions() << " vs " << threaded->GetNumberOfRegions()
+                << " regions\n";
+      return Fail("threaded pass: number of regions");
+    }
+    for (const char* name :
+      { "RegionExtent", "RegionBucket", "RegionVoxelCount", "RegionValueRange" })
+    {
+      vtkDataArray* a = serial->GetOutput()->GetFieldData()->GetArray(name);
+      vtkDataArray* b = threaded->GetOutput()->GetFieldData()->GetArray(name);
+      if (!a || !b || a->GetNumberOfValues() != b->GetNumberOfValues())
+      {
+        return Fail("threaded pass: field data sizes");
+      }
+      for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
+      {
+        if (a->GetVariantValue(i) != b->GetVariantValue(i))
+        {
+          std::cerr << name << "[" << i << "]\n";
+          return Fail("threaded pass: field data differ");
+        }
+      }
+    }
+    if (threadedEvents < 2)
+    {
+      return Fail("threaded pass: no progress events");
+    }
+  }
   return 0;
 }
