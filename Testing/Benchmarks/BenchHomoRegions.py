@@ -20,6 +20,12 @@ and checks that both give the same regions (sorted lists of bucket, extent, voxe
 value range: the "match" column), then times ComputeVisibleBoxes() for an opacity ramp over the
 upper half of the scalar range with a budget of 512 boxes.
 
+Serial vs threaded: the filter with NumberOfThreads 1 (the single-threaded core) and with one
+thread per core (z-slabs labelled on threads, merged by vdls::MergeHomoRegionPieces), best of
+``--repeat`` each, on the volumes above and on the CT phantom at 256^3 and 512^3 (uint8 and
+int16, ``BenchScale.phantom_array``; ``--thread-sizes``); "identical" checks that both give the
+same field data, array by array, in the same order.
+
 Volumes:
 
 (a) the MNI152 ICBM 2009a nonlinear symmetric 1 mm T1 template, 197x233x189 uint8, as shipped
@@ -203,6 +209,7 @@ def run_volume(number, total, name, image, array, number_of_buckets, args):
     filt.SetInputData(image)
     filt.SetNumberOfBuckets(number_of_buckets)
     filt.GenerateGeometryOff()
+    filt.SetNumberOfThreads(1)
 
     def update():
         filt.Modified()
@@ -251,6 +258,40 @@ def run_volume(number, total, name, image, array, number_of_buckets, args):
                 ramp=(mid, hi))
 
 
+def field_arrays(polydata):
+    fd = polydata.GetFieldData()
+    return [numpy_support.vtk_to_numpy(fd.GetArray(name)).copy() for name in
+            ("RegionBucket", "RegionExtent", "RegionVoxelCount", "RegionValueRange")]
+
+
+def run_threads(name, image, number_of_buckets, args):
+    """vtkHomoRegionFilter with 1 thread and with one per core: best-of times, and whether
+    both give the same field data in the same order."""
+    nx, ny, nz = image.GetDimensions()
+    threads = os.cpu_count() or 1
+    times, outputs = {}, {}
+    for t in (1, threads):
+        log(f"{name} {nx}x{ny}x{nz}: filter with {t} thread(s) (best of {args.repeat}) ...")
+        filt = vdls.vtkHomoRegionFilter()
+        filt.SetInputData(image)
+        filt.SetNumberOfBuckets(number_of_buckets)
+        filt.GenerateGeometryOff()
+        filt.SetNumberOfThreads(t)
+
+        def update():
+            filt.Modified()
+            filt.Update()
+
+        times[t], _ = best_of(update, args.repeat)
+        outputs[t] = (filt.GetNumberOfRegions(), field_arrays(filt.GetOutput()))
+        del filt
+    same = outputs[1][0] == outputs[threads][0] and all(
+        np.array_equal(a, b) for a, b in zip(outputs[1][1], outputs[threads][1]))
+    return dict(name=name, shape=f"{nx}x{ny}x{nz}", voxels=nx * ny * nz,
+                regions=outputs[1][0], threads=threads, t_serial=times[1],
+                t_threaded=times[threads], identical=same)
+
+
 def _data_range(array):
     d = np.asarray(array)
     if d.dtype.kind == "f":
@@ -262,7 +303,7 @@ def _data_range(array):
 # Report
 
 
-def make_report(results, skipped, notes, args):
+def make_report(results, skipped, notes, args, thread_rows=()):
     lines = []
     bf_name = ("vdls_bruteforce.regions()" if args.original_bruteforce
                else "per-bucket scipy brute force")
@@ -304,6 +345,20 @@ def make_report(results, skipped, notes, args):
                      f"(>= {GOAL_SPEEDUP:g}x: {verdict(speed >= GOAL_SPEEDUP)}); "
                      f"{scaled:.2f} s per 8.7 M voxels (<= {GOAL_SECONDS:g} s: "
                      f"{verdict(scaled <= GOAL_SECONDS)}); exact: {verdict(r['match'])}")
+    if thread_rows:
+        lines.append("")
+        lines.append("Serial vs threaded: vtkHomoRegionFilter with NumberOfThreads 1 and with one "
+                     "thread per core (z-slabs on threads, merged), GenerateGeometryOff, best of "
+                     f"{args.repeat}.")
+        lines.append("")
+        lines.append("| volume | shape | regions | 1 thread s | threaded s | threads | speed-up "
+                     "| identical |")
+        lines.append("|---|---|---:|---:|---:|---:|---:|---|")
+        for r in thread_rows:
+            lines.append(f"| {r['name']} | {r['shape']} | {r['regions']:,} | {r['t_serial']:.3f} "
+                         f"| {r['t_threaded']:.3f} | {r['threads']} "
+                         f"| {r['t_serial'] / r['t_threaded']:.2f}x "
+                         f"| {'yes' if r['identical'] else '**NO**'} |")
     lines.append("")
     lines.append("Notes:")
     lines.append("")
@@ -324,6 +379,9 @@ def main():
                         help="a brute force slower than this many seconds runs only once")
     parser.add_argument("--no-crop", action="store_true",
                         help="brute force labels every bucket's mask over the whole volume")
+    parser.add_argument("--thread-sizes", default="256,512",
+                        help="CT phantom sizes of the serial-vs-threaded table (default "
+                             "%(default)s; empty: none)")
     parser.add_argument("--original-bruteforce", action="store_true",
                         help="time vdls_bruteforce.regions() itself (very slow: minutes)")
     args = parser.parse_args()
@@ -374,8 +432,18 @@ def main():
                      "(sigma 0.25, seed 7); 256 equal range buckets over the finite range.")
 
     results = []
+    thread_rows = []
     for n, (name, image, array, nb) in enumerate(volumes, 1):
         results.append(run_volume(n, len(volumes), name, image, array, nb, args))
+        thread_rows.append(run_threads(name, image, nb, args))
+    del volumes
+    from BenchScale import phantom_array
+    for size in [int(x) for x in args.thread_sizes.split(",") if x]:
+        for dtype in (np.uint8, np.int16):
+            log(f"generating the CT phantom {size}^3 {np.dtype(dtype).name} ...")
+            image = phantoms.to_image(phantom_array(size, dtype))
+            thread_rows.append(run_threads(f"CT phantom {np.dtype(dtype).name}", image, 256, args))
+            del image
 
     mask_desc = ("over the whole volume (--no-crop)" if args.no_crop
                  else "cropped to the bucket's bounding box")
@@ -391,8 +459,8 @@ def main():
     notes.append(bf_desc + ".")
     notes.append(f"Timings: best of {args.repeat} (filter, each update after Modified(); brute "
                  f"force the same unless one run took over {args.slow:g} s, then '1 run'). "
-                 f"Filter: GenerateGeometryOff, single-threaded (the region core uses no "
-                 f"threads; vtkSMPTools set to Sequential). 'match': the filter's RegionBucket, "
+                 f"Filter: GenerateGeometryOff, NumberOfThreads 1 (single-threaded) in the "
+                 f"first table (vtkSMPTools set to Sequential). 'match': the filter's RegionBucket, "
                  f"RegionExtent, RegionVoxelCount and RegionValueRange equal the brute force's, "
                  f"compared as sorted lists.")
     cpu = platform.processor() or platform.machine()
@@ -411,13 +479,14 @@ def main():
                  f"benchmark wall time {time.perf_counter() - t_start:.0f} s, load average at the end "
                  f"{load}.")
 
-    report = make_report(results, skipped, notes, args)
+    report = make_report(results, skipped, notes, args, thread_rows)
     sys.stdout.write(report)
     if args.output:
         with open(args.output, "w") as f:
             f.write(report)
         log(f"wrote {args.output}")
-    return 0 if all(r["match"] for r in results) else 1
+    ok = all(r["match"] for r in results) and all(r["identical"] for r in thread_rows)
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":
