@@ -14,8 +14,9 @@ window, shaded composite, the CT transfer functions of ``vdls.scenes``):
 * ``tf edit``: seconds of the next frame after an edit of the opacity function;
 * ``time step``: seconds of the next frame after the image's scalars are replaced by a new
   array of the same dimensions (the next time step of the phantom) and ``Modified()``;
-* ``peak RSS``: ``resource.getrusage(RUSAGE_SELF).ru_maxrss`` of the worker, and the part above
-  the RSS before the mapper saw the data (the input and the next time step), per voxel;
+* ``peak RSS``: the worker's peak RSS (``VmHWM``; ``getrusage``'s ``ru_maxrss`` is inherited
+  from the parent across fork and exec on Linux), and the part above the RSS before the mapper
+  saw the data (the input and the next time step), per voxel;
 * ``texture B/voxel``: VDLS: ``GetVolumeTextureBytes()`` (measured, the volume's own textures:
   scalars, bricks, gradient atlas) and ``GetTextureBytes()`` (all textures);
   vtkGPUVolumeRayCastMapper: *estimated* from VTK 9.2's vtkVolumeTexture formats, the scalar
@@ -146,12 +147,19 @@ def load_volume(path, n, dtype):
 # Worker
 
 
-def rss_now():
+def rss_now(field="VmRSS"):
     with open("/proc/self/status") as f:
         for line in f:
-            if line.startswith("VmRSS:"):
+            if line.startswith(field + ":"):
                 return int(line.split()[1]) * 1024
     return 0
+
+
+def peak_rss():
+    """This process's peak RSS: VmHWM, not resource.getrusage's ru_maxrss, which Linux carries
+    over from the parent at fork and keeps across exec (a worker would report the parent's peak
+    after the parent generated a large volume)."""
+    return rss_now("VmHWM") or resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
 def make_mapper(kind, vtk, vdls):
@@ -207,6 +215,7 @@ def worker(args):
     window.Render()
     rss_before = rss_now()
     result["rss_before_bytes"] = rss_before
+    result["peak_rss_source"] = "VmHWM"
 
     mapper = make_mapper(kind, vtk, vdls)
     volume = vtk.vtkVolume()
@@ -230,7 +239,7 @@ def worker(args):
     if hasattr(mapper, "GetVolumeTextureBytes"):
         result["volume_texture_bytes"] = float(mapper.GetVolumeTextureBytes())
         result["texture_bytes"] = float(mapper.GetTextureBytes())
-    result["peak_rss_bytes"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    result["peak_rss_bytes"] = peak_rss()
     emit()
     if args.first_only:
         return 0
@@ -261,7 +270,7 @@ def worker(args):
     image.GetPointData().SetScalars(next_scalars)
     image.Modified()
     result["time_step_s"] = timed_render(window, renderer, base)
-    result["peak_rss_bytes"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    result["peak_rss_bytes"] = peak_rss()
     if hasattr(mapper, "GetVolumeTextureBytes"):
         result["volume_texture_bytes"] = float(mapper.GetVolumeTextureBytes())
         result["texture_bytes"] = float(mapper.GetTextureBytes())
@@ -388,12 +397,20 @@ def texture_per_voxel(r):
     return 0.0, None
 
 
+def peak_bytes(r):
+    """The worker's peak RSS; for runs of an earlier version of this script that read
+    ru_maxrss (inherited from the parent), the parent's watchdog samples (every 0.5 s)."""
+    if r.get("peak_rss_source") == "VmHWM":
+        return r.get("peak_rss_bytes")
+    return r.get("watchdog_peak_rss_bytes") or None
+
+
 def value_of(r, key):
     if key == "peak_rss_gb":
-        v = r.get("peak_rss_bytes")
+        v = peak_bytes(r)
         return v / GB if v is not None else None
     if key == "rss_above_b_per_voxel":
-        v, b = r.get("peak_rss_bytes"), r.get("rss_before_bytes")
+        v, b = peak_bytes(r), r.get("rss_before_bytes")
         return (v - b) / r["voxels"] if v is not None and b is not None else None
     if key == "texture_b_per_voxel":
         return texture_per_voxel(r)[0]
@@ -513,8 +530,11 @@ def make_report(results, args, wall, renderer):
               "in the shader); vtkFixedPoint: CPU ray caster, no texture; its normals and gradient "
               "magnitudes (3 B/voxel, estimated) are part of its RSS. VDLS: GetVolumeTextureBytes() "
               "(and GetTextureBytes(), all textures, in parentheses), measured.",
-              "- RSS above input: (peak RSS - RSS before SetInputData) / voxels; the RSS before "
-              "holds the volume and the next time step's array (2 copies of the input).",
+              "- Peak RSS: the worker's VmHWM (ru_maxrss is inherited from the parent across "
+              "fork and exec on Linux); rows measured before that fix use the parent's samples "
+              "of the worker's RSS every 0.5 s. RSS above input: (peak RSS - RSS before "
+              "SetInputData) / voxels; the RSS before holds the volume and the next time step's "
+              "array (2 copies of the input).",
               f"- fps: mean over up to {args.frames} orbit frames (fewer where they passed "
               f"{args.fps_budget:g} s, at least 2). TF edit: the frame after an opacity point was "
               "added; time step: the frame after new scalars of the same dimensions.",
@@ -582,6 +602,11 @@ def main():
     parser.add_argument("--timeout-large", type=float, default=900.0)
     parser.add_argument("--max-rss", type=float, default=None, help="GB per worker")
     parser.add_argument("--no-homo", action="store_true", help="skip the homo-region timing")
+    parser.add_argument("--report-only", action="store_true",
+                        help="rewrite the table, CSV and plot from the existing scale.json")
+    parser.add_argument("--update", action="store_true",
+                        help="keep the runs of the existing scale.json that this run does not "
+                             "redo")
     parser.add_argument("--cache", default=os.path.join("/tmp", "vdls-bench-scale"))
     parser.add_argument("--output-dir", default=os.path.join(HERE, "results"))
     parser.add_argument("--plot", default=os.path.join(ROOT, "Documents", "images", "scale.png"))
@@ -599,6 +624,12 @@ def main():
     types = [t for t in args.types.split(",") if t]
     large = [t for t in args.large_types.split(",") if t]
     mappers = [m for m in args.mappers.split(",") if m]
+    if args.report_only:
+        with open(os.path.join(args.output_dir, f"scale{'_quick' if args.quick else ''}.json")) as f:
+            data = json.load(f)
+        sys.stdout.write(write_outputs(data["results"], args, data.get("wall_s", 0.0),
+                                       data.get("renderer", "?"), final=True))
+        return 0
     if args.max_rss is None:
         args.max_rss = 0.7 * mem_available() / GB
     plan = []
@@ -626,11 +657,28 @@ def main():
     from BenchMappers import gl_renderer_string
     renderer = gl_renderer_string()
     results = []
+    kept = []
+    previous = os.path.join(args.output_dir, "scale_quick.json" if args.quick else "scale.json")
+    if args.update and os.path.exists(previous):
+        with open(previous) as f:
+            redo = set(plan)
+            kept = [r for r in json.load(f)["results"]
+                    if (r["mapper"], r["size"], r["type"]) not in redo]
     for i, (m, n, t) in enumerate(plan, 1):
         results.append(run_worker(m, n, t, args, i, len(plan)))
-    wall = time.perf_counter() - t_start
-    report, exponents = make_report(results, args, wall, renderer)
+        # The files after every run: a long run stopped early still leaves its results.
+        order = {k: j for j, k in enumerate(
+            (m2, n2, t2) for n2 in sorted({r["size"] for r in results + kept})
+            for t2 in ("uint8", "int16") for m2 in MAPPERS + VARIANTS)}
+        merged = sorted(results + kept, key=lambda r: order[(r["mapper"], r["size"], r["type"])])
+        report = write_outputs(merged, args, time.perf_counter() - t_start, renderer,
+                               final=i == len(plan))
     sys.stdout.write(report)
+    return 0
+
+
+def write_outputs(results, args, wall, renderer, final):
+    report, exponents = make_report(results, args, wall, renderer)
     os.makedirs(args.output_dir, exist_ok=True)
     suffix = "_quick" if args.quick else ""
     with open(os.path.join(args.output_dir, f"scale{suffix}.md"), "w") as f:
@@ -649,9 +697,10 @@ def main():
             w.writerow(r)
     plot = args.plot if not args.quick else os.path.join(args.output_dir, "scale_quick.png")
     written = make_plot(results, plot)
-    log(f"wrote {args.output_dir}/scale{suffix}.{{md,json,csv}}" + (f" and {written}" if written
-                                                                      else ""))
-    return 0
+    if final:
+        log(f"wrote {args.output_dir}/scale{suffix}.{{md,json,csv}}" +
+            (f" and {written}" if written else ""))
+    return report
 
 
 if __name__ == "__main__":
