@@ -21,6 +21,7 @@ set(private_classes
 set(nowrap_classes
   vdlsBrickMap
   vdlsGradientAtlas
+  vdlsPreIntegration
   vdlsRayFrame
   vdlsReduction
   vdlsScreenQuadtree

@@ -2,6 +2,7 @@
 #include "vtkVDLSClassification.h"
 
 #include "vdlsFloatTexture.h"
+#include "vdlsPreIntegration.h"
 #include "vtkVDLSTransferFunctionTable.h"
 
 #include "vtkColorTransferFunction.h"
@@ -106,7 +107,7 @@ bool vtkVDLSClassification::Request::operator==(const Request& o) const
     SampleDistance == o.SampleDistance && Correction == o.Correction &&
     NativeColor == o.NativeColor && NativeOpacity == o.NativeOpacity &&
     NativeGradient == o.NativeGradient && Linear == o.Linear && OpacityOnly == o.OpacityOnly &&
-    LabelMap == o.LabelMap && Transfer2D == o.Transfer2D;
+    LabelMap == o.LabelMap && Transfer2D == o.Transfer2D && PreIntegrated == o.PreIntegrated;
 }
 
 int vtkVDLSClassification::GetColorRow(int c) const
@@ -204,8 +205,10 @@ bool vtkVDLSClassification::Update(vtkOpenGLRenderWindow* context, const Request
   this->ReleaseGraphicsResources(context);
   this->Built = r;
   this->LabelRows = 0;
+  this->PreIntegratedEntries = 0;
   const bool ok = (r.Transfer2D ? this->Build2D(context, r) : this->BuildRows(context, r)) &&
-    (!r.LabelMap || this->BuildLabels(context, r));
+    (!r.LabelMap || this->BuildLabels(context, r)) &&
+    (!r.PreIntegrated || r.Transfer2D || this->BuildPreIntegrated(context, r));
   if (!ok)
   {
     this->ReleaseGraphicsResources(context);
@@ -505,6 +508,67 @@ bool vtkVDLSClassification::Build2D(vtkOpenGLRenderWindow* context, const Reques
   return true;
 }
 
+bool vtkVDLSClassification::BuildPreIntegrated(vtkOpenGLRenderWindow* context, const Request& r)
+{
+  if (r.Mode != SINGLE || r.OpacityOnly || this->RowRanges.size() != 1)
+  {
+    return true; // one component only: the mapper does not ask otherwise
+  }
+  vtkVolumeProperty* p = r.Property;
+  vtkColorTransferFunction* color = this->ColorFunction(p, 0);
+  vtkPiecewiseFunction* opacity = p->GetScalarOpacity(0);
+  vdls::PreIntegration pre;
+  // 256 values along each axis (1 MB of RGBA32F), 2040 function samples between them.
+  pre.Entries = 256;
+  pre.Oversampling = 8;
+  pre.Length = r.SampleDistance;
+  pre.UnitDistance = p->GetScalarOpacityUnitDistance(0);
+  if (!(pre.Length > 0.0) || !(pre.UnitDistance > 0.0))
+  {
+    pre.Length = pre.UnitDistance = 1.0;
+  }
+  // The functions in double, read as the 1D table reads them (NATIVE ranges clamp).
+  double colorRange[2] = { -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double opacityRange[2] = { -VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  if (color && r.NativeColor && color->GetSize() > 0)
+  {
+    color->GetRange(colorRange);
+  }
+  if (opacity && r.NativeOpacity && opacity->GetSize() > 0)
+  {
+    opacity->GetRange(opacityRange);
+  }
+  const double* range = this->RowRanges[0].data();
+  std::vector<double> rgba(4 * static_cast<size_t>(pre.FunctionSamples()));
+  for (int k = 0; k < pre.FunctionSamples(); ++k)
+  {
+    const double v = range[0] + pre.SamplePosition(k) * (range[1] - range[0]);
+    double* out = &rgba[4 * static_cast<size_t>(k)];
+    out[0] = out[1] = out[2] = 1.0;
+    if (color)
+    {
+      color->GetColor(std::min(colorRange[1], std::max(colorRange[0], v)), out);
+    }
+    out[3] =
+      opacity ? opacity->GetValue(std::min(opacityRange[1], std::max(opacityRange[0], v))) : 1.0;
+  }
+  std::vector<float> table;
+  if (!pre.Build(rgba, table))
+  {
+    this->Error = "cannot build the pre-integration table";
+    return false;
+  }
+  this->PreIntegratedEntries = pre.Entries;
+  this->PreIntegratedTable =
+    vdls::MakeFloatTexture(context, pre.Entries, pre.Entries, 4, false, r.Linear, table.data());
+  if (!this->PreIntegratedTable)
+  {
+    this->Error = "cannot create the pre-integration table (float textures)";
+    return false;
+  }
+  return true;
+}
+
 bool vtkVDLSClassification::AnyVisible(int row, double lo, double hi) const
 {
   if (row < 0 || row >= static_cast<int>(this->VisiblePrefix.size()))
@@ -559,8 +623,9 @@ double vtkVDLSClassification::MaxOpacity(int row, double v) const
 double vtkVDLSClassification::GetTextureBytes() const
 {
   double bytes = 0.0;
-  for (vtkTextureObject* t : { this->ColorTable.Get(), this->GradientOpacityTable.Get(),
-         this->LabelTable.Get(), this->LabelGradientTable.Get(), this->Transfer2DTable.Get() })
+  for (vtkTextureObject* t :
+    { this->ColorTable.Get(), this->GradientOpacityTable.Get(), this->LabelTable.Get(),
+      this->LabelGradientTable.Get(), this->Transfer2DTable.Get(), this->PreIntegratedTable.Get() })
   {
     if (t)
     {
@@ -577,6 +642,7 @@ void vtkVDLSClassification::ReleaseGraphicsResources(vtkWindow* window)
   Release(this->LabelTable, window);
   Release(this->LabelGradientTable, window);
   Release(this->Transfer2DTable, window);
+  Release(this->PreIntegratedTable, window);
   this->BuiltContext = nullptr;
 }
 
@@ -585,5 +651,6 @@ void vtkVDLSClassification::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Rows: " << this->GetNumberOfRows() << "\n";
   os << indent << "LabelRows: " << this->LabelRows << "\n";
+  os << indent << "PreIntegratedEntries: " << this->PreIntegratedEntries << "\n";
   os << indent << "NumberOfBuilds: " << this->NumberOfBuilds << "\n";
 }

@@ -22,7 +22,8 @@
  * Opacity is corrected for the sample distance (VTK's exponential correction, composite
  * blending) in every table, label and 2D tables included (VTK's mapper corrects only the 1D
  * tables; the float64 reference corrects all, so that the picture does not depend on the
- * sample distance). Everything is rebuilt only when the property, its functions, the ranges
+ * sample distance). With pre-integration, the segment table is built in double from the same
+ * functions (vdlsPreIntegration). Everything is rebuilt only when the property, its functions, the ranges
  * or the sample distance change.
  *
  * It also answers what space leaping and brick skipping need without GL: whether any value
@@ -73,10 +74,11 @@ public:
     double SampleDistance = 1.0;
     int Correction = 0; ///< vtkVDLSTransferFunctionTable::Correction for the opacities
     bool NativeColor = false, NativeOpacity = false, NativeGradient = false;
-    bool Linear = true;       ///< linear interpolation (else nearest)
-    bool OpacityOnly = false; ///< one component, only the opacity is read (one channel)
-    bool LabelMap = false;    ///< the label tables are read
-    bool Transfer2D = false;  ///< the property's 2D transfer function replaces the 1D ones
+    bool Linear = true;         ///< linear interpolation (else nearest)
+    bool OpacityOnly = false;   ///< one component, only the opacity is read (one channel)
+    bool LabelMap = false;      ///< the label tables are read
+    bool Transfer2D = false;    ///< the property's 2D transfer function replaces the 1D ones
+    bool PreIntegrated = false; ///< one component, composite: the pre-integration table too
     bool operator==(const Request& o) const;
   };
 
@@ -92,6 +94,13 @@ public:
   vtkTextureObject* GetLabelTable() const { return this->LabelTable; }
   vtkTextureObject* GetLabelGradientOpacityTable() const { return this->LabelGradientTable; }
   vtkTextureObject* GetTransfer2D() const { return this->Transfer2DTable; }
+  /**
+   * Pre-integrated classification (Request::PreIntegrated, one component): RGBA over
+   * (front value, back value) of a segment one sample distance long (vdlsPreIntegration),
+   * premultiplied, GetPreIntegratedEntries() texels along each axis over row 0's range.
+   */
+  vtkTextureObject* GetPreIntegrated() const { return this->PreIntegratedTable; }
+  int GetPreIntegratedEntries() const { return this->PreIntegratedEntries; }
 
   /** Rows of the colour table. */
   int GetNumberOfRows() const { return static_cast<int>(this->RowRanges.size()); }
@@ -137,6 +146,7 @@ private:
   bool BuildRows(vtkOpenGLRenderWindow* context, const Request& r);
   bool BuildLabels(vtkOpenGLRenderWindow* context, const Request& r);
   bool Build2D(vtkOpenGLRenderWindow* context, const Request& r);
+  bool BuildPreIntegrated(vtkOpenGLRenderWindow* context, const Request& r);
   /** One row into the builder's table: Entries entries over `range`. */
   bool BuildRow(vtkColorTransferFunction* color, vtkPiecewiseFunction* opacity,
     const double range[2], double unitDistance, const Request& r);
@@ -151,6 +161,8 @@ private:
   vtkSmartPointer<vtkTextureObject> LabelTable;
   vtkSmartPointer<vtkTextureObject> LabelGradientTable;
   vtkSmartPointer<vtkTextureObject> Transfer2DTable;
+  vtkSmartPointer<vtkTextureObject> PreIntegratedTable;
+  int PreIntegratedEntries = 0;
   std::vector<std::array<double, 2>> RowRanges;
   std::vector<std::array<double, 2>> GradientRanges;
   int Entries = 1024;

@@ -108,6 +108,9 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_MASK " << s.MaskMode << "\n"
     << "#define VDLS_LABEL_GRADIENT_OPACITY " << (s.LabelGradientTable ? 1 : 0) << "\n"
     << "#define VDLS_TF2D " << s.Transfer2DMode << "\n"
+    << "#define VDLS_PREINTEGRATE "
+    << (s.PreIntegrated && s.BlendMode == vtkVDLSLayerPass::COMPOSITE && s.Components == 1 ? 1 : 0)
+    << "\n"
     << "#define VDLS_POSITIONAL " << (s.Positional ? 1 : 0) << "\n"
     << "#define VDLS_LIGHT_KINDS " << LightKinds(s.LightKinds) << "\n"
     << "#define VDLS_SPECULAR " << (s.Specular ? 1 : 0) << "\n"
@@ -301,6 +304,12 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
   {
     s.GradientOpacityTable->Activate();
     p->SetUniformi("u_gradientOpacityTable", s.GradientOpacityTable->GetTextureUnit());
+  }
+  if (s.PreIntegrated)
+  {
+    s.PreIntegrated->Activate();
+    p->SetUniformi("u_preIntegrated", s.PreIntegrated->GetTextureUnit());
+    p->SetUniform2f("u_preIntegratedMap", s.PreIntegratedMap);
   }
   p->SetUniform3f("u_invDims", s.InvDims);
   p->SetUniform2f("u_valueToTable", s.ValueToTable);
@@ -532,7 +541,7 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
   }
   const Settings& c = this->Current;
   for (vtkTextureObject* t : { c.Volume, c.ColorTable, c.Occupancy, c.Pages, c.Atlas, c.MaskVolume,
-         c.LabelTable, c.LabelGradientTable, c.Transfer2DTable, c.YAxis })
+         c.LabelTable, c.LabelGradientTable, c.Transfer2DTable, c.YAxis, c.PreIntegrated })
   {
     if (t)
     {

@@ -108,6 +108,13 @@ public:
     vtkTextureObject* Volume = nullptr;
     vtkTextureObject* ColorTable = nullptr;
     vtkTextureObject* GradientOpacityTable = nullptr;
+    /**
+     * Pre-integrated classification (composite, one component, 1D functions): the segment
+     * table over (front value, back value), and the map from the normalised value (the 1D
+     * table's coordinate) to its texture coordinate. Null: point classification.
+     */
+    vtkTextureObject* PreIntegrated = nullptr;
+    float PreIntegratedMap[2] = { 1, 0 };
     float InvDims[3] = { 1, 1, 1 };
     float ValueToTable[2] = { 1, 0 };
     float ValueToData[2] = { 1, 0 };

@@ -611,6 +611,15 @@ bool vtkVDLSVolumeMapper::UpdateTables(vtkVolume* vol, Frame& f)
     this->BlendMode == vtkVolumeMapper::ADDITIVE_BLEND;
   r.LabelMap = f.MaskMode == vtkVDLSLayerPass::MASK_LABEL;
   r.Transfer2D = f.Transfer2DMode != vtkVDLSLayerPass::TF2D_NONE;
+  r.PreIntegrated = this->PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND &&
+    f.ComponentMode == vtkVDLSClassification::SINGLE && !r.Transfer2D && !r.LabelMap;
+  if (this->PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND &&
+    !r.PreIntegrated)
+  {
+    this->WarnOnce("PreIntegration",
+      "PreIntegration is for one component with 1D transfer functions (no label map): "
+      "point classification is used.");
+  }
   if (!this->Classification->Update(f.Context, r))
   {
     vdlsErrorOnce("Cannot classify: " << this->Classification->GetError() << "; nothing is drawn.");
@@ -1539,6 +1548,14 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   s.LabelRows = static_cast<float>(table->GetNumberOfLabelRows());
   s.MaskBlend = static_cast<float>(std::min(1.0f, std::max(0.0f, this->MaskBlendFactor)));
   s.Transfer2DTable = table->GetTransfer2D();
+  s.PreIntegrated = blend == vtkVDLSLayerPass::COMPOSITE ? table->GetPreIntegrated() : nullptr;
+  if (s.PreIntegrated)
+  {
+    // The 1D table's coordinate (the normalised value) -> the segment table's texel centres.
+    const double n = table->GetPreIntegratedEntries();
+    s.PreIntegratedMap[0] = static_cast<float>((n - 1.0) / n);
+    s.PreIntegratedMap[1] = static_cast<float>(0.5 / n);
+  }
   const int filter = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION
     ? vtkTextureObject::Linear
     : vtkTextureObject::Nearest;
@@ -2071,6 +2088,7 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BrickSize: " << this->BrickSize << "\n";
   os << indent << "PrecomputedGradients: " << this->PrecomputedGradients << "\n";
   os << indent << "CompactGradients: " << this->CompactGradients << "\n";
+  os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
   os << indent << "EarlyRayTerminationThreshold: " << this->EarlyRayTerminationThreshold << "\n";
   os << indent << "TerminationCheckInterval: " << this->TerminationCheckInterval << "\n";

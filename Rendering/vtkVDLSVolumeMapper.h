@@ -255,6 +255,25 @@ public:
 
   ///@{
   /**
+   * Pre-integrated classification (Engel et al. 2001) for composite blending of one
+   * component with 1D transfer functions, shaded or not (default off): each ray segment
+   * between two consecutive samples is classified by the exact emission-absorption integral
+   * for a value varying linearly from the front sample's to the back sample's, from a
+   * 256 x 256 table built in double from the functions (rebuilt when they or the sample
+   * distance change; VTK's unit distance, so that on and off converge to the same picture).
+   * Shading and gradient opacity are the back sample's. A segment whose front sample was
+   * skipped (cropped, masked, NaN, an empty brick or atlas page, the ray's start) is the
+   * point sample. Sharp functions (spikes, narrow bands) then need a far longer sample
+   * distance for the same accuracy; see README's trade-off study. Ignored, with a warning,
+   * for several components, label maps and 2D transfer functions.
+   */
+  vtkSetMacro(PreIntegration, bool);
+  vtkGetMacro(PreIntegration, bool);
+  vtkBooleanMacro(PreIntegration, bool);
+  ///@}
+
+  ///@{
+  /**
    * With PrecomputedGradients, 8-bit data: 4 bytes per stored voxel, the gradient as bytes
    * on a per-brick scale (default on: as accurate as VTK's own mapper against a float64
    * reference, 1.8 bytes per voxel of volume texture on the benchmark's large 8-bit
@@ -461,6 +480,7 @@ protected:
   bool BrickSkipping = true;
   bool PrecomputedGradients = true;
   bool CompactGradients = true;
+  bool PreIntegration = false;
   int BrickSize = 8;
   bool EarlyRayTermination = true;
   double EarlyRayTerminationThreshold = 1.0 - 1.0 / 255.0;

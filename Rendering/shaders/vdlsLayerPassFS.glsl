@@ -27,6 +27,8 @@
 // VDLS_MASK: a binary mask (samples where the mask is not above 0 are skipped, as cropped
 // ones) or a label map (a labelled sample takes its label's row of u_labelTable, blended
 // with the unlabelled colour by u_maskBlend, VTK's MaskBlendFactor).
+// VDLS_PREINTEGRATE: composite, one component, 1D functions: pre-integrated classification
+// of the segment between consecutive samples (compositePreIntegrated()).
 // VDLS_TF2D: a 2D transfer function over (value, gradient magnitude) or (value, a second
 // array), in place of the 1D colour and opacity tables.
 // VDLS_REGION_TEST: cropping that is not a box: samples outside the kept regions are
@@ -585,6 +587,137 @@ vec4 sampleColor(float v, vec3 p, vec3 viewDir)
 }
 #endif
 
+#if VDLS_PREINTEGRATE
+uniform sampler2D u_preIntegrated; // premultiplied RGBA of a segment over (front, back)
+uniform vec2 u_preIntegratedMap;   // 1D table coordinate -> the table's texture coordinate
+// Pre-integrated classification (composite, one component): the colour (not premultiplied)
+// and opacity of the segment one sample distance long from a sample of value `front` to
+// the sample of value v at p; gradient opacity and shading are the back sample's (at p).
+// front = v: the point sample, as sampleColor() without pre-integration.
+vec4 segmentColor(float front, float v, vec3 p, vec3 viewDir)
+{
+  vec2 x = clamp(vec2(front, v) * u_valueToTable.x + u_valueToTable.y, 0.0, 1.0);
+  vec4 s = texture(u_preIntegrated, x * u_preIntegratedMap.x + u_preIntegratedMap.y);
+  if (s.a <= 0.0)
+  {
+    return vec4(0.0);
+  }
+  vec4 c = vec4(s.rgb / s.a, s.a);
+#if VDLS_GRADIENTS
+  vec3 gIndex = gradientAt(p);
+#endif
+#if VDLS_GRADIENT_OPACITY
+  float gLength = length(u_gradientToPhysical * gIndex) * abs(u_valueToData.x);
+  c.a *= texture(u_gradientOpacityTable,
+    vec2((gLength - u_gradientRange.y) * u_gradientRange.x, 0.5)).r;
+  if (c.a <= 0.0)
+  {
+    return vec4(0.0);
+  }
+#endif
+#if VDLS_SHADE
+  c.rgb = shade(u_shading[0], c.rgb, u_gradientToView * gIndex * sign(u_valueToData.x), viewDir,
+    viewPosition(p));
+#endif
+  return c;
+}
+
+// Composite with pre-integration: the segment of sample k spans from sample k - 1 to k.
+// Where sample k - 1 was not read (cropped, masked out, NaN, in an empty brick or atlas
+// page, or in front of the ray's first sample) the segment is the point sample at k, the
+// classification without pre-integration. A segment's front sample in the previous pass
+// is read again (one sample more per pass). Back to front, sample k waits for k - 1.
+vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout float pickLayer)
+{
+  vec4 acc = vec4(0.0);
+#if VDLS_BACK_TO_FRONT
+  bool haveBack = false;
+  float back = 0.0;
+  vec3 backPosition = vec3(0.0);
+#if VDLS_ATLAS
+  vec4 backPage = vec4(0.0); // the back sample's atlas state, for its gradient
+  vec4 backTexel = vec4(0.0);
+#endif
+  for (int k = ray.end - 1; k >= ray.first - 1; --k)
+  {
+    vec3 p = ray.entry + float(k) * ray.dv;
+    float v = 0.0;
+    bool fetched = k >= 0 && fetchValue(p, ray.dv, k, v);
+    evaluated += fetched ? 1.0 : 0.0;
+    bool valid = fetched && !isnan(v);
+    if (haveBack)
+    {
+#if VDLS_ATLAS
+      vec4 page = g_page;
+      vec4 texel = g_texel;
+      g_page = backPage;
+      g_texel = backTexel;
+#endif
+      vec4 c = segmentColor(valid ? v : back, back, backPosition, viewDir);
+#if VDLS_ATLAS
+      g_page = page;
+      g_texel = texel;
+#endif
+      if (c.a > 0.0)
+      {
+        acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
+      }
+    }
+    haveBack = valid && k >= ray.first;
+    back = v;
+    backPosition = p;
+#if VDLS_ATLAS
+    backPage = g_page;
+    backTexel = g_texel;
+#endif
+  }
+#else
+  float previous = 0.0;
+  bool havePrevious = false;
+  if (ray.first > 0)
+  {
+    int kp = ray.first - 1;
+    havePrevious = fetchValue(ray.entry + float(kp) * ray.dv, ray.dv, kp, previous);
+    evaluated += havePrevious ? 1.0 : 0.0;
+    havePrevious = havePrevious && !isnan(previous);
+  }
+  for (int k = ray.first; k < ray.end; ++k)
+  {
+    vec3 p = ray.entry + float(k) * ray.dv;
+    float v;
+    bool fetched = fetchValue(p, ray.dv, k, v);
+    evaluated += fetched ? 1.0 : 0.0;
+    if (!fetched || isnan(v))
+    {
+      havePrevious = false;
+      continue;
+    }
+    vec4 c = segmentColor(havePrevious ? previous : v, v, p, viewDir);
+    previous = v;
+    havePrevious = true;
+    if (c.a <= 0.0)
+    {
+      continue;
+    }
+    acc += (1.0 - acc.a) * vec4(c.rgb * c.a, c.a);
+#if VDLS_RECORD
+    if (pickLayer < 0.0 && acc.a > VDLS_RECORD_ALPHA)
+    {
+      pickLayer = float(k);
+    }
+#endif
+#if VDLS_TERMINATION
+    if (g_opacitySoFar + (1.0 - g_opacitySoFar) * acc.a >= u_terminationAlpha)
+    {
+      break;
+    }
+#endif
+  }
+#endif
+  return acc;
+}
+#endif
+
 #if VDLS_BLEND == VDLS_BLEND_ISOSURFACE
 // Whether the segment between two samples (texture values v0, v1) crosses an iso value;
 // hitValue: the texture value of the first surface it meets, the crossed iso value nearest
@@ -615,6 +748,9 @@ bool crossesIso(float v0, float v1, out float hitValue)
 // or, composite only, back to front ("over").
 vec4 compositeSegment(Ray ray, vec3 viewDir, inout float evaluated, inout float pickLayer)
 {
+#if VDLS_PREINTEGRATE && VDLS_BLEND == VDLS_BLEND_COMPOSITE
+  return compositePreIntegrated(ray, viewDir, evaluated, pickLayer);
+#endif
   vec4 acc = vec4(0.0);
 #if VDLS_BLEND == VDLS_BLEND_ISOSURFACE
   vec3 previousPosition = ray.entry + float(ray.first - 1) * ray.dv;
