@@ -590,96 +590,153 @@ vec4 sampleColor(float v, vec3 p, vec3 viewDir)
 #if VDLS_PREINTEGRATE
 uniform sampler2D u_preIntegrated; // premultiplied RGBA of a segment over (front, back)
 uniform vec2 u_preIntegratedMap;   // 1D table coordinate -> the table's texture coordinate
-// Pre-integrated classification (composite, one component): the colour (not premultiplied)
-// and opacity of the segment one sample distance long from a sample of value `front` to
-// the sample of value v at p; gradient opacity and shading are the back sample's (at p).
-// front = v: the point sample, as sampleColor() without pre-integration.
-vec4 segmentColor(float front, float v, vec3 p, vec3 viewDir)
+// Pre-integrated classification (composite, one component): the premultiplied colour and
+// opacity of the segment one sample distance long from a sample of value `front` to one of
+// value `back`. front = back: the point sample, as without pre-integration.
+vec4 segmentTable(float front, float back)
 {
-  vec2 x = clamp(vec2(front, v) * u_valueToTable.x + u_valueToTable.y, 0.0, 1.0);
-  vec4 s = texture(u_preIntegrated, x * u_preIntegratedMap.x + u_preIntegratedMap.y);
-  if (s.a <= 0.0)
-  {
-    return vec4(0.0);
-  }
+  vec2 x = clamp(vec2(front, back) * u_valueToTable.x + u_valueToTable.y, 0.0, 1.0);
+  return texture(u_preIntegrated, x * u_preIntegratedMap.x + u_preIntegratedMap.y);
+}
+
+// The segment's colour (not premultiplied) from its table entry s (s.a > 0), with the
+// gradient opacity and shading of gIndex, the segment's gradient (index space), at p.
+vec4 segmentColor(vec4 s, vec3 gIndex, vec3 p, vec3 viewDir)
+{
   vec4 c = vec4(s.rgb / s.a, s.a);
-#if VDLS_GRADIENTS
-  vec3 gIndex = gradientAt(p);
-#endif
 #if VDLS_GRADIENT_OPACITY
   float gLength = length(u_gradientToPhysical * gIndex) * abs(u_valueToData.x);
   c.a *= texture(u_gradientOpacityTable,
     vec2((gLength - u_gradientRange.y) * u_gradientRange.x, 0.5)).r;
-  if (c.a <= 0.0)
-  {
-    return vec4(0.0);
-  }
 #endif
 #if VDLS_SHADE
-  c.rgb = shade(u_shading[0], c.rgb, u_gradientToView * gIndex * sign(u_valueToData.x), viewDir,
-    viewPosition(p));
+  if (c.a > 0.0)
+  {
+    c.rgb = shade(u_shading[0], c.rgb, u_gradientToView * gIndex * sign(u_valueToData.x),
+      viewDir, viewPosition(p));
+  }
 #endif
   return c;
 }
 
-// Composite with pre-integration: the segment of sample k spans from sample k - 1 to k.
-// Where sample k - 1 was not read (cropped, masked out, NaN, in an empty brick or atlas
-// page, or in front of the ray's first sample) the segment is the point sample at k, the
-// classification without pre-integration. A segment's front sample in the previous pass
-// is read again (one sample more per pass). Back to front, sample k waits for k - 1.
+// One end of a segment: its value and position, and (gradients) what gives its gradient.
+struct SegmentEnd
+{
+  float v;
+  vec3 p;
+  bool valid; // read: not skipped, not NaN
+#if VDLS_ATLAS
+  vec4 page; // its atlas page and texel (gradientAt() reads them)
+  vec4 texel;
+#endif
+#if VDLS_GRADIENTS
+  vec3 g;
+  bool haveGradient;
+#endif
+};
+
+SegmentEnd segmentEnd(float v, vec3 p, bool valid)
+{
+  SegmentEnd e;
+  e.v = v;
+  e.p = p;
+  e.valid = valid;
+#if VDLS_ATLAS
+  e.page = g_page;
+  e.texel = g_texel;
+#endif
+#if VDLS_GRADIENTS
+  e.g = vec3(0.0);
+  e.haveGradient = false;
+#endif
+  return e;
+}
+
+#if VDLS_GRADIENTS
+// The gradient at a segment end (computed once per end).
+vec3 endGradient(inout SegmentEnd e)
+{
+  if (!e.haveGradient)
+  {
+#if VDLS_ATLAS
+    vec4 page = g_page;
+    vec4 texel = g_texel;
+    g_page = e.page;
+    g_texel = e.texel;
+    e.g = gradientAt(e.p);
+    g_page = page;
+    g_texel = texel;
+#else
+    e.g = gradientAt(e.p);
+#endif
+    e.haveGradient = true;
+  }
+  return e.g;
+}
+#endif
+
+// The colour (not premultiplied) of the segment from `front` to `back` (a valid sample).
+// Where the front sample was not read (cropped, masked out, NaN, in an empty brick or atlas
+// page, or in front of the ray's first sample) the segment is the point sample at the back,
+// as without pre-integration. Gradient opacity and shading take the mean of the gradients at
+// the two ends (the segment's middle), at the middle's position.
+vec4 preIntegratedColor(inout SegmentEnd front, inout SegmentEnd back, vec3 viewDir)
+{
+  vec4 s = segmentTable(front.valid ? front.v : back.v, back.v);
+  if (s.a <= 0.0)
+  {
+    return vec4(0.0);
+  }
+#if VDLS_GRADIENTS
+  vec3 g = endGradient(back);
+  vec3 p = back.p;
+  if (front.valid)
+  {
+    g = 0.5 * (g + endGradient(front));
+    p = 0.5 * (p + front.p);
+  }
+  return segmentColor(s, g, p, viewDir);
+#else
+  return segmentColor(s, vec3(0.0), back.p, viewDir);
+#endif
+}
+
+// Composite with pre-integration: the segment of sample k spans from sample k - 1 to k. A
+// segment's front sample in the previous pass is read again (one sample more per pass).
+// Back to front, sample k waits for sample k - 1.
 vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout float pickLayer)
 {
   vec4 acc = vec4(0.0);
 #if VDLS_BACK_TO_FRONT
-  bool haveBack = false;
-  float back = 0.0;
-  vec3 backPosition = vec3(0.0);
-#if VDLS_ATLAS
-  vec4 backPage = vec4(0.0); // the back sample's atlas state, for its gradient
-  vec4 backTexel = vec4(0.0);
-#endif
+  SegmentEnd back = segmentEnd(0.0, vec3(0.0), false);
   for (int k = ray.end - 1; k >= ray.first - 1; --k)
   {
     vec3 p = ray.entry + float(k) * ray.dv;
     float v = 0.0;
     bool fetched = k >= 0 && fetchValue(p, ray.dv, k, v);
     evaluated += fetched ? 1.0 : 0.0;
-    bool valid = fetched && !isnan(v);
-    if (haveBack)
+    SegmentEnd front = segmentEnd(v, p, fetched && !isnan(v));
+    if (back.valid)
     {
-#if VDLS_ATLAS
-      vec4 page = g_page;
-      vec4 texel = g_texel;
-      g_page = backPage;
-      g_texel = backTexel;
-#endif
-      vec4 c = segmentColor(valid ? v : back, back, backPosition, viewDir);
-#if VDLS_ATLAS
-      g_page = page;
-      g_texel = texel;
-#endif
+      vec4 c = preIntegratedColor(front, back, viewDir);
       if (c.a > 0.0)
       {
         acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
       }
     }
-    haveBack = valid && k >= ray.first;
-    back = v;
-    backPosition = p;
-#if VDLS_ATLAS
-    backPage = g_page;
-    backTexel = g_texel;
-#endif
+    back = front;
+    back.valid = front.valid && k >= ray.first;
   }
 #else
-  float previous = 0.0;
-  bool havePrevious = false;
+  SegmentEnd front = segmentEnd(0.0, vec3(0.0), false);
   if (ray.first > 0)
   {
-    int kp = ray.first - 1;
-    havePrevious = fetchValue(ray.entry + float(kp) * ray.dv, ray.dv, kp, previous);
-    evaluated += havePrevious ? 1.0 : 0.0;
-    havePrevious = havePrevious && !isnan(previous);
+    int k = ray.first - 1;
+    vec3 p = ray.entry + float(k) * ray.dv;
+    float v;
+    bool fetched = fetchValue(p, ray.dv, k, v);
+    evaluated += fetched ? 1.0 : 0.0;
+    front = segmentEnd(v, p, fetched && !isnan(v));
   }
   for (int k = ray.first; k < ray.end; ++k)
   {
@@ -687,14 +744,14 @@ vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout 
     float v;
     bool fetched = fetchValue(p, ray.dv, k, v);
     evaluated += fetched ? 1.0 : 0.0;
-    if (!fetched || isnan(v))
+    SegmentEnd back = segmentEnd(v, p, fetched && !isnan(v));
+    if (!back.valid)
     {
-      havePrevious = false;
+      front = back;
       continue;
     }
-    vec4 c = segmentColor(havePrevious ? previous : v, v, p, viewDir);
-    previous = v;
-    havePrevious = true;
+    vec4 c = preIntegratedColor(front, back, viewDir);
+    front = back;
     if (c.a <= 0.0)
     {
       continue;

@@ -17,6 +17,13 @@ the chosen image sample distance and sample distance, the settled frame time and
 against the same reference ("AutoAdjust" rows; stars on the plot). ``--interactive-only``
 runs just that part (and the default row the times are relative to) and writes
 ``tradeoff_interactive.md``, leaving tradeoff.md and tradeoff.png alone.
+
+``--preintegration`` runs the pre-integration study instead (PreIntegration off and on,
+beside vtkGPUVolumeRayCastMapper, over the sample distance): three transfer functions
+(a smooth ramp, a sharp opacity spike, a narrow band of colour) on three volumes (the CT
+phantom, Marschner-Lobb, Gaussian blobs), shaded, each against the float64 reference at a
+sixteenth of a voxel (fine point sampling: the exact integral within the PSNR shown by
+its convergence column). Writes ``tradeoff_preintegration.md``/``.png``/``.json``.
 """
 
 import argparse
@@ -177,6 +184,206 @@ def interactive_only(args, image, reference):
     return 0
 
 
+PRE_TFS = ("smooth ramp", "sharp spike", "narrow band")
+PRE_VOLUMES = ("CT phantom", "Marschner-Lobb", "blobs")
+
+
+def pre_volume(kind, n):
+    if kind == "CT phantom":
+        return phantoms.ct_head((n,) * 3)
+    if kind == "Marschner-Lobb":
+        return phantoms.to_image(phantoms.marschner_lobb_array(n))
+    return phantoms.to_image(phantoms.blobs_array(n))
+
+
+def set_transfer_function(volume, image, kind):
+    """The study's functions, over the normalised value of the data range."""
+    lo, hi = image.GetPointData().GetScalars().GetRange()
+    at = lambda u: lo + u * (hi - lo)
+    color = vtk.vtkColorTransferFunction()
+    opacity = vtk.vtkPiecewiseFunction()
+    if kind == "smooth ramp":
+        opacity.AddPoint(at(0.0), 0.0)
+        opacity.AddPoint(at(0.25), 0.0)
+        opacity.AddPoint(at(1.0), 0.35)
+        color.AddRGBPoint(at(0.0), 0.9, 0.5, 0.3)
+        color.AddRGBPoint(at(1.0), 1.0, 1.0, 0.9)
+    elif kind == "sharp spike":
+        opacity.AddPoint(at(0.0), 0.0)
+        opacity.AddPoint(at(0.49), 0.0)
+        opacity.AddPoint(at(0.50), 0.95)
+        opacity.AddPoint(at(0.51), 0.0)
+        opacity.AddPoint(at(1.0), 0.0)
+        color.AddRGBPoint(at(0.0), 1.0, 0.95, 0.85)
+        color.AddRGBPoint(at(1.0), 1.0, 0.95, 0.85)
+    else:  # a narrow band of colour: red, green, blue over 4% of the range
+        opacity.AddPoint(at(0.0), 0.0)
+        opacity.AddPoint(at(0.47), 0.0)
+        opacity.AddPoint(at(0.48), 0.5)
+        opacity.AddPoint(at(0.52), 0.5)
+        opacity.AddPoint(at(0.53), 0.0)
+        opacity.AddPoint(at(1.0), 0.0)
+        color.AddRGBPoint(at(0.0), 1.0, 0.1, 0.1)
+        color.AddRGBPoint(at(0.48), 1.0, 0.1, 0.1)
+        color.AddRGBPoint(at(0.50), 0.1, 1.0, 0.1)
+        color.AddRGBPoint(at(0.52), 0.1, 0.2, 1.0)
+        color.AddRGBPoint(at(1.0), 0.1, 0.2, 1.0)
+    prop = volume.GetProperty()
+    prop.SetColor(color)
+    prop.SetScalarOpacity(opacity)
+
+
+def pre_measure(mapper, image, tf, reference, size, frames):
+    window, renderer, volume = scenes.make_scene(mapper, image, size=size)
+    set_transfer_function(volume, image, tf)
+    seconds = frame_time(window, frames)
+    return seconds, vdls_reference.psnr(pictures.grab(window), reference)
+
+
+def preintegration_study(args):
+    vdls_distances = [0.5, 1.0, 2.0, 4.0] if args.quick else [0.25, 0.5, 1.0, 2.0, 4.0]
+    vtk_distances = [0.5, 1.0] if args.quick else [0.25, 0.5, 1.0, 2.0]
+    rows = []  # (volume, tf, mapper, sample distance, seconds, PSNR)
+    notes = []
+    total = len(PRE_VOLUMES) * len(PRE_TFS)
+    done = 0
+    for vol_kind in PRE_VOLUMES:
+        image = pre_volume(vol_kind, args.shape)
+        for tf in PRE_TFS:
+            done += 1
+            progress("[%d/%d] %s, %s: reference" % (done, total, vol_kind, tf))
+            win, ren, vol = scenes.make_scene(vdls.vtkVDLSVolumeMapper(), image, size=args.size)
+            set_transfer_function(vol, image, tf)
+            win.Render()
+            t0 = time.perf_counter()
+            reference = vdls_reference.render(ren, vol, sample_distance=args.reference_distance)
+            ref_seconds = time.perf_counter() - t0
+            coarse = vdls_reference.render(ren, vol, sample_distance=2 * args.reference_distance)
+            notes.append((vol_kind, tf, ref_seconds, vdls_reference.psnr(coarse, reference)))
+            for pre in (0, 1):
+                for d in vdls_distances:
+                    progress("[%d/%d] %s, %s: VDLS PreIntegration %d, %g" % (
+                        done, total, vol_kind, tf, pre, d))
+                    m = vdls.vtkVDLSVolumeMapper()
+                    m.SetAutoAdjustSampleDistances(0)
+                    m.SetSampleDistance(d)
+                    m.SetPreIntegration(pre)
+                    s, q = pre_measure(m, image, tf, reference, args.size, args.frames)
+                    rows.append((vol_kind, tf, "VDLS pre-integrated" if pre else "VDLS", d, s, q))
+            for d in vtk_distances:
+                progress("[%d/%d] %s, %s: VTK GPU %g" % (done, total, vol_kind, tf, d))
+                m = vtk.vtkGPUVolumeRayCastMapper()
+                m.SetAutoAdjustSampleDistances(0)
+                m.SetSampleDistance(d)
+                s, q = pre_measure(m, image, tf, reference, args.size, args.frames)
+                rows.append((vol_kind, tf, "VTK GPU", d, s, q))
+    # The table build: a transfer-function edit, PreIntegration off and on.
+    image = pre_volume("CT phantom", args.shape)
+    edit = {}
+    for pre in (0, 1):
+        m = vdls.vtkVDLSVolumeMapper()
+        m.SetAutoAdjustSampleDistances(0)
+        m.SetSampleDistance(0.5)
+        m.SetPreIntegration(pre)
+        window, renderer, volume = scenes.make_scene(m, image, size=args.size)
+        set_transfer_function(volume, image, "sharp spike")
+        window.Render()
+        times = []
+        for k in range(3):
+            volume.GetProperty().GetScalarOpacity().AddPoint(1e9 + k, 0.0)  # outside the data
+            t0 = time.perf_counter()
+            window.Render()
+            window.WaitForCompletion()
+            times.append(time.perf_counter() - t0)
+        edit[pre] = statistics.median(times)
+    progress("done\n")
+
+    def find(vol_kind, tf, mapper, d):
+        for r in rows:
+            if r[:4] == (vol_kind, tf, mapper, d):
+                return r
+        return None
+
+    base_d = 0.5
+    lines = ["# Speed against accuracy: pre-integrated classification", "",
+             "%d^3 volumes, %dx%d, shaded composite, the transfer functions over the data "
+             "range (TradeOffStudy.py --preintegration%s). Reference: the CPU float64 "
+             "renderer at %.4g voxel (fine point sampling of the same emission-absorption "
+             "model; \"ref. conv.\": its PSNR against itself at twice that distance). Time "
+             "relative to VDLS without pre-integration at %g voxel on the same scene. A "
+             "transfer-function edit (which rebuilds the tables) takes %.3f s without "
+             "pre-integration and %.3f s with it (the 256 x 256 segment table)."
+             % (args.shape, args.size, args.size, " --quick" if args.quick else "",
+                args.reference_distance, base_d, edit[0], edit[1]), "",
+             "| volume | transfer function | ref. conv. dB | mapper | sample distance | "
+             "time (rel.) | PSNR dB |", "|---|---|---:|---|---:|---:|---:|"]
+    conv = {(n[0], n[1]): n[3] for n in notes}
+    for r in rows:
+        base = find(r[0], r[1], "VDLS", base_d)
+        lines.append("| %s | %s | %.1f | %s | %g | %.2f | %.2f |" % (
+            r[0], r[1], conv[(r[0], r[1])], r[2], r[3], r[4] / base[4], r[5]))
+    # The issue's checks.
+    lines += ["", "## Checks", "",
+              "| volume | transfer function | check | value |", "|---|---|---|---|"]
+    for vol_kind in PRE_VOLUMES:
+        for tf in PRE_TFS:
+            for d in (0.5, 1.0):
+                pre4 = find(vol_kind, tf, "VDLS pre-integrated", 4 * d)
+                vtk1 = find(vol_kind, tf, "VTK GPU", d)
+                if pre4 and vtk1:
+                    lines.append("| %s | %s | pre-integrated at %g vs VTK at %g: PSNR | "
+                                 "%.2f vs %.2f dB (%+.2f) |" % (
+                                     vol_kind, tf, 4 * d, d, pre4[5], vtk1[5],
+                                     pre4[5] - vtk1[5]))
+            for d in vdls_distances:
+                on = find(vol_kind, tf, "VDLS pre-integrated", d)
+                off = find(vol_kind, tf, "VDLS", d)
+                lines.append("| %s | %s | on vs off at %g: PSNR, time | %+.2f dB, %.2fx |" % (
+                    vol_kind, tf, d, on[5] - off[5], on[4] / off[4]))
+    text = "\n".join(lines) + "\n"
+    print(text)
+    with open(os.path.join(args.output_dir, "tradeoff_preintegration.md"), "w") as f:
+        f.write(text)
+    import json
+    with open(os.path.join(args.output_dir, "tradeoff_preintegration.json"), "w") as f:
+        json.dump({"rows": rows, "reference": notes, "edit_seconds": edit,
+                   "shape": args.shape, "size": args.size}, f, indent=1)
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(len(PRE_VOLUMES), len(PRE_TFS), figsize=(12, 10), squeeze=False)
+    styles = {"VDLS": "b-o", "VDLS pre-integrated": "r-s", "VTK GPU": "k--o"}
+    for i, vol_kind in enumerate(PRE_VOLUMES):
+        for j, tf in enumerate(PRE_TFS):
+            ax = axes[i][j]
+            base = find(vol_kind, tf, "VDLS", base_d)
+            for mapper, style in styles.items():
+                pts = [(r[4] / base[4], r[5], r[3]) for r in rows
+                       if r[0] == vol_kind and r[1] == tf and r[2] == mapper]
+                ax.plot([x for x, _, _ in pts], [y for _, y, _ in pts], style, label=mapper,
+                        alpha=0.85)
+                for x, y, v in pts:
+                    ax.annotate("%g" % v, (x, y), fontsize=6, xytext=(3, 3),
+                                textcoords="offset points")
+            ax.set_xscale("log")
+            ax.set_title("%s, %s" % (vol_kind, tf), fontsize=9)
+            ax.grid(True, which="both", alpha=0.3)
+            if i == len(PRE_VOLUMES) - 1:
+                ax.set_xlabel("time rel. to VDLS at %g voxel (log)" % base_d, fontsize=8)
+            if j == 0:
+                ax.set_ylabel("PSNR vs float64 reference (dB)", fontsize=8)
+            if i == 0 and j == 0:
+                ax.legend(fontsize=7, loc="lower right")
+    fig.suptitle("Pre-integrated classification: speed against accuracy "
+                 "(labels: sample distance, voxels)")
+    fig.tight_layout()
+    path = os.path.join(args.output_dir, "tradeoff_preintegration.png")
+    fig.savefig(path, dpi=100)
+    print("wrote", path)
+    return 0
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--shape", type=int, default=64)
@@ -189,10 +396,14 @@ def main(argv=None):
     p.add_argument("--interactive-only", action="store_true",
                    help="only what AutoAdjustSampleDistances picks for two budgets "
                         "(writes tradeoff_interactive.md)")
+    p.add_argument("--preintegration", action="store_true",
+                   help="the pre-integration study instead (writes tradeoff_preintegration.*)")
     args = p.parse_args(argv)
     if args.quick:
         args.shape, args.size, args.frames = 48, 128, 2
     os.makedirs(args.output_dir, exist_ok=True)
+    if args.preintegration:
+        return preintegration_study(args)
 
     image = phantoms.ct_head((args.shape,) * 3)
     # The reference: same scene, the CPU renderer at a small sample distance.
