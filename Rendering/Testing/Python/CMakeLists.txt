@@ -29,3 +29,5 @@ vdls_add_python_test(VDLSRendering.TestVDLSDataKinds
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSDataKinds.py")
 vdls_add_python_test(VDLSRendering.TestVDLSCellData
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSCellData.py")
+vdls_add_python_test(VDLSRendering.TestVDLSPreIntegrationRender
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSPreIntegrationRender.py" TIMEOUT 300)
