@@ -22,9 +22,9 @@
  * Opacity is corrected for the sample distance (VTK's exponential correction, composite
  * blending) in every table, label and 2D tables included (VTK's mapper corrects only the 1D
  * tables; the float64 reference corrects all, so that the picture does not depend on the
- * sample distance). With pre-integration, the segment table is built in double from the same
- * functions (vdlsPreIntegration). Everything is rebuilt only when the property, its functions, the ranges
- * or the sample distance change.
+ * sample distance). With pre-integration, the segment table is built in double from the
+ * same functions (vdlsPreIntegration). Everything is rebuilt only when the property, its
+ * functions, the ranges or the sample distance change.
  *
  * It also answers what space leaping and brick skipping need without GL: whether any value
  * of a data interval can be visible through a row (with 2D functions, through the largest
