@@ -138,11 +138,13 @@ public:
 
   ///@{
   /**
-   * Threads of the homo-region pass (default 0: vtkSMPTools' estimate when a threaded SMP
+   * Threads of the homo-region pass (default 1; 0: vtkSMPTools' estimate when a threaded SMP
    * backend is in use, e.g. VTK_SMP_BACKEND_IN_USE=STDThread with VTK_SMP_MAX_THREADS; with
    * VTK's default Sequential backend one thread per core). The volume is labelled in z-slabs on
    * these threads and the slabs' regions are merged (vdls::ComputeHomoRegionsInSlabs); the
-   * result is identical to the single-threaded pass (1).
+   * result is identical to the single-threaded pass (1). The default is 1 because the merge
+   * does not pay yet: 2 threads took 0.47 s against 0.28 s for one on the 256^3 CT phantom on
+   * this 2-core machine (it copies every region once more).
    */
   vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
   vtkGetMacro(NumberOfThreads, int);
@@ -219,7 +221,7 @@ protected:
 
   int OutputMode = REGIONS;
   int NumberOfBuckets = 256;
-  int NumberOfThreads = 0;
+  int NumberOfThreads = 1;
   double BucketRange[2] = { 0.0, 1.0 };
   bool UseBucketRange = false;
   bool GenerateGeometry = true;

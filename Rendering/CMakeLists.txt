@@ -7,6 +7,7 @@ set(classes
 set(private_classes
   vdlsFloatTexture
   vdlsUnhonouredSettings
+  vtkVDLSBackgroundRegions
   vtkVDLSClassification
   vtkVDLSObjectFactory
   vtkVDLSPeelPass

@@ -9,6 +9,7 @@
 #include "vdlsScreenQuadtree.h"
 #include "vdlsUnhonouredSettings.h"
 #include "vdlsVolumeClip.h"
+#include "vtkVDLSBackgroundRegions.h"
 #include "vtkVDLSClassification.h"
 #include "vtkVDLSGradientAtlasTexture.h"
 #include "vtkVDLSImageTarget.h"
@@ -28,7 +29,6 @@
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
 #include "vtkHardwareSelector.h"
-#include "vtkHomoRegionFilter.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationObjectBaseVectorKey.h"
@@ -232,6 +232,7 @@ vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
   , Peel(vtkSmartPointer<vtkVDLSPeelPass>::New())
   , Timing(new vdls::ReductionModel)
   , Classification(vtkSmartPointer<vtkVDLSClassification>::New())
+  , Regions(vtkSmartPointer<vtkVDLSBackgroundRegions>::New())
   , MaskVolume(vtkSmartPointer<vtkVDLSVolumeTexture>::New())
   , YAxisVolume(vtkSmartPointer<vtkVDLSVolumeTexture>::New())
   , GradientAtlas(vtkSmartPointer<vtkVDLSGradientAtlasTexture>::New())
@@ -751,33 +752,27 @@ bool vtkVDLSVolumeMapper::SetUpData(vtkVolume* vol, Frame& f)
   return true;
 }
 
-bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(vtkVolume* vol, const Frame& f)
+bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(vtkVolume* vol, const Frame& f, bool& ready)
 {
   vtkImageData* input = f.Input;
   const double* valueScale = f.ValueScale;
   const bool transfer2D = f.Transfer2DMode != vtkVDLSLayerPass::TF2D_NONE;
-  if (!this->Regions)
-  {
-    this->Regions = vtkSmartPointer<vtkHomoRegionFilter>::New();
-    this->Regions->GenerateGeometryOff();
-    this->Regions->GenerateFieldDataOff(); // the region set is all the mapper reads
-  }
-  this->Regions->SetInputData(input);
-  const vtkMTimeType before = this->Regions->GetOutput()->GetMTime();
-  this->Regions->Update();
-  const vdls::HomoRegionSet* regions = this->Regions->GetRegionSet();
+  ready = false;
+  const vdls::HomoRegionSet* regions = this->Regions->Get(input, this->BackgroundSpaceLeaping);
+  this->NumberOfRegionScans = this->Regions->GetNumberOfScans();
   if (!regions)
   {
-    vdlsErrorOnce("Space leaping: the homo-region pass failed.");
-    return false;
+    if (this->Regions->GetFailed())
+    {
+      vdlsErrorOnce("Space leaping: the homo-region pass failed.");
+      return false;
+    }
+    return true; // being computed: this frame goes without the hull
   }
-  if (this->Regions->GetOutput()->GetMTime() != before)
-  {
-    ++this->NumberOfRegionScans;
-  }
+  ready = true;
   vtkPiecewiseFunction* opacity = vol->GetProperty()->GetScalarOpacity(0);
   const vtkMTimeType mtime =
-    std::max(this->Regions->GetOutput()->GetMTime(), opacity ? opacity->GetMTime() : 0);
+    std::max(this->Regions->GetRegionsTime(), opacity ? opacity->GetMTime() : 0);
   BoxesKey key;
   key.Budget = this->SpaceLeapingBoxBudget;
   key.ValueScale[0] = valueScale[0];
@@ -1373,9 +1368,14 @@ bool vtkVDLSVolumeMapper::SetUpHull(vtkVolume* vol, Frame& f)
   {
     return true;
   }
-  if (!this->UpdateVisibleBoxes(vol, f))
+  bool ready = false;
+  if (!this->UpdateVisibleBoxes(vol, f, ready))
   {
     return false;
+  }
+  if (!ready)
+  {
+    return true; // the regions are being computed in the background
   }
   if (this->VisibleBoxes.empty())
   {
@@ -2144,6 +2144,7 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "VTKCompatibleIntegerScaling: " << this->VTKCompatibleIntegerScaling << "\n";
   os << indent << "SpaceLeaping: " << this->SpaceLeaping << "\n";
   os << indent << "SpaceLeapingBoxBudget: " << this->SpaceLeapingBoxBudget << "\n";
+  os << indent << "BackgroundSpaceLeaping: " << this->BackgroundSpaceLeaping << "\n";
   os << indent << "BrickSkipping: " << this->BrickSkipping << "\n";
   os << indent << "BrickSize: " << this->BrickSize << "\n";
   os << indent << "PrecomputedGradients: " << this->PrecomputedGradients << "\n";

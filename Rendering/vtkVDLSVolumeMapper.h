@@ -57,7 +57,6 @@
 #include <vector> // For boxes
 
 class vtkColorTransferFunction;
-class vtkHomoRegionFilter;
 class vtkHardwareSelector;
 class vtkPiecewiseFunction;
 namespace vdls
@@ -68,6 +67,7 @@ class ReductionModel;
 class vtkImageData;
 class vtkOpenGLRenderWindow;
 class vtkTextureObject;
+class vtkVDLSBackgroundRegions;
 class vtkVDLSClassification;
 class vtkVDLSLayerPass;
 class vtkVDLSGradientAtlasTexture;
@@ -215,6 +215,15 @@ public:
   vtkBooleanMacro(SpaceLeaping, bool);
   vtkSetClampMacro(SpaceLeapingBoxBudget, int, 1, 65536);
   vtkGetMacro(SpaceLeapingBoxBudget, int);
+  /**
+   * Whether the homo-region pass runs on a worker thread (default on): the first frames of
+   * new data are drawn without the hull (exactly, only slower) until the regions are ready,
+   * so that the first picture does not wait for them. Off: the pass runs in the first
+   * render of the data.
+   */
+  vtkSetMacro(BackgroundSpaceLeaping, bool);
+  vtkGetMacro(BackgroundSpaceLeaping, bool);
+  vtkBooleanMacro(BackgroundSpaceLeaping, bool);
   /** Boxes of the last render's proxy (0 without space leaping). */
   vtkGetMacro(NumberOfProxyBoxesLastRender, int);
   /** Number of homo-region passes over the voxels so far. */
@@ -428,7 +437,7 @@ protected:
    * Space leaping: the visible homo-region boxes for the current data and opacity, in index
    * space (voxel (0,0,0) of the extent at 0). Returns false after an error.
    */
-  bool UpdateVisibleBoxes(vtkVolume* vol, const Frame& f);
+  bool UpdateVisibleBoxes(vtkVolume* vol, const Frame& f, bool& ready);
 
   /**
    * In-ray skipping: the occupancy texture of the min-max bricks for the current data and
@@ -483,6 +492,7 @@ protected:
   bool VTKCompatibleIntegerScaling = true;
 
   bool SpaceLeaping = true;
+  bool BackgroundSpaceLeaping = true;
   int SpaceLeapingBoxBudget = 512;
   int NumberOfProxyBoxesLastRender = 0;
   int NumberOfRegionScans = 0;
@@ -544,7 +554,7 @@ private:
   std::set<std::string> Warned;      // settings already reported
   std::set<std::string> ErrorsGiven; // errors reported since ErrorKey last changed
   std::array<vtkMTimeType, 4> ErrorKey{ { 0, 0, 0, 0 } };
-  vtkSmartPointer<vtkHomoRegionFilter> Regions;
+  vtkSmartPointer<vtkVDLSBackgroundRegions> Regions;
   vtkMTimeType BoxesTime = 0;
   BoxesKey VisibleBoxesKey;
   std::vector<std::array<double, 6>> VisibleBoxes;

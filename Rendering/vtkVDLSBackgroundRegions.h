@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkVDLSBackgroundRegions
+ * @brief   The homo-regions space leaping needs, computed on a worker thread.
+ *
+ * Space leaping needs the volume's homo-regions (vtkHomoRegionFilter), a pass over every
+ * voxel that takes longer than a frame on large volumes (about 5 s for 512^3 on two cores
+ * here). A first frame need not wait for it: with Background on, Get() starts the pass on a
+ * worker thread for the data it is given (a shallow copy of the image, so that the user's
+ * pipeline objects are never touched from the thread) and returns null until it is done;
+ * frames meanwhile are drawn without the hull (exactly, only slower). A new time step starts
+ * a new pass (the one running is aborted). With Background off the pass runs in Get().
+ *
+ * The array is read while the user may modify it in place: a pass whose data changed while
+ * it ran is discarded (its key, the array and its modification time, no longer matches).
+ */
+#ifndef vtkVDLSBackgroundRegions_h
+#define vtkVDLSBackgroundRegions_h
+
+#include "vtkObject.h"
+#include "vtkSmartPointer.h" // For members
+
+#include <future> // For the worker
+#include <memory> // For the job
+
+class vtkDataArray;
+class vtkHomoRegionFilter;
+class vtkImageData;
+namespace vdls
+{
+struct HomoRegionSet;
+}
+
+class vtkVDLSBackgroundRegions : public vtkObject
+{
+public:
+  static vtkVDLSBackgroundRegions* New();
+  vtkTypeMacro(vtkVDLSBackgroundRegions, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /**
+   * The regions of `input`'s active point scalars, or null: while a background pass runs, or
+   * after an error (GetFailed()).
+   */
+  const vdls::HomoRegionSet* Get(vtkImageData* input, bool background);
+
+  /** The last pass failed (bad input, out of memory). */
+  bool GetFailed() const { return this->Failed; }
+
+  /** Modification time of the regions Get() returned (for what is derived from them). */
+  vtkMTimeType GetRegionsTime() const { return this->RegionsTime; }
+
+  /** Passes started so far. */
+  int GetNumberOfScans() const { return this->NumberOfScans; }
+
+protected:
+  vtkVDLSBackgroundRegions();
+  ~vtkVDLSBackgroundRegions() override;
+
+private:
+  vtkVDLSBackgroundRegions(const vtkVDLSBackgroundRegions&) = delete;
+  void operator=(const vtkVDLSBackgroundRegions&) = delete;
+
+  /** What a pass is of: the array and its modification time, the image's geometry time. */
+  struct Key
+  {
+    vtkDataArray* Array = nullptr; // compared, never dereferenced
+    vtkMTimeType ArrayTime = 0;
+    vtkMTimeType ImageTime = 0;
+    bool operator==(const Key& o) const;
+  };
+  struct Job;
+  Key KeyOf(vtkImageData* input) const;
+  void Start(vtkImageData* input, const Key& key);
+
+  vtkSmartPointer<vtkHomoRegionFilter> Done; ///< the filter holding the regions in use
+  Key DoneKey;
+  std::unique_ptr<Job> Running;
+  bool Failed = false;
+  vtkMTimeType RegionsTime = 0;
+  int NumberOfScans = 0;
+};
+
+#endif
