@@ -406,6 +406,8 @@ def peak_bytes(r):
 
 
 def value_of(r, key):
+    if r.get("status", "ok") != "ok":
+        return None  # a killed run's numbers are bounds, not measurements
     if key == "peak_rss_gb":
         v = peak_bytes(r)
         return v / GB if v is not None else None
