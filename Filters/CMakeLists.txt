@@ -10,7 +10,8 @@ set(nowrap_classes
 
 vtk_module_add_module(VDLS::Filters
   CLASSES        ${classes}
-  NOWRAP_CLASSES ${nowrap_classes})
+  NOWRAP_CLASSES ${nowrap_classes}
+  HEADERS        vdlsIndexBox.h)
 
 # vdlsHomoRegionSlabs labels slabs on std::threads.
 find_package(Threads REQUIRED)

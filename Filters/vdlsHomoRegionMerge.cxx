@@ -16,6 +16,7 @@
  */
 
 #include "vdlsHomoRegionMerge.h"
+#include "vdlsIndexBox.h"
 
 #include <algorithm>
 #include <limits>
@@ -28,42 +29,6 @@ namespace vdls
 namespace
 {
 using Box = std::array<int, 6>;
-
-bool IsEmpty(const Box& b)
-{
-  return b[1] < b[0] || b[3] < b[2] || b[5] < b[4];
-}
-
-std::int64_t Volume(const Box& b)
-{
-  return IsEmpty(b)
-    ? 0
-    : static_cast<std::int64_t>(b[1] - b[0] + 1) * (b[3] - b[2] + 1) * (b[5] - b[4] + 1);
-}
-
-bool Inside(const Box& inner, const Box& outer)
-{
-  for (int a = 0; a < 3; ++a)
-  {
-    if (inner[2 * a] < outer[2 * a] || inner[2 * a + 1] > outer[2 * a + 1])
-    {
-      return false;
-    }
-  }
-  return true;
-}
-
-bool Overlap(const Box& x, const Box& y)
-{
-  for (int a = 0; a < 3; ++a)
-  {
-    if (std::max(x[2 * a], y[2 * a]) > std::min(x[2 * a + 1], y[2 * a + 1]))
-    {
-      return false;
-    }
-  }
-  return true;
-}
 
 // The two axes spanning a face normal to axis a, the first varying fastest.
 void FaceAxes(int a, int& b, int& c)
@@ -132,7 +97,7 @@ std::string CheckPieces(const std::vector<HomoRegionPiece>& pieces, const Box& w
     {
       return name + ": its region vectors differ in length";
     }
-    if (IsEmpty(piece.Box))
+    if (vdls::IsEmptyBox(piece.Box))
     {
       if (n > 0)
       {
@@ -140,7 +105,7 @@ std::string CheckPieces(const std::vector<HomoRegionPiece>& pieces, const Box& w
       }
       continue;
     }
-    if (!Inside(piece.Box, whole))
+    if (!vdls::BoxInside(piece.Box, whole))
     {
       return name + ": its box is not inside the whole extent";
     }
@@ -153,19 +118,19 @@ std::string CheckPieces(const std::vector<HomoRegionPiece>& pieces, const Box& w
       return name + ": " + std::to_string(piece.FaceLabels.size()) + " face labels, " +
         std::to_string(faces) + " expected";
     }
-    covered += Volume(piece.Box);
+    covered += vdls::BoxVoxels(piece.Box);
   }
-  if (covered != Volume(whole))
+  if (covered != vdls::BoxVoxels(whole))
   {
     return "the pieces hold " + std::to_string(covered) + " voxels, the whole extent " +
-      std::to_string(Volume(whole));
+      std::to_string(vdls::BoxVoxels(whole));
   }
   for (std::size_t p = 0; p < pieces.size(); ++p)
   {
     for (std::size_t q = p + 1; q < pieces.size(); ++q)
     {
-      if (!IsEmpty(pieces[p].Box) && !IsEmpty(pieces[q].Box) &&
-        Overlap(pieces[p].Box, pieces[q].Box))
+      if (!vdls::IsEmptyBox(pieces[p].Box) && !vdls::IsEmptyBox(pieces[q].Box) &&
+        vdls::BoxesOverlap(pieces[p].Box, pieces[q].Box))
       {
         return "pieces " + std::to_string(p) + " and " + std::to_string(q) + " overlap";
       }
@@ -189,7 +154,7 @@ std::int64_t HomoRegionFaceLayout(const std::array<int, 6>& box, const std::arra
     const bool internal =
       f % 2 == 0 ? box[2 * a] > whole[2 * a] : box[2 * a + 1] < whole[2 * a + 1];
     offset[f] = total;
-    size[f] = IsEmpty(box) || !internal
+    size[f] = vdls::IsEmptyBox(box) || !internal
       ? 0
       : static_cast<std::int64_t>(box[2 * b + 1] - box[2 * b] + 1) *
         (box[2 * c + 1] - box[2 * c] + 1);
@@ -206,7 +171,7 @@ void MakeHomoRegionPiece(
   const std::size_t regions = piece.Regions.GetNumberOfRegions();
   piece.FirstVoxel.assign(regions, -1);
   piece.FaceLabels.clear();
-  if (IsEmpty(box) || regions == 0)
+  if (vdls::IsEmptyBox(box) || regions == 0)
   {
     return;
   }

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkPHomoRegionFilter.h"
+#include "vdlsIndexBox.h"
 
 #include "vdlsHomoRegionMerge.h"
 #include "vdlsHomoRegions.h"
@@ -37,75 +38,6 @@ namespace
 using Box = std::array<int, 6>; // inclusive {i0, i1, j0, j1, k0, k1}
 constexpr Box EmptyBox = { { 0, -1, 0, -1, 0, -1 } };
 
-bool IsEmpty(const Box& b)
-{
-  return b[1] < b[0] || b[3] < b[2] || b[5] < b[4];
-}
-
-long long Volume(const Box& b)
-{
-  return IsEmpty(b)
-    ? 0
-    : static_cast<long long>(b[1] - b[0] + 1) * (b[3] - b[2] + 1) * (b[5] - b[4] + 1);
-}
-
-bool Inside(const Box& inner, const Box& outer)
-{
-  for (int a = 0; a < 3; ++a)
-  {
-    if (inner[2 * a] < outer[2 * a] || inner[2 * a + 1] > outer[2 * a + 1])
-    {
-      return false;
-    }
-  }
-  return true;
-}
-
-bool Overlap(const Box& x, const Box& y)
-{
-  for (int a = 0; a < 3; ++a)
-  {
-    if (std::max(x[2 * a], y[2 * a]) > std::min(x[2 * a + 1], y[2 * a + 1]))
-    {
-      return false;
-    }
-  }
-  return true;
-}
-
-// True when the non-empty boxes lie in `whole`, are pairwise disjoint and cover it.
-bool Tiles(const std::vector<Box>& boxes, const Box& whole)
-{
-  long long total = 0;
-  for (const Box& b : boxes)
-  {
-    if (IsEmpty(b))
-    {
-      continue;
-    }
-    if (!Inside(b, whole))
-    {
-      return false;
-    }
-    total += Volume(b);
-  }
-  if (total != Volume(whole))
-  {
-    return false;
-  }
-  for (size_t p = 0; p < boxes.size(); ++p)
-  {
-    for (size_t q = p + 1; q < boxes.size(); ++q)
-    {
-      if (!IsEmpty(boxes[p]) && !IsEmpty(boxes[q]) && Overlap(boxes[p], boxes[q]))
-      {
-        return false;
-      }
-    }
-  }
-  return true;
-}
-
 /**
  * Which voxels each rank owns, from the ranks' (non-ghost) point extents: every voxel of the
  * whole extent must belong to exactly one owned box. Returns false when the extents fit none
@@ -117,7 +49,7 @@ bool ComputeOwnership(const std::vector<Box>& extents, Box& whole, std::vector<B
   bool any = false;
   for (const Box& e : extents)
   {
-    if (IsEmpty(e))
+    if (vdls::IsEmptyBox(e))
     {
       continue;
     }
@@ -139,7 +71,7 @@ bool ComputeOwnership(const std::vector<Box>& extents, Box& whole, std::vector<B
   for (size_t r = 0; r < extents.size(); ++r)
   {
     owned[r] = extents[r];
-    if (IsEmpty(owned[r]))
+    if (vdls::IsEmptyBox(owned[r]))
     {
       continue;
     }
@@ -151,13 +83,13 @@ bool ComputeOwnership(const std::vector<Box>& extents, Box& whole, std::vector<B
       }
     }
   }
-  if (Tiles(owned, whole))
+  if (vdls::BoxesTile(owned, whole))
   {
     return true;
   }
   // Disjoint point extents (pieces split by points, or ghost-marked duplicates removed).
   owned = extents;
-  if (Tiles(owned, whole))
+  if (vdls::BoxesTile(owned, whole))
   {
     return true;
   }
@@ -166,14 +98,14 @@ bool ComputeOwnership(const std::vector<Box>& extents, Box& whole, std::vector<B
   owned.assign(extents.size(), EmptyBox);
   for (size_t r = 0; r < extents.size(); ++r)
   {
-    if (!IsEmpty(extents[r]) && extents[r] != whole)
+    if (!vdls::IsEmptyBox(extents[r]) && extents[r] != whole)
     {
       return false;
     }
   }
   for (size_t r = 0; r < extents.size(); ++r)
   {
-    if (!IsEmpty(extents[r]))
+    if (!vdls::IsEmptyBox(extents[r]))
     {
       owned[r] = whole;
       break;
@@ -330,13 +262,13 @@ std::unique_ptr<vdls::HomoRegionSet> vtkPHomoRegionFilter::ComputeRegions(vtkIma
   vtkDataArray* scalars = nullptr;
   vdls::ScalarKind kind = vdls::ScalarKind::UInt8;
   bool ok = true;
-  if (!IsEmpty(extent))
+  if (!vdls::IsEmptyBox(extent))
   {
     ok = this->CheckRegionInput(input, scalars, kind);
   }
   constexpr int HeaderInts = 9;
-  const int header[HeaderInts] = { ok ? 1 : 0, IsEmpty(extent) ? 0 : 1, static_cast<int>(kind),
-    extent[0], extent[1], extent[2], extent[3], extent[4], extent[5] };
+  const int header[HeaderInts] = { ok ? 1 : 0, vdls::IsEmptyBox(extent) ? 0 : 1,
+    static_cast<int>(kind), extent[0], extent[1], extent[2], extent[3], extent[4], extent[5] };
   std::vector<int> headers(static_cast<size_t>(HeaderInts) * processes);
   controller->AllGather(header, headers.data(), HeaderInts);
 
@@ -400,7 +332,7 @@ std::unique_ptr<vdls::HomoRegionSet> vtkPHomoRegionFilter::ComputeRegions(vtkIma
   // The owned voxels as one contiguous x-fastest volume: the piece's own memory when the box
   // spans whole rows and slices of it, else a copy.
   const size_t valueSize = vdls::ScalarKindSize(kind);
-  const long long ownedVoxels = Volume(owned);
+  const long long ownedVoxels = vdls::BoxVoxels(owned);
   const void* ownedData = nullptr;
   std::vector<unsigned char> ownedCopy;
   int ownedDims[3] = { 0, 0, 0 };

@@ -87,8 +87,7 @@ const vdls::HomoRegionSet* vtkVDLSBackgroundRegions::Get(vtkImageData* input, bo
     {
       job.Filter->SetAbortExecute(1); // an older time step: finish soon, then start anew
     }
-    if (background &&
-      job.Finished.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    if (background && job.Finished.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     {
       return nullptr;
     }

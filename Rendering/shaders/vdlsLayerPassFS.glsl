@@ -594,6 +594,26 @@ vec4 sampleColor(float v, vec3 p, vec3 viewDir)
 }
 #endif
 
+#if VDLS_BLEND == VDLS_BLEND_COMPOSITE || VDLS_BLEND == VDLS_BLEND_ISOSURFACE
+// Front to back ("under"): sample colour c (not premultiplied) of layer k into acc, the
+// picked layer recorded; true when the ray is done (early ray termination).
+bool under(inout vec4 acc, vec4 c, int k, inout float pickLayer)
+{
+  acc += (1.0 - acc.a) * vec4(c.rgb * c.a, c.a);
+#if VDLS_RECORD
+  if (pickLayer < 0.0 && acc.a > VDLS_RECORD_ALPHA)
+  {
+    pickLayer = float(k);
+  }
+#endif
+#if VDLS_TERMINATION
+  return g_opacitySoFar + (1.0 - g_opacitySoFar) * acc.a >= u_terminationAlpha;
+#else
+  return false;
+#endif
+}
+#endif
+
 #if VDLS_PREINTEGRATE
 uniform sampler2D u_preIntegrated; // premultiplied RGBA of a segment over (front, back)
 uniform vec2 u_preIntegratedMap;   // 1D table coordinate -> the table's texture coordinate
@@ -763,19 +783,10 @@ vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout 
     {
       continue;
     }
-    acc += (1.0 - acc.a) * vec4(c.rgb * c.a, c.a);
-#if VDLS_RECORD
-    if (pickLayer < 0.0 && acc.a > VDLS_RECORD_ALPHA)
-    {
-      pickLayer = float(k);
-    }
-#endif
-#if VDLS_TERMINATION
-    if (g_opacitySoFar + (1.0 - g_opacitySoFar) * acc.a >= u_terminationAlpha)
+    if (under(acc, c, k, pickLayer))
     {
       break;
     }
-#endif
   }
 #endif
   return acc;
@@ -860,19 +871,10 @@ vec4 compositeSegment(Ray ray, vec3 viewDir, inout float evaluated, inout float 
 #if VDLS_BACK_TO_FRONT && VDLS_BLEND == VDLS_BLEND_COMPOSITE
     acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
 #else
-    acc += (1.0 - acc.a) * vec4(c.rgb * c.a, c.a);
-#if VDLS_RECORD
-    if (pickLayer < 0.0 && acc.a > VDLS_RECORD_ALPHA)
-    {
-      pickLayer = float(k);
-    }
-#endif
-#if VDLS_TERMINATION
-    if (g_opacitySoFar + (1.0 - g_opacitySoFar) * acc.a >= u_terminationAlpha)
+    if (under(acc, c, k, pickLayer))
     {
       break;
     }
-#endif
 #endif
   }
   return acc;
