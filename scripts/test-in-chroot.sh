@@ -47,10 +47,10 @@ debs="$dir.debs"
 
 # The first Debian archive URI this machine's apt uses (one-line or deb822 sources).
 mirror_of_this_machine() {
-  cat /etc/apt/sources.list /etc/apt/sources.list.d/*.list /etc/apt/sources.list.d/*.sources \
-    2>/dev/null | sed -n -E \
+  { cat /etc/apt/sources.list /etc/apt/sources.list.d/*.list /etc/apt/sources.list.d/*.sources \
+    2>/dev/null || true; } | sed -n -E \
     -e 's|^deb[[:space:]]+(\[[^]]*\][[:space:]]+)?([a-z]+://[^[:space:]]+/debian/?)[[:space:]].*|\2|p' \
-    -e 's|^URIs:[[:space:]]+([a-z]+://[^[:space:]]+/debian/?)([[:space:]].*)?$|\1|p' | head -n 1
+    -e 's|^URIs:[[:space:]]+([a-z]+://[^[:space:]]+/debian/?)([[:space:]].*)?$|\1|p' | awk 'NR == 1'
 }
 mirror=${VDLS_DEBIAN_MIRROR:-$(mirror_of_this_machine)}
 mirror=${mirror:-http://deb.debian.org/debian}
