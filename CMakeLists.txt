@@ -4,7 +4,7 @@ project(VDLS VERSION 0.1.0 LANGUAGES C CXX)
 
 # VDLS: View Dependent Layer Sampling volume ray casting for VTK and ParaView.
 # The modules build against any VTK found by find_package(VTK); by default the VTK that
-# ships inside Debian's ParaView 5.11 SDK.
+# ships inside Debian's ParaView SDK (5.11 on Debian 12, 5.13 on Debian 13).
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,36 +16,80 @@ endif ()
 include(GNUInstallDirs)
 include(CTest)
 
-set(_vdls_paraview_root "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/paraview-5.11")
-if (NOT CMAKE_LIBRARY_ARCHITECTURE)
-  set(_vdls_paraview_root "/usr/lib/x86_64-linux-gnu/cmake/paraview-5.11")
-endif ()
-if (NOT DEFINED VTK_DIR AND EXISTS "${_vdls_paraview_root}/vtk/vtk-config.cmake")
-  set(VTK_DIR "${_vdls_paraview_root}/vtk" CACHE PATH "VTK's CMake package directory")
-endif ()
-if (NOT DEFINED ParaView_DIR AND EXISTS "${_vdls_paraview_root}/ParaViewConfig.cmake")
-  set(ParaView_DIR "${_vdls_paraview_root}" CACHE PATH "ParaView's CMake package directory")
-endif ()
+include("${CMAKE_CURRENT_SOURCE_DIR}/cmake/vdlsParaViewSDK.cmake")
 
-# The modules' test dependencies must be found here too, or module generation fails.
+option(VDLS_WRAP_PYTHON "Build the Python package vdls" ON)
+option(VDLS_ENABLE_MPI
+  "Build VDLS::FiltersParallel (vtkPHomoRegionFilter, needs VTK::ParallelCore and VTK::mpi)" ON)
+
+# What the libraries need; the rest is asked for only when something uses it: MPI for
+# FiltersParallel, the test-only components for the module tests (vtk_module_scan needs
+# every TEST_DEPENDS module found, or the tests off).
 set(vdls_vtk_components
-  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
-  FiltersCore FiltersSources FiltersGeneral ImagingCore
-  IOImage IOLegacy IOXML
-  ParallelCore RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
-  InteractionStyle TestingCore TestingRendering
-  WrappingPythonCore mpi)
-find_package(VTK 9.1 REQUIRED COMPONENTS ${vdls_vtk_components} OPTIONAL_COMPONENTS Python)
+  CommonCore CommonDataModel CommonExecutionModel CommonMath
+  RenderingCore RenderingOpenGL2 RenderingVolume)
+set(vdls_vtk_build_components)
+set(vdls_vtk_optional_components)
+if (VDLS_WRAP_PYTHON)
+  list(APPEND vdls_vtk_build_components WrappingPythonCore)
+  list(APPEND vdls_vtk_optional_components Python)
+endif ()
+if (VDLS_ENABLE_MPI)
+  list(APPEND vdls_vtk_optional_components ParallelCore mpi)
+endif ()
+set(vdls_vtk_test_components
+  CommonTransforms FiltersCore FiltersSources ImagingCore IOImage InteractionStyle
+  RenderingVolumeOpenGL2 TestingCore TestingRendering)
+if (BUILD_TESTING)
+  list(APPEND vdls_vtk_optional_components ${vdls_vtk_test_components})
+endif ()
+find_package(VTK 9.1 REQUIRED COMPONENTS ${vdls_vtk_components} ${vdls_vtk_build_components}
+  OPTIONAL_COMPONENTS ${vdls_vtk_optional_components})
 find_package(glm REQUIRED)
 message(STATUS "VDLS: VTK ${VTK_VERSION} from ${VTK_DIR}")
 
+set(vdls_modules_requested VDLS::Filters VDLS::Rendering)
+set(vdls_module_dirs Filters Rendering)
+set(VDLS_HAVE_FILTERS_PARALLEL OFF)
+if (NOT VDLS_ENABLE_MPI)
+  message(STATUS "VDLS: VDLS_ENABLE_MPI is OFF: VDLS::FiltersParallel is not built")
+elseif (NOT TARGET VTK::ParallelCore OR NOT TARGET VTK::mpi)
+  message(STATUS "VDLS: this VTK has no VTK::ParallelCore or VTK::mpi (MPI not found?): "
+    "VDLS::FiltersParallel is not built")
+else ()
+  set(VDLS_HAVE_FILTERS_PARALLEL ON)
+  list(APPEND vdls_modules_requested VDLS::FiltersParallel)
+  list(APPEND vdls_module_dirs FiltersParallel)
+  # The installed package config (cmake/VDLSConfig.cmake.in) asks for vdls_vtk_components:
+  # what the installed libraries link.
+  list(APPEND vdls_vtk_components ParallelCore)
+endif ()
+
+set(vdls_module_tests "${BUILD_TESTING}")
+if (BUILD_TESTING)
+  set(_vdls_missing)
+  foreach (_vdls_component IN LISTS vdls_vtk_test_components)
+    if (NOT TARGET "VTK::${_vdls_component}")
+      list(APPEND _vdls_missing "${_vdls_component}")
+    endif ()
+  endforeach ()
+  if (_vdls_missing)
+    message(WARNING "VDLS: VTK lacks ${_vdls_missing}: the modules' tests are not built")
+    set(vdls_module_tests OFF)
+  endif ()
+endif ()
+
 set(_vdls_has_paraview OFF)
 find_package(ParaView QUIET COMPONENTS RemotingCore RemotingServerManager RemotingViews)
-if (ParaView_FOUND)
+if (ParaView_FOUND AND VDLS_HAVE_FILTERS_PARALLEL)
   set(_vdls_has_paraview ON)
 endif ()
-option(VDLS_BUILD_PLUGIN "Build the ParaView plugin" ${_vdls_has_paraview})
-option(VDLS_WRAP_PYTHON "Build the Python package vdls" ON)
+option(VDLS_BUILD_PLUGIN "Build the ParaView plugin (needs VDLS::FiltersParallel)"
+  ${_vdls_has_paraview})
+if (VDLS_BUILD_PLUGIN AND NOT VDLS_HAVE_FILTERS_PARALLEL)
+  message(FATAL_ERROR "VDLS: the ParaView plugin's filter is vtkPHomoRegionFilter: "
+    "VDLS_BUILD_PLUGIN needs VDLS::FiltersParallel (see above), or set it OFF")
+endif ()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
@@ -55,23 +99,26 @@ set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
 
 set(vdls_cmake_destination "${CMAKE_INSTALL_LIBDIR}/cmake/vdls")
-# Debian's /usr/bin/python3 searches <prefix>/lib/python3/dist-packages for /usr and /usr/local.
-set(VDLS_PYTHON_DESTINATION "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages"
-  CACHE STRING "Where the Python package vdls goes, relative to the prefix")
+# Debian's layout (the same on Debian 12 and 13): the build tree's and /usr's
+# lib/python3/dist-packages, whatever the multiarch libdir. Only a default: a value the user
+# gives (-DVDLS_PYTHON_DESTINATION=lib/python3.11/dist-packages for /usr/local) is kept.
+set(_vdls_python_destination "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages")
 if (CMAKE_INSTALL_LIBDIR MATCHES "^lib/")
-  set(VDLS_PYTHON_DESTINATION "lib/python3/dist-packages" CACHE STRING "" FORCE)
+  set(_vdls_python_destination "lib/python3/dist-packages")
 endif ()
+set(VDLS_PYTHON_DESTINATION "${_vdls_python_destination}"
+  CACHE STRING "Where the Python package vdls goes, relative to the prefix")
 
 set(BUILD_SHARED_LIBS ON)
 include("${CMAKE_CURRENT_SOURCE_DIR}/cmake/vdlsTesting.cmake")
 
-vtk_module_find_modules(vdls_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Filters"
-  "${CMAKE_CURRENT_SOURCE_DIR}/FiltersParallel" "${CMAKE_CURRENT_SOURCE_DIR}/Rendering")
+list(TRANSFORM vdls_module_dirs PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
+vtk_module_find_modules(vdls_module_files ${vdls_module_dirs})
 vtk_module_scan(
   MODULE_FILES        ${vdls_module_files}
-  REQUEST_MODULES     VDLS::Filters VDLS::FiltersParallel VDLS::Rendering
+  REQUEST_MODULES     ${vdls_modules_requested}
   PROVIDES_MODULES    vdls_modules
-  ENABLE_TESTS        "${BUILD_TESTING}")
+  ENABLE_TESTS        "${vdls_module_tests}")
 
 vtk_module_build(
   MODULES             ${vdls_modules}
@@ -82,6 +129,13 @@ vtk_module_build(
   VERSION             "${PROJECT_VERSION}"
   SOVERSION           "1"
   TEST_DIRECTORY_NAME "Testing")
+# The libraries export their public classes only (the headers' VDLS*_EXPORT macros); the
+# shader strings, the GL helpers and the pure geometry stay inside.
+foreach (_vdls_module IN LISTS vdls_modules)
+  vtk_module_set_properties("${_vdls_module}"
+    CXX_VISIBILITY_PRESET    hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+endforeach ()
 
 if (VDLS_WRAP_PYTHON)
   vtk_module_wrap_python(
@@ -108,7 +162,7 @@ if (VDLS_BUILD_PLUGIN)
     PLUGINS               ${vdls_plugins}
     RUNTIME_DESTINATION   "${CMAKE_INSTALL_BINDIR}"
     LIBRARY_DESTINATION   "${CMAKE_INSTALL_LIBDIR}"
-    LIBRARY_SUBDIRECTORY  "paraview-5.11/plugins"
+    LIBRARY_SUBDIRECTORY  "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins"
     TARGET                vdls_plugin_targets)
 endif ()
 

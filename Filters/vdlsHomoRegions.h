@@ -29,6 +29,10 @@
 #ifndef vdlsHomoRegions_h
 #define vdlsHomoRegions_h
 
+#ifndef VDLSFILTERS_EXPORT     // Defined empty by the core's own test, built without VTK.
+#include "VDLSFiltersModule.h" // For export macro
+#endif
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -59,10 +63,10 @@ enum class ScalarKind
 };
 
 /** Size in bytes of one value of @p kind. */
-std::size_t ScalarKindSize(ScalarKind kind);
+VDLSFILTERS_EXPORT std::size_t ScalarKindSize(ScalarKind kind);
 
 /** True for the eight integer kinds, false for Float32 and Float64. */
-bool IsIntegerKind(ScalarKind kind);
+VDLSFILTERS_EXPORT bool IsIntegerKind(ScalarKind kind);
 
 /** Outcome of ComputeHomoRegions(). */
 enum class HomoRegionStatus
@@ -125,7 +129,7 @@ struct HomoRegionOptions
  * Region order is deterministic: regions are numbered by their first voxel in x-fastest scan
  * order. Bucket boxes are numbered by increasing bucket.
  */
-struct HomoRegionSet
+struct VDLSFILTERS_EXPORT HomoRegionSet
 {
   HomoRegionStatus Status = HomoRegionStatus::Success;
   std::string ErrorMessage; ///< Empty unless Status is InvalidInput.
@@ -202,8 +206,8 @@ struct HomoRegionSet
  * @param options bucketing, optional label output, progress and abort callbacks
  * @return the regions; check Status first.
  */
-HomoRegionSet ComputeHomoRegions(ScalarKind kind, const void* scalars, const int dims[3],
-  const int origin[3], const HomoRegionOptions& options = HomoRegionOptions());
+VDLSFILTERS_EXPORT HomoRegionSet ComputeHomoRegions(ScalarKind kind, const void* scalars,
+  const int dims[3], const int origin[3], const HomoRegionOptions& options = HomoRegionOptions());
 
 /**
  * One box per non-empty bucket: the bounding box of the union of the bucket's regions, their
@@ -212,7 +216,7 @@ HomoRegionSet ComputeHomoRegions(ScalarKind kind, const void* scalars, const int
  * HomoRegionSet whose "regions" are these bucket boxes; they are neither connected nor disjoint.
  * It can be passed to the visibility and box queries below like a region set.
  */
-HomoRegionSet ComputeBucketBoxes(const HomoRegionSet& regions);
+VDLSFILTERS_EXPORT HomoRegionSet ComputeBucketBoxes(const HomoRegionSet& regions);
 
 /** Opacity transfer function: scalar value -> opacity; any value > 0 counts as visible. */
 using OpacityFunction = std::function<double(double)>;
@@ -237,7 +241,7 @@ using OpacityFunction = std::function<double(double)>;
  *
  * @param samplesPerBucket grid intervals per bucket width, clamped to [1, 4096]; default 16
  */
-std::vector<std::uint8_t> ComputeVisibleRegions(
+VDLSFILTERS_EXPORT std::vector<std::uint8_t> ComputeVisibleRegions(
   const HomoRegionSet& regions, const OpacityFunction& opacity, int samplesPerBucket = 16);
 
 /**
@@ -247,7 +251,7 @@ std::vector<std::uint8_t> ComputeVisibleRegions(
  * range for the first and last bucket, and clipped to DataRange. Buckets whose interval lies
  * outside DataRange come out 0 (no voxel can be in them); other buckets may be 1 without data.
  */
-std::vector<std::uint8_t> ComputeVisibleBuckets(
+VDLSFILTERS_EXPORT std::vector<std::uint8_t> ComputeVisibleBuckets(
   const HomoRegionSet& regions, const OpacityFunction& opacity, int samplesPerBucket = 16);
 
 /**
@@ -256,7 +260,7 @@ std::vector<std::uint8_t> ComputeVisibleBuckets(
  * Coarser than ComputeVisibleRegions() (a bucket is visible when any part of it is), never less
  * conservative than the bucket vector it is given.
  */
-std::vector<std::uint8_t> VisibleRegionsFromBuckets(
+VDLSFILTERS_EXPORT std::vector<std::uint8_t> VisibleRegionsFromBuckets(
   const HomoRegionSet& regions, const std::vector<std::uint8_t>& bucketVisible);
 
 /** Result of ComputeVisibleBoxes(). */
@@ -295,7 +299,7 @@ struct VisibleBoxSet
  *                      count as visible
  * @param maxBoxes      box budget; values below 1 are treated as 1
  */
-VisibleBoxSet ComputeVisibleBoxes(
+VDLSFILTERS_EXPORT VisibleBoxSet ComputeVisibleBoxes(
   const HomoRegionSet& regions, const std::vector<std::uint8_t>& regionVisible, int maxBoxes = 512);
 
 } // namespace vdls

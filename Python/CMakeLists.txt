@@ -9,6 +9,10 @@ set(vdls_python_files
   scenes.py
   volumefiles.py)
 
+set(VDLS_PYTHON_HAS_FILTERS_PARALLEL False)
+if (VDLS_HAVE_FILTERS_PARALLEL)
+  set(VDLS_PYTHON_HAS_FILTERS_PARALLEL True)
+endif ()
 set(_vdls_py_dir "${CMAKE_BINARY_DIR}/${VDLS_PYTHON_DESTINATION}/vdls")
 set(_vdls_py_outputs)
 foreach (f IN LISTS vdls_python_files)

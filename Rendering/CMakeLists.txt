@@ -3,7 +3,7 @@ set(classes
   vtkVDLSTransferFunctionTable
   vtkVDLSVolumeMapper)
 
-# GL helpers of the mapper: not wrapped, not installed.
+# GL helpers of the mapper: not wrapped, not installed, not exported.
 set(private_classes
   vdlsFloatTexture
   vdlsUnhonouredSettings
@@ -16,8 +16,9 @@ set(private_classes
   vtkVDLSRaySetupPass
   vtkVDLSVolumeTexture)
 
-# Pure geometry (GLM, no GL), unit-tested on its own.
-set(nowrap_classes
+# Pure geometry (GLM, no GL): private like the GL helpers; its test compiles these sources
+# itself (Testing/Cxx).
+set(pure_classes
   vdlsBrickMap
   vdlsGradientAtlas
   vdlsRayFrame
@@ -46,8 +47,13 @@ endforeach ()
 
 vtk_module_add_module(VDLS::Rendering
   CLASSES         ${classes}
-  PRIVATE_CLASSES ${private_classes}
-  NOWRAP_CLASSES  ${nowrap_classes}
+  PRIVATE_CLASSES ${private_classes} ${pure_classes}
   SOURCES         ${shader_sources}
   PRIVATE_HEADERS ${shader_headers})
-vtk_module_link(VDLS::Rendering PRIVATE glm::glm)
+
+# GLM as the pure geometry expects it (value-initialised vectors and matrices), for the
+# library and for the tests that compile the pure sources.
+add_library(vdls_glm INTERFACE)
+target_link_libraries(vdls_glm INTERFACE glm::glm)
+target_compile_definitions(vdls_glm INTERFACE GLM_FORCE_CTOR_INIT)
+vtk_module_link(VDLS::Rendering PRIVATE vdls_glm)

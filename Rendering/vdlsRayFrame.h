@@ -15,7 +15,6 @@
 
 #include <array> // For boxes
 
-#define GLM_FORCE_CTOR_INIT
 #include <glm/glm.hpp> // For matrices
 
 namespace vdls

@@ -26,7 +26,6 @@
 #include <string> // For errors
 #include <vector> // For planes
 
-#define GLM_FORCE_CTOR_INIT
 #include <glm/glm.hpp> // For matrices
 
 namespace vdls

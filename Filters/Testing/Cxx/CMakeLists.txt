@@ -9,5 +9,6 @@ add_executable(vdlsHomoRegionsCoreTest
   vdlsHomoRegionsCoreTest.cxx
   "${CMAKE_CURRENT_SOURCE_DIR}/../../vdlsHomoRegions.cxx")
 target_include_directories(vdlsHomoRegionsCoreTest PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../..")
+target_compile_definitions(vdlsHomoRegionsCoreTest PRIVATE VDLSFILTERS_EXPORT=)
 add_test(NAME VDLSFilters-vdlsHomoRegionsCoreTest COMMAND vdlsHomoRegionsCoreTest)
 set_tests_properties(VDLSFilters-vdlsHomoRegionsCoreTest PROPERTIES TIMEOUT 300)

@@ -5,7 +5,15 @@ vtk_add_test_cxx(VDLSRenderingCxxTests tests
   TestVDLSPureAlgorithms.cxx,NO_VALID)
 vtk_test_cxx_executable(VDLSRenderingCxxTests tests
   RENDERING_FACTORY)
-target_link_libraries(VDLSRenderingCxxTests PRIVATE glm::glm)
+# The pure geometry is private to the library (hidden symbols): its test builds it from
+# its own sources.
+set(_vdls_pure_sources)
+foreach (_vdls_pure IN ITEMS vdlsBrickMap vdlsGradientAtlas vdlsRayFrame vdlsReduction
+    vdlsScreenQuadtree vdlsVolumeClip)
+  list(APPEND _vdls_pure_sources "${CMAKE_CURRENT_SOURCE_DIR}/../../${_vdls_pure}.cxx")
+endforeach ()
+target_sources(VDLSRenderingCxxTests PRIVATE ${_vdls_pure_sources})
+target_link_libraries(VDLSRenderingCxxTests PRIVATE vdls_glm)
 
 # TestVDLSOSMesa: the VDLS mapper rendered in an OSMesa context with no X server must match
 # the same scene rendered under X. VTK 9.2 loads GL through GLEW's GLX build, so the OSMesa
