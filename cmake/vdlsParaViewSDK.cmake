@@ -26,3 +26,63 @@ if (_vdls_paraview_root)
     set(ParaView_DIR "${_vdls_paraview_root}" CACHE PATH "ParaView's CMake package directory")
   endif ()
 endif ()
+
+# Debian 13's paraview-dev (5.13.2+dfsg-3) exports VTK's and ParaView's Python extension
+# modules under their plain names (vtkmodules/vtkCommonCore.so) while python3-paraview
+# installs them under their ABI-tagged names (vtkCommonCore.cpython-313-x86_64-linux-gnu.so),
+# so find_package(VTK) stops with "The imported target ... references the file ... but this
+# file does not exist". Debian 12's names match. Where every missing file has one
+# ABI-tagged twin, this loads a copy of the export set that names the twins, before
+# find_package: the export file itself then finds its targets defined and returns. Otherwise
+# (a fixed Debian, another VTK) it does nothing.
+function (_vdls_import_renamed_python_modules targets_file)
+  get_filename_component(dir "${targets_file}" DIRECTORY)
+  get_filename_component(name "${targets_file}" NAME_WE)
+  string(REGEX REPLACE "/lib/.*$" "" prefix "${dir}")
+  set(out "${CMAKE_BINARY_DIR}/CMakeFiles/vdls-python-targets/${name}")
+  file(REMOVE_RECURSE "${out}")
+  set(renamed OFF)
+  file(GLOB configs "${dir}/${name}-*.cmake")
+  foreach (config IN LISTS configs)
+    file(READ "${config}" text)
+    string(REGEX MATCHALL "\\\${_IMPORT_PREFIX}/[^\"]*\\.so\"" paths "${text}")
+    list(REMOVE_DUPLICATES paths)
+    foreach (path IN LISTS paths)
+      string(REGEX REPLACE "^\\\${_IMPORT_PREFIX}(.*)\"$" "${prefix}\\1" file "${path}")
+      if (NOT EXISTS "${file}")
+        string(REGEX REPLACE "\\.so$" "" stem "${file}")
+        file(GLOB twin "${stem}.cpython-*.so")
+        list(LENGTH twin count)
+        if (NOT count EQUAL 1)
+          return () # not the rename this works around
+        endif ()
+        string(LENGTH "${prefix}" prefix_length)
+        string(SUBSTRING "${twin}" ${prefix_length} -1 twin_relative)
+        string(REPLACE "${path}" "\${_IMPORT_PREFIX}${twin_relative}\"" text "${text}")
+        set(renamed ON)
+      endif ()
+    endforeach ()
+    get_filename_component(config_name "${config}" NAME)
+    file(WRITE "${out}/${config_name}" "${text}")
+  endforeach ()
+  if (NOT renamed)
+    return ()
+  endif ()
+  message(STATUS "VDLS: ${name}.cmake names Python modules by names they are not installed "
+    "under (Debian 13's paraview-dev): loading it with the installed names")
+  file(READ "${targets_file}" main)
+  string(REPLACE "\"\${CMAKE_CURRENT_LIST_FILE}\" PATH" "\"${targets_file}\" PATH" main "${main}")
+  string(REPLACE "\"\${CMAKE_CURRENT_LIST_DIR}/${name}-*.cmake\""
+    "\"${out}/${name}-*.cmake\"" main "${main}")
+  file(WRITE "${out}/${name}.cmake" "${main}")
+  include("${out}/${name}.cmake")
+endfunction ()
+
+if (_vdls_paraview_root)
+  foreach (_vdls_targets IN ITEMS vtk/VTKPython-targets.cmake ParaViewPython-targets.cmake
+      ParaViewPythonIncubator-targets.cmake)
+    if (EXISTS "${_vdls_paraview_root}/${_vdls_targets}")
+      _vdls_import_renamed_python_modules("${_vdls_paraview_root}/${_vdls_targets}")
+    endif ()
+  endforeach ()
+endif ()

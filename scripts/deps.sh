@@ -2,11 +2,23 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Installs the Debian packages VDLS needs, if any is missing. Root installs them; anyone else
 # gets the sudo line to run. Sourced by setup.sh and test.sh; safe to run on its own.
+# The same names on Debian 12 "bookworm" (ParaView 5.11, VTK 9.2, Python 3.11) and Debian 13
+# "trixie" (ParaView 5.13, VTK 9.3, Python 3.13); the release is read from /etc/os-release.
 set -euo pipefail
+
+release=$(. /etc/os-release 2>/dev/null && echo "${VERSION_CODENAME:-}")
+case "$release" in
+  bookworm | trixie) ;;
+  *) echo "vdls: Debian ${release:-(unknown release)} is not bookworm or trixie;" \
+    "trying the package names those two share" ;;
+esac
 
 vdls_packages=(
   cmake ninja-build g++ git
   paraview-dev python3-paraview libopenmpi-dev
+  # VTK's CMake package asks for Python's development files (trixie's paraview-dev does not
+  # pull them in).
+  python3-dev
   libglm-dev libeigen3-dev
   # What ParaView's CMake package looks for but paraview-dev does not pull in:
   libdouble-conversion-dev liblz4-dev liblzma-dev libexpat1-dev libpng-dev libjpeg-dev
