@@ -175,7 +175,10 @@ configure_package_config_file(cmake/VDLSConfig.cmake.in
 write_basic_package_version_file(
   "${CMAKE_BINARY_DIR}/${vdls_cmake_destination}/VDLSConfigVersion.cmake"
   VERSION "${PROJECT_VERSION}" COMPATIBILITY SameMajorVersion)
+configure_file(cmake/vdlsParaViewSDK.cmake
+  "${CMAKE_BINARY_DIR}/${vdls_cmake_destination}/vdlsParaViewSDK.cmake" COPYONLY)
 install(FILES
+  "${CMAKE_BINARY_DIR}/${vdls_cmake_destination}/vdlsParaViewSDK.cmake"
   "${CMAKE_BINARY_DIR}/${vdls_cmake_destination}/VDLSConfig.cmake"
   "${CMAKE_BINARY_DIR}/${vdls_cmake_destination}/VDLSConfigVersion.cmake"
   DESTINATION "${vdls_cmake_destination}")

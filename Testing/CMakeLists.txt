@@ -41,12 +41,23 @@ add_test(NAME vdls.TestInstall
     -P "${CMAKE_CURRENT_SOURCE_DIR}/Install/RunInstallTest.cmake")
 set_tests_properties(vdls.TestInstall PROPERTIES TIMEOUT 600 RUN_SERIAL ON)
 
-# The project's own sources must match .clang-format (VTK's style).
-find_program(VDLS_CLANG_FORMAT NAMES clang-format clang-format-14)
+# The project's own sources must match .clang-format (VTK's style) as clang-format 14 (Debian
+# 12's) formats them: other versions format some constructs differently (Debian 13's 19 does),
+# so with another version the check reports itself skipped and why.
+set(VDLS_CLANG_FORMAT_MAJOR 14)
+find_program(VDLS_CLANG_FORMAT NAMES clang-format-${VDLS_CLANG_FORMAT_MAJOR} clang-format)
 if (VDLS_CLANG_FORMAT)
-  add_test(NAME vdls.TestClangFormat
-    COMMAND "${CMAKE_COMMAND}"
-      -DCLANG_FORMAT=${VDLS_CLANG_FORMAT}
-      -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-      -P "${CMAKE_CURRENT_SOURCE_DIR}/CMake/CheckFormat.cmake")
+  execute_process(COMMAND "${VDLS_CLANG_FORMAT}" --version
+    OUTPUT_VARIABLE _vdls_clang_format_version OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if (_vdls_clang_format_version MATCHES "version ${VDLS_CLANG_FORMAT_MAJOR}\\.")
+    add_test(NAME vdls.TestClangFormat
+      COMMAND "${CMAKE_COMMAND}"
+        -DCLANG_FORMAT=${VDLS_CLANG_FORMAT}
+        -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+        -P "${CMAKE_CURRENT_SOURCE_DIR}/CMake/CheckFormat.cmake")
+  else ()
+    add_test(NAME vdls.TestClangFormat
+      COMMAND sh -c "echo 'skipped: the sources are formatted with clang-format ${VDLS_CLANG_FORMAT_MAJOR}; found ${_vdls_clang_format_version}'; exit 77")
+    set_tests_properties(vdls.TestClangFormat PROPERTIES SKIP_RETURN_CODE 77)
+  endif ()
 endif ()

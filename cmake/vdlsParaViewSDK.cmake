@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Where Debian's ParaView SDK is: ParaView 5.11 with its VTK 9.2 on Debian 12, ParaView 5.13
-# with its VTK 9.3 on Debian 13. The one CMake file that knows which releases exist; the C++
-# side of the differences is Rendering/vdlsVTKCompat.h. Included before find_package(VTK).
+# with its VTK 9.3 on Debian 13. The one CMake file that knows which releases exist.
+# Included before find_package(VTK), by the build and by the installed VDLSConfig.cmake.
 #
 # Sets VTK_DIR and ParaView_DIR (cache) to the newest Debian ParaView SDK found, unless the
 # user set them (another VTK: -DVTK_DIR=...). Debian's VTK is ParaView's own one: its
@@ -78,11 +78,10 @@ function (_vdls_import_renamed_python_modules targets_file)
   include("${out}/${name}.cmake")
 endfunction ()
 
-if (_vdls_paraview_root)
-  foreach (_vdls_targets IN ITEMS vtk/VTKPython-targets.cmake ParaViewPython-targets.cmake
-      ParaViewPythonIncubator-targets.cmake)
-    if (EXISTS "${_vdls_paraview_root}/${_vdls_targets}")
-      _vdls_import_renamed_python_modules("${_vdls_paraview_root}/${_vdls_targets}")
-    endif ()
-  endforeach ()
-endif ()
+foreach (_vdls_targets IN ITEMS "${VTK_DIR}/VTKPython-targets.cmake"
+    "${ParaView_DIR}/ParaViewPython-targets.cmake"
+    "${ParaView_DIR}/ParaViewPythonIncubator-targets.cmake")
+  if (IS_ABSOLUTE "${_vdls_targets}" AND EXISTS "${_vdls_targets}")
+    _vdls_import_renamed_python_modules("${_vdls_targets}")
+  endif ()
+endforeach ()
