@@ -49,7 +49,7 @@ vtk_module_add_module(VDLS::Rendering
   CLASSES         ${classes}
   PRIVATE_CLASSES ${private_classes} ${pure_classes}
   SOURCES         ${shader_sources}
-  PRIVATE_HEADERS ${shader_headers})
+  PRIVATE_HEADERS ${shader_headers} vdlsVTKCompat.h)
 
 # GLM as the pure geometry expects it (value-initialised vectors and matrices), for the
 # library and for the tests that compile the pure sources.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkVDLSTransferFunctionTable.h"
 
+#include "vdlsVTKCompat.h"
+
 #include "vtkColorTransferFunction.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
@@ -60,8 +62,9 @@ bool vtkVDLSTransferFunctionTable::Build(vtkColorTransferFunction* color,
     {
       color->GetColor(std::min(colorRange[1], std::max(colorRange[0], v)), rgb);
     }
-    double a =
-      opacity ? opacity->GetValue(std::min(opacityRange[1], std::max(opacityRange[0], v))) : 1.0;
+    double a = opacity
+      ? vdls::PiecewiseValue(opacity, std::min(opacityRange[1], std::max(opacityRange[0], v)))
+      : 1.0;
     if (correction == Exponential)
     {
       a = CorrectOpacity(a, sampleDistance, unitDistance);

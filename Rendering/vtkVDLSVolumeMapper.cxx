@@ -8,6 +8,7 @@
 #include "vdlsReduction.h"
 #include "vdlsScreenQuadtree.h"
 #include "vdlsUnhonouredSettings.h"
+#include "vdlsVTKCompat.h"
 #include "vdlsVolumeClip.h"
 #include "vtkVDLSGradientAtlasTexture.h"
 #include "vtkVDLSImageTarget.h"
@@ -655,7 +656,8 @@ bool vtkVDLSVolumeMapper::UpdateTables(
     std::vector<float> go(4 * 1024, 1.0f);
     for (int e = 0; e < 1024; ++e)
     {
-      go[4 * e] = static_cast<float>(gradient->GetValue(gr[0] + (gr[1] - gr[0]) * e / 1023.0));
+      go[4 * e] =
+        static_cast<float>(vdls::PiecewiseValue(gradient, gr[0] + (gr[1] - gr[0]) * e / 1023.0));
     }
     UploadTable(this->GradientOpacityTable, context, go, linear, 0);
   }
@@ -715,7 +717,7 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(
     [&](double v)
     {
       const double x = std::min(range[1], std::max(range[0], v * valueScale[0] + valueScale[1]));
-      return opacity ? opacity->GetValue(x) : 1.0;
+      return opacity ? vdls::PiecewiseValue(opacity, x) : 1.0;
     });
   const vdls::VisibleBoxSet boxes =
     vdls::ComputeVisibleBoxes(*regions, visible, this->SpaceLeapingBoxBudget);

@@ -237,7 +237,8 @@ for sizes in ("100000 100000 100000", "-16 16 16", "16 16 x"):
     hand_written("h.slc", (slc_head % (0, 0, 0, 0)).replace("0 0 0 8", sizes + " 8")
                  + "\1" * 12 + "\0" * 4096)
 nifti = bytearray(read_bytes("plain.nii"))
-for dim in ((3, 100000, 100000, 100000), (3, -20, 18, 16), (3, 20, 18, 0), (9, 20, 18, 16)):
+# NIfTI-1 dims are int16: 32767 is the largest (numpy 2 refuses 100000; numpy 1 wrapped it).
+for dim in ((3, 32767, 32767, 32767), (3, -20, 18, 16), (3, 20, 18, 0), (9, 20, 18, 16)):
     patched = bytearray(nifti)
     patched[40:48] = np.array(dim, "<i2").tobytes()
     hand_written("h.nii", bytes(patched))

@@ -2,7 +2,8 @@
 vtk_add_test_cxx(VDLSRenderingCxxTests tests
   TestVTKVolumeBaseline.cxx
   TestVDLSTransferFunctionTable.cxx,NO_VALID
-  TestVDLSPureAlgorithms.cxx,NO_VALID)
+  TestVDLSPureAlgorithms.cxx,NO_VALID
+  TestVDLSVTKCompat.cxx,NO_VALID)
 vtk_test_cxx_executable(VDLSRenderingCxxTests tests
   RENDERING_FACTORY)
 # The pure geometry is private to the library (hidden symbols): its test builds it from
