@@ -41,6 +41,15 @@ add_test(NAME vdls.TestInstall
     -P "${CMAKE_CURRENT_SOURCE_DIR}/Install/RunInstallTest.cmake")
 set_tests_properties(vdls.TestInstall PROPERTIES TIMEOUT 600 RUN_SERIAL ON)
 
+# Debian 13's VTK/ParaView Python export sets and cmake/vdlsParaViewSDK.cmake's fix-up for
+# them, on a fixture of that layout: checked on any release.
+add_test(NAME vdls.TestPythonTargetsFixup
+  COMMAND "${CMAKE_COMMAND}"
+    -S "${CMAKE_CURRENT_SOURCE_DIR}/CMake/PythonTargetsFixup"
+    -B "${VDLS_TEST_OUTPUT_DIR}/PythonTargetsFixup"
+    "-DVDLS_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+set_tests_properties(vdls.TestPythonTargetsFixup PROPERTIES TIMEOUT 60)
+
 # The project's own sources must match .clang-format (VTK's style) as clang-format 14 (Debian
 # 12's) formats them: other versions format some constructs differently (Debian 13's 19 does),
 # so with another version the check reports itself skipped and why.
