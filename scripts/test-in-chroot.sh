@@ -95,7 +95,9 @@ else
   rm -rf "$dir"
   mkdir -p "$dir" "$debs"
   echo "vdls: debootstrap --variant=minbase $release"
-  debootstrap --variant=minbase --include=ca-certificates "$release" "$dir" "$mirror"
+  mkdir -p "$debs/debootstrap"
+  debootstrap --variant=minbase --include=ca-certificates --cache-dir="$debs/debootstrap" \
+    "$release" "$dir" "$mirror"
   {
     echo "deb $mirror $release main"
     echo "deb $mirror $release-updates main"
