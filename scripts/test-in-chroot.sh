@@ -119,15 +119,27 @@ rm -rf "$dir/root/vdls"
 git clone -q --no-hardlinks "$root" "$dir/root/vdls"
 git -C "$dir/root/vdls" checkout -q --detach "$head_sha"
 
+# The README's two Quick start commands, each timed.
+quick_start='cd /root/vdls
+t0=$(date +%s)
+./scripts/setup.sh || exit $?
+t1=$(date +%s)
+echo "vdls: ./scripts/setup.sh took $((t1 - t0)) s"
+./scripts/test.sh
+status=$?
+echo "vdls: ./scripts/test.sh took $(($(date +%s) - t1)) s"
+exit $status'
 step=$(date +%s)
 echo "vdls: chroot: ./scripts/setup.sh && ./scripts/test.sh"
 status=0
 chroot "$dir" /usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb \
   PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-  bash -c 'cd /root/vdls && ./scripts/setup.sh && ./scripts/test.sh' || status=$?
+  bash -c "$quick_start" || status=$?
 end=$(date +%s)
 os=$(. "$dir/etc/os-release" && echo "$PRETTY_NAME")
-pv=$(chroot "$dir" dpkg-query -W -f='${Version}' paraview-dev 2>/dev/null || echo none)
-echo "vdls: $release ($os, paraview-dev $pv): exit status $status;" \
+version_of() { chroot "$dir" dpkg-query -W -f='${Version}' "$1" 2>/dev/null || echo none; }
+echo "vdls: $release ($os; paraview-dev $(version_of paraview-dev), python3" \
+  "$(version_of python3), g++ $(version_of g++), cmake $(version_of cmake), Mesa" \
+  "$(version_of libgl1-mesa-dri)): exit status $status;" \
   "Quick start $((end - step)) s, whole run $((end - start)) s"
 exit "$status"
