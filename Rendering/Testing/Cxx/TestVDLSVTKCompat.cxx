@@ -15,8 +15,8 @@ int failures = 0;
 
 void Check(bool ok, const char* what, double got, double expected)
 {
-  std::cout << (ok ? "  ok      " : "  FAILED  ") << what << ": " << got << " (VTK 9.2: "
-            << expected << ")\n";
+  std::cout << (ok ? "  ok      " : "  FAILED  ") << what << ": " << got
+            << " (VTK 9.2: " << expected << ")\n";
   failures += ok ? 0 : 1;
 }
 }
