@@ -3,6 +3,7 @@
 
 #include "vdlsFloatTexture.h"
 #include "vdlsPreIntegration.h"
+#include "vdlsVTKCompat.h"
 #include "vtkVDLSTransferFunctionTable.h"
 
 #include "vtkColorTransferFunction.h"
@@ -349,7 +350,7 @@ bool vtkVDLSClassification::BuildRows(vtkOpenGLRenderWindow* context, const Requ
     for (int e = 0; f && e < gw; ++e)
     {
       go[4 * (i * gw + e)] =
-        static_cast<float>(f->GetValue(gr[0] + (gr[1] - gr[0]) * e / (gw - 1.0)));
+        static_cast<float>(vdls::PiecewiseValue(f, gr[0] + (gr[1] - gr[0]) * e / (gw - 1.0)));
     }
   }
   this->GradientOpacityTable =
@@ -432,7 +433,7 @@ bool vtkVDLSClassification::BuildLabels(vtkOpenGLRenderWindow* context, const Re
     for (int e = 0; f && e < gw; ++e)
     {
       go[static_cast<size_t>(label) * gw + e] =
-        static_cast<float>(f->GetValue(top * e / (gw - 1.0)));
+        static_cast<float>(vdls::PiecewiseValue(f, top * e / (gw - 1.0)));
     }
   }
   this->LabelGradientTable =
@@ -549,8 +550,9 @@ bool vtkVDLSClassification::BuildPreIntegrated(vtkOpenGLRenderWindow* context, c
     {
       color->GetColor(std::min(colorRange[1], std::max(colorRange[0], v)), out);
     }
-    out[3] =
-      opacity ? opacity->GetValue(std::min(opacityRange[1], std::max(opacityRange[0], v))) : 1.0;
+    out[3] = opacity
+      ? vdls::PiecewiseValue(opacity, std::min(opacityRange[1], std::max(opacityRange[0], v)))
+      : 1.0;
   }
   std::vector<float> table;
   if (!pre.Build(rgba, table))

@@ -8,6 +8,7 @@
 #include "vdlsReduction.h"
 #include "vdlsScreenQuadtree.h"
 #include "vdlsUnhonouredSettings.h"
+#include "vdlsVTKCompat.h"
 #include "vdlsVolumeClip.h"
 #include "vtkVDLSBackgroundRegions.h"
 #include "vtkVDLSClassification.h"
@@ -800,7 +801,7 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(vtkVolume* vol, const Frame& f, boo
         return this->Classification->MaxOpacity(0, v * valueScale[0] + valueScale[1]);
       }
       const double x = std::min(range[1], std::max(range[0], v * valueScale[0] + valueScale[1]));
-      return opacity ? opacity->GetValue(x) : 1.0;
+      return opacity ? vdls::PiecewiseValue(opacity, x) : 1.0;
     });
   const vdls::VisibleBoxSet boxes =
     vdls::ComputeVisibleBoxes(*regions, visible, this->SpaceLeapingBoxBudget);
