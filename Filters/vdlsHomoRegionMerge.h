@@ -63,15 +63,15 @@ struct HomoRegionPiece
  * axis a spans the two other axes b < c, b varying fastest (for the z faces: an xy-slice of the
  * box, x fastest). Fills the offset and the number of labels of each face and returns the total.
  */
-std::int64_t HomoRegionFaceLayout(const std::array<int, 6>& box, const std::array<int, 6>& whole,
-  std::int64_t offset[6], std::int64_t size[6]);
+VDLSFILTERS_EXPORT std::int64_t HomoRegionFaceLayout(const std::array<int, 6>& box,
+  const std::array<int, 6>& whole, std::int64_t offset[6], std::int64_t size[6]);
 
 /**
  * Fills FirstVoxel and FaceLabels of @p piece from @p labels, the label volume of its box (its
  * LabelOutput of ComputeHomoRegions(): x fastest over the box, -1 for non-finite voxels).
  * Box and Regions must be set.
  */
-void MakeHomoRegionPiece(
+VDLSFILTERS_EXPORT void MakeHomoRegionPiece(
   HomoRegionPiece& piece, const std::array<int, 6>& whole, const std::int32_t* labels);
 
 /**
@@ -91,8 +91,8 @@ void MakeHomoRegionPiece(
  * O(pieces^2) to find the touching faces, and a sort by first voxel only where the pieces' order
  * does not already give it (z-slabs in increasing z need none).
  */
-HomoRegionSet MergeHomoRegionPieces(std::vector<HomoRegionPiece> pieces, HomoRegionSet header,
-  std::vector<std::int64_t>* mergedIds = nullptr);
+VDLSFILTERS_EXPORT HomoRegionSet MergeHomoRegionPieces(std::vector<HomoRegionPiece> pieces,
+  HomoRegionSet header, std::vector<std::int64_t>* mergedIds = nullptr);
 
 } // namespace vdls
 

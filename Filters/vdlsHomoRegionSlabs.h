@@ -39,8 +39,8 @@ namespace vdls
  *                        thread. One slab (or a volume too small to be worth splitting: under
  *                        2^16 voxels when numberOfSlabs is 0) is ComputeHomoRegions() itself.
  */
-HomoRegionSet ComputeHomoRegionsInSlabs(ScalarKind kind, const void* scalars, const int dims[3],
-  const int origin[3], const HomoRegionOptions& options, int numberOfThreads,
+VDLSFILTERS_EXPORT HomoRegionSet ComputeHomoRegionsInSlabs(ScalarKind kind, const void* scalars,
+  const int dims[3], const int origin[3], const HomoRegionOptions& options, int numberOfThreads,
   int numberOfSlabs = 0);
 
 } // namespace vdls

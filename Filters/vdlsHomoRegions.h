@@ -230,7 +230,7 @@ VDLSFILTERS_EXPORT HomoRegionSet ComputeHomoRegions(ScalarKind kind, const void*
  * (and leaves @p range alone) when no value is finite. Adds the number of non-finite values to
  * @p nonFinite when it is non-null.
  */
-bool ComputeFiniteRange(ScalarKind kind, const void* values, std::size_t count,
+VDLSFILTERS_EXPORT bool ComputeFiniteRange(ScalarKind kind, const void* values, std::size_t count,
   std::array<double, 2>& range, std::int64_t* nonFinite = nullptr);
 
 /**

@@ -22,5 +22,6 @@ add_executable(vdlsHomoRegionMergeTest
   "${CMAKE_CURRENT_SOURCE_DIR}/../../vdlsHomoRegionSlabs.cxx")
 target_include_directories(vdlsHomoRegionMergeTest PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../..")
 target_link_libraries(vdlsHomoRegionMergeTest PRIVATE Threads::Threads)
+target_compile_definitions(vdlsHomoRegionMergeTest PRIVATE VDLSFILTERS_EXPORT=)
 add_test(NAME VDLSFilters-vdlsHomoRegionMergeTest COMMAND vdlsHomoRegionMergeTest)
 set_tests_properties(VDLSFilters-vdlsHomoRegionMergeTest PROPERTIES TIMEOUT 300)
