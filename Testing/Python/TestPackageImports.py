@@ -53,7 +53,9 @@ modules = {module_name(f): f for f in files}
 graph = {}
 for name, filename in modules.items():
     with open(os.path.join(PACKAGE_DIR, filename)) as f:
-        graph[name] = imported(ast.parse(f.read(), filename), modules) - {name}
+        # (A .py.in file holds CMake's @VARIABLES@: any value parses.)
+        source = re.sub(r"@\w+@", "True", f.read())
+        graph[name] = imported(ast.parse(source, filename), modules) - {name}
 for name in sorted(graph):
     print("  %-12s -> %s" % (name, ", ".join(sorted(graph[name])) or "-"))
 if len(graph) < 8 or not any(graph.values()):
