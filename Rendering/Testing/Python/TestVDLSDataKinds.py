@@ -64,10 +64,9 @@ def render(mapper, kind, accelerations=True, inside=False, use_mask=True):
     return picture, (win, ren, vol), messages
 
 
-# Where VTK 9.2 is wrong (the reference decides): its minimum intensity of independent
-# components keeps each component's maximum and adds the opacity squared to blue.
-VTK_WRONG = {"independent 3, minimum intensity"}
-
+# Where VDLS and VTK disagree the float64 reference decides: VDLS then has to be at least
+# 10 dB closer to it than VTK is (VTK 9.2's minimum intensity of independent components is
+# wrong, keeping each component's maximum; VTK 9.3 draws RGBA differently from 9.2).
 for kind in KINDS:
     ours, (win, ren, vol), messages = render(vdls.vtkVDLSVolumeMapper(), kind)
     exact = np.round(R.render(ren, vol, placement="mapper", vtk_integer_scaling=True))
@@ -75,12 +74,11 @@ for kind in KINDS:
     theirs = render(vtk.vtkGPUVolumeRayCastMapper(), kind)[0]
     p_vtk, p_ref, p_acc = t.psnr(ours, theirs), t.psnr(ours, exact), t.psnr(ours, plain)
     shows = float(np.abs(ours - ours[0, 0]).max())
-    if kind in VTK_WRONG:
+    agree, said = p_vtk >= 40.0, ">= 40"
+    if not agree:
         vtk_ref = t.psnr(theirs, exact)
         agree = p_ref >= vtk_ref + 10.0
-        said = "VTK is wrong: %.1f dB from the reference" % vtk_ref
-    else:
-        agree, said = p_vtk >= 40.0, ">= 40"
+        said = "below 40: VTK %.1f dB from the reference, VDLS must be 10 closer" % vtk_ref
     check(agree and p_ref >= 45.0 and p_acc >= 50.0 and shows > 30 and
           not messages["WarningEvent"] and not messages["ErrorEvent"],
           "%s: %.1f dB from VTK (%s), %.1f from the reference (>= 45), %.1f accelerations "
