@@ -29,6 +29,8 @@ vdls_packages=(
   xdotool python3-pil
   clang-format
   python3-numpy python3-scipy python3-matplotlib
+  # The main job's real scan: `pip download` of the nilearn wheel from PyPI (vdls.datasets).
+  python3-pip
 )
 
 missing=()
