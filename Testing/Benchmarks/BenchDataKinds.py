@@ -59,24 +59,10 @@ def vtk_bytes_per_voxel(img, mask, mapper):
 
 
 def run(kind, cls, args, progress):
-    img, prop, mask, setup = D.scene(kind, args.n)
     mapper = cls()
-    mapper.SetInputData(img)
-    if mask is not None:
-        mapper.SetMaskInput(mask)
-    setup(mapper)
-    volume = vtk.vtkVolume()
-    volume.SetMapper(mapper)
-    volume.SetProperty(prop)
-    renderer = vtk.vtkRenderer()
-    renderer.AddVolume(volume)
-    renderer.SetBackground(0.1, 0.1, 0.15)
-    window = vtk.vtkRenderWindow()
-    window.SetOffScreenRendering(1)
-    window.SetMultiSamples(0)
-    window.SetSize(args.size, args.size)
-    window.AddRenderer(renderer)
-    renderer.ResetCamera()
+    window, renderer, volume = D.window_for(mapper, kind, args.n, args.size)
+    img = mapper.GetInput()
+    mask = mapper.GetMaskInput()
     base = vtk.vtkCamera()
     base.DeepCopy(renderer.GetActiveCamera())
     base.Azimuth(30)

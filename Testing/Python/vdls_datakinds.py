@@ -217,3 +217,29 @@ KINDS = ("independent 2 (uint8)", "independent 3 (float, shaded)",
          "LA (uint8, shaded)", "RGBA (uint8, shaded)", "cell data (uint8, shaded)",
          "binary mask (int16)", "label map, 3 labels, blend 0.5",
          "2D over gradient magnitude", "2D over a second array")
+
+
+def window_for(mapper, kind, n=None, size=96, use_mask=True, change=None):
+    """`mapper` on scene `kind` (edge `n`) in a `size`^2 offscreen window of its own:
+    returns (window, renderer, volume), the camera reset; `change(mapper, image, property)`
+    alters the scene first."""
+    img, prop, mask, setup = scene(kind, n)
+    mapper.SetInputData(img)
+    if mask is not None and use_mask:
+        mapper.SetMaskInput(mask)
+    setup(mapper)
+    if change is not None:
+        change(mapper, img, prop)
+    volume = vtk.vtkVolume()
+    volume.SetMapper(mapper)
+    volume.SetProperty(prop)
+    renderer = vtk.vtkRenderer()
+    renderer.AddVolume(volume)
+    renderer.SetBackground(0.1, 0.1, 0.15)
+    window = vtk.vtkRenderWindow()
+    window.SetOffScreenRendering(1)
+    window.SetSize(size, size)
+    window.SetMultiSamples(0)
+    window.AddRenderer(renderer)
+    renderer.ResetCamera()
+    return window, renderer, volume

@@ -27,28 +27,12 @@ KINDS = D.KINDS
 
 
 def render(mapper, kind, accelerations=True, inside=False, use_mask=True):
-    img, prop, mask, setup = scene(kind)
     messages = t.collect_messages(mapper, "WarningEvent", "ErrorEvent")
-    mapper.SetInputData(img)
-    if mask is not None and use_mask:
-        mapper.SetMaskInput(mask)
-    setup(mapper)
+    win, ren, vol = D.window_for(mapper, kind, size=SIZE, use_mask=use_mask)
     if not accelerations:
         for name in ("SpaceLeaping", "BrickSkipping", "PrecomputedGradients", "ScreenQuadtree",
                      "EarlyRayTermination"):
             getattr(mapper, "Set" + name)(False)
-    vol = vtk.vtkVolume()
-    vol.SetMapper(mapper)
-    vol.SetProperty(prop)
-    ren = vtk.vtkRenderer()
-    ren.AddVolume(vol)
-    ren.SetBackground(0.1, 0.1, 0.15)
-    win = vtk.vtkRenderWindow()
-    win.SetOffScreenRendering(1)
-    win.SetSize(SIZE, SIZE)
-    win.SetMultiSamples(0)
-    win.AddRenderer(ren)
-    ren.ResetCamera()
     cam = ren.GetActiveCamera()
     if inside:
         cam.SetFocalPoint(N, N / 2.0, N / 2.0)
@@ -108,22 +92,7 @@ print("what cannot be drawn")
 def messages_of(kind, change):
     mapper = vdls.vtkVDLSVolumeMapper()
     got = t.collect_messages(mapper, "WarningEvent", "ErrorEvent")
-    img, prop, mask, setup = scene(kind)
-    mapper.SetInputData(img)
-    if mask is not None:
-        mapper.SetMaskInput(mask)
-    setup(mapper)
-    change(mapper, img, prop)
-    vol = vtk.vtkVolume()
-    vol.SetMapper(mapper)
-    vol.SetProperty(prop)
-    ren = vtk.vtkRenderer()
-    ren.AddVolume(vol)
-    win = vtk.vtkRenderWindow()
-    win.SetOffScreenRendering(1)
-    win.SetSize(48, 48)
-    win.AddRenderer(ren)
-    ren.ResetCamera()
+    win = D.window_for(mapper, kind, size=48, change=change)[0]
     win.Render()
     return got, mapper.GetNumberOfSamplesLastRender()
 
