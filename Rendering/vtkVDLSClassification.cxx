@@ -571,15 +571,13 @@ bool vtkVDLSClassification::BuildPreIntegrated(vtkOpenGLRenderWindow* context, c
   return true;
 }
 
-bool vtkVDLSClassification::AnyVisible(int row, double lo, double hi) const
+namespace
 {
-  if (row < 0 || row >= static_cast<int>(this->VisiblePrefix.size()))
-  {
-    return true;
-  }
-  const std::vector<int>& prefix = this->VisiblePrefix[row];
+// Whether prefix counts over a table spanning `range` have an entry with opacity among the
+// entries [lo, hi] reaches (linear filtering reads one neighbour each side).
+bool AnyCounted(const std::vector<int>& prefix, const double range[2], double lo, double hi)
+{
   const int w = static_cast<int>(prefix.size()) - 1;
-  const double* range = this->RowRanges[row].data();
   auto entry = [&](double v)
   {
     const double x = (v - range[0]) / (range[1] - range[0]) * w - 0.5;
@@ -588,6 +586,16 @@ bool vtkVDLSClassification::AnyVisible(int row, double lo, double hi) const
   const int e0 = std::max(0, entry(lo) - 1), e1 = std::min(w - 1, entry(hi) + 1);
   return prefix[e1 + 1] - prefix[e0] > 0;
 }
+}
+
+bool vtkVDLSClassification::AnyVisible(int row, double lo, double hi) const
+{
+  if (row < 0 || row >= static_cast<int>(this->VisiblePrefix.size()))
+  {
+    return true;
+  }
+  return AnyCounted(this->VisiblePrefix[row], this->RowRanges[row].data(), lo, hi);
+}
 
 bool vtkVDLSClassification::AnyLabelVisible(double lo, double hi) const
 {
@@ -595,16 +603,7 @@ bool vtkVDLSClassification::AnyLabelVisible(double lo, double hi) const
   {
     return false;
   }
-  const std::vector<int>& prefix = this->LabelVisiblePrefix;
-  const int w = static_cast<int>(prefix.size()) - 1;
-  const double* range = this->RowRanges[0].data();
-  auto entry = [&](double v)
-  {
-    const double x = (v - range[0]) / (range[1] - range[0]) * w - 0.5;
-    return static_cast<int>(std::max(0.0, std::min<double>(w - 1, std::floor(x))));
-  };
-  const int e0 = std::max(0, entry(lo) - 1), e1 = std::min(w - 1, entry(hi) + 1);
-  return prefix[e1 + 1] - prefix[e0] > 0;
+  return AnyCounted(this->LabelVisiblePrefix, this->RowRanges[0].data(), lo, hi);
 }
 
 double vtkVDLSClassification::MaxOpacity(int row, double v) const

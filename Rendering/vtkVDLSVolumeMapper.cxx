@@ -865,7 +865,7 @@ bool vtkVDLSVolumeMapper::UpdateBricks(const Frame& f)
     this->BricksArray = scalars;
     this->BricksTime = scalars->GetMTime();
     this->OccupancyBuiltFor = OccupancyKey();
-    this->ExtremesBuiltFor = -1;
+    this->ExtremesBuilt = false;
   }
   return true;
 }
@@ -897,13 +897,12 @@ vtkTextureObject* vtkVDLSVolumeMapper::UpdateExtremes(const Frame& f, float& glo
     }
   }
   global = static_cast<float>(maximum ? hi : lo);
-  const int key = 1;
-  if (this->Extremes && this->Extremes->GetContext() == f.Context && this->ExtremesBuiltFor == key)
+  if (this->Extremes && this->Extremes->GetContext() == f.Context && this->ExtremesBuilt)
   {
     return this->Extremes;
   }
   this->Extremes = vdls::MakeFloatTexture3D(f.Context, bricks.Bricks.data(), 2, extremes.data());
-  this->ExtremesBuiltFor = this->Extremes ? key : -1;
+  this->ExtremesBuilt = this->Extremes != nullptr;
   return this->Extremes;
 }
 

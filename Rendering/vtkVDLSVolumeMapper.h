@@ -567,7 +567,7 @@ private:
   OccupancyKey OccupancyBuiltFor;
   vtkSmartPointer<vtkTextureObject> Occupancy;
   vtkSmartPointer<vtkTextureObject> Extremes; ///< per-brick maximum or minimum
-  int ExtremesBuiltFor = -1;                  ///< 1 maximum, 2 minimum
+  bool ExtremesBuilt = false;                 ///< for the current bricks (min and max)
   std::vector<unsigned char> OccupancyBytes;  // per brick, 255: visible
   double OccupiedBrickFraction = 1.0;
   vtkSmartPointer<vtkVDLSGradientAtlasTexture> GradientAtlas;

@@ -835,6 +835,15 @@ class Scene:
         alpha = np.where(ok, alpha, 0.0)
         return np.where(ok[:, None], rgb, 0.0), alpha
 
+    def _fold_extremes(self, old, vm):
+        """The rays' extremes so far (`old`, NaN: none yet) with their samples `vm` (rays x
+        samples [x components], NaN: skipped) folded in: the maximum or the minimum."""
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN rows
+            seg = np.nanmax(vm, axis=1) if self.blend == 1 else np.nanmin(vm, axis=1)
+        pick = np.fmax if self.blend == 1 else np.fmin
+        return np.where(np.isnan(old), seg, pick(old, seg))
+
     def _accumulate_components(self, ra, kk, valid, v, st, extreme, total, number):
         """Several independent components, maximum / minimum (each component's extreme),
         additive and average (the weighted sum over the components of opacity x s: linear,
@@ -843,12 +852,7 @@ class Scene:
         vm = np.full(kk.shape + (nc,), np.nan)
         vm[valid] = v
         if self.blend in (1, 2):
-            with np.errstate(all="ignore"), warnings.catch_warnings():
-                warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN rows
-                seg = np.nanmax(vm, axis=1) if self.blend == 1 else np.nanmin(vm, axis=1)
-            old = extreme[ra]
-            pick = np.fmax if self.blend == 1 else np.fmin
-            extreme[ra] = np.where(np.isnan(old), seg, pick(old, seg))
+            extreme[ra] = self._fold_extremes(extreme[ra], vm)
             return
         if self.blend == 3 and any(self.average_range[0] > lo / self.integer_scale or
                                    self.average_range[1] < hi / self.integer_scale
@@ -1107,14 +1111,7 @@ class Scene:
                 vm = np.full(kk.shape, np.nan)
                 vm[valid] = v
                 if self.blend in (1, 2):
-                    with np.errstate(all="ignore"), warnings.catch_warnings():
-                        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN rows
-                        seg = np.nanmax(vm, axis=1) if self.blend == 1 else np.nanmin(vm, axis=1)
-                    old = extreme[ra]
-                    if self.blend == 1:
-                        extreme[ra] = np.where(np.isnan(old), seg, np.fmax(old, seg))
-                    else:
-                        extreme[ra] = np.where(np.isnan(old), seg, np.fmin(old, seg))
+                    extreme[ra] = self._fold_extremes(extreme[ra], vm)
                 else:
                     ok = np.isfinite(vm)
                     vv = np.where(ok, vm, self.lo)
