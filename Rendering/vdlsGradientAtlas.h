@@ -13,21 +13,37 @@
  * reads need, (BrickSize + 1)^3 texels, in an atlas; a page per brick says where its texels
  * are, or that it is empty (a sample there is transparent).
  *
- * Texels are (value, gradient x, y, z), in one of three encodings:
- * - Float32 (data other than 8-bit): texture units (those of the plain volume texture,
- *   vtkVDLSVolumeTexture), RGBA32F, 16 bytes a texel, exact.
+ * Texels are (value, gradient x, y, z), in one of four encodings:
+ * - Float32: texture units (those of the plain volume texture, vtkVDLSVolumeTexture),
+ *   RGBA32F, 16 bytes a texel, exact.
  * - Half16 (8-bit data): byte units, which half floats hold exactly (values 0..255,
  *   gradients -127.5..127.5 in halves), RGBA16F, 8 bytes a texel, exact.
- * - Byte8 (8-bit data): RGBA8, 4 bytes a texel: the value byte exact; each gradient
- *   component d = f(i + 1) - f(i - 1) (an integer in -255..255) as a byte on a per-brick
- *   scale spanning the brick's range of d, with zero on a byte (so that flat regions keep
- *   no normal): d = (byte - z) * k / 255, z and k per brick and component (k about the
- *   range). The full byte range per brick matters on llvmpipe, which interpolates 8-bit
- *   textures to whole bytes: integer steps of d measured 48.6 dB against the float64
- *   reference where this scale gives 52+ (on-the-fly 52.7, exact 57.8).
- * The atlas has room for m / 16 + 8 bricks beyond the m visible ones, for later edits.
- * Decoded in texture units: value = texel.r * ValueScale(), gradient component
- * = texel * a + b with (a, b) = GradientDecode(page channel).
+ * - Byte8 (8-bit data, compact): RGBA8, 4 bytes a texel: the value and each gradient
+ *   component as a byte on a scale of its brick's own: the value from the brick's smallest
+ *   to its largest value, each gradient component over the brick's range of it with zero on
+ *   a step (so that flat regions keep no normal), component = (level - z) s. The full range
+ *   per brick matters on llvmpipe, which interpolates 8-bit textures to whole bytes: integer
+ *   steps of the gradient measured 48.6 dB against the float64 reference where a per-brick
+ *   scale gives 52+ (on-the-fly 52.7, exact 57.8).
+ * - Short10 (16-bit and float data, compact): the same scales with more levels, in two
+ *   textures of one layout: the value as R16 (65536 levels), the gradient as RGB10_A2 (1024
+ *   levels a component), 6 bytes a texel. Bytes are not enough there: on the 64^3 CT
+ *   phantom in int16 a Byte8 atlas measured 54.2 dB against the float64 reference where
+ *   gradients on the fly give 61.2 (6.5 dB of it from the gradient bytes).
+ * A brick with a NaN (value or gradient) cannot be quantised: Byte8 and Short10 then give
+ * way to the exact encoding.
+ * Pages: four floats per brick (Float32, Half16: the slot) or eight (Byte8, Short10: slot,
+ * value step and offset, then the zero levels and gradient steps, see ZeroLevels()).
+ * Decoded in texture units: ValueDecode() and GradientDecode() give (a, b) with value or
+ * component = texel * a + b, texel as the GPU reads it (in [0, 1] for Byte8 and Short10).
+ * The atlas has room for m / 16 + 8 bricks beyond the m visible ones, for later edits, when
+ * its budget allows.
+ *
+ * Built whole (Build(), for tests) or one layer of slots at a time (Plan(), then
+ * EncodeLayer() per layer), so that the caller can upload each layer and hold one. Host
+ * texels are bytes in the layout of the upload: MainBytes() per texel (four floats, four
+ * bytes, or one packed 2_10_10_10 word), and for Short10 two more per texel in a second
+ * plane (the value, an unsigned short).
  *
  * The gradient per index step is 0.5 * (f(i + 1) - f(i - 1)), neighbours clamped to the
  * volume, NaN where a neighbour is NaN: what the layer pass computes on the fly.
@@ -39,6 +55,7 @@
 #include <array>     // For sizes
 #include <cmath>     // For fabs
 #include <cstddef>   // For size_t
+#include <cstring>   // For memcpy
 #include <vector>    // For texels
 
 namespace vdls
@@ -55,48 +72,92 @@ struct GradientAtlas
   {
     Float32,
     Half16,
-    Byte8
+    Byte8,
+    Short10
   };
   Encoding Format = Float32;
+  /** Texture units per input unit: 1 / 255 for bytes, 1 for floats (texture units). */
+  float InputUnit = 1.0f;
   /**
-   * Four floats per brick (x fastest): its atlas slot (slot s sits at texel
+   * PageFloats() floats per brick (x fastest): its atlas slot (slot s sits at texel
    * (BrickSize + 1) * (s % Grid[0], s / Grid[0] % Grid[1], s / (Grid[0] Grid[1]))), -1 for
-   * an empty brick, and for Byte8 the scale of each gradient component (GradientDecode).
+   * an empty brick, and for Byte8 and Short10 its scales (see the file comment).
    */
   std::vector<float> Pages;
-  std::vector<float> Texels;        ///< Float32 and Half16: four per texel, x fastest
-  std::vector<unsigned char> Bytes; ///< Byte8: four per texel, x fastest
-  std::vector<int> Slots;           ///< per brick: its slot, or -1 when it is not stored
+  std::vector<unsigned char> Main;   ///< Build(): MainBytes() per texel, x fastest
+  std::vector<unsigned char> Values; ///< Build(), Short10: ValueBytes() per texel
+  std::vector<int> Slots;            ///< per brick: its slot, or -1 when it is not stored
+  std::vector<int> SlotBricks;       ///< per slot: its brick, or -1 when it is free
 
   /**
-   * The bricks a Refresh() wrote: slot and (BrickSize + 1)^3 texels each, x fastest, four
-   * values a texel (in BlockTexels or BlockBytes, one block after the other), to be copied
-   * into the atlas at SlotOrigin(slot).
+   * The bricks a Refresh() wrote: slot and (BrickSize + 1)^3 texels each, x fastest (in
+   * BlockMain and BlockValues, one block after the other), to be copied into the atlas at
+   * SlotOrigin(slot).
    */
   std::vector<int> BlockSlots;
-  std::vector<float> BlockTexels;
-  std::vector<unsigned char> BlockBytes;
+  std::vector<unsigned char> BlockMain;
+  std::vector<unsigned char> BlockValues;
 
-  /** Texture units per texel unit of the value (and, but for Byte8, of the gradient). */
+  bool Quantised() const { return this->Format == Byte8 || this->Format == Short10; }
+  int PageFloats() const { return this->Quantised() ? 8 : 4; }
+  /** Host bytes per texel of the main plane, and of the value plane (Short10). */
+  int MainBytes() const { return this->Quantised() ? 4 : 16; }
+  int ValueBytes() const { return this->Format == Short10 ? 2 : 0; }
+  /** Levels of the value and of a gradient component (Byte8, Short10). */
+  float ValueLevels() const { return this->Format == Short10 ? 65535.0f : 255.0f; }
+  float GradientLevels() const { return this->Format == Short10 ? 1023.0f : 255.0f; }
+  /** Texture units per texel unit of the value and the gradient, for Float32 and Half16. */
   float ValueScale() const { return this->Format == Half16 ? 1.0f / 255.0f : 1.0f; }
+
   /**
-   * (a, b) of a page's gradient channel: component = texel * a + b, texel as read (in
-   * [0, 1] for Byte8). Byte8 packs the zero byte z and the scale k as z + 256 k; the other
-   * encodings scale every brick alike (ValueScale()).
+   * Brick c's zero levels of the three gradient components: Byte8 packs them as
+   * z0 + 256 z1 + 65536 z2 in page float 3; Short10 as z0 + 1024 z1 in float 3, z2 in 7.
    */
-  std::array<float, 2> GradientDecode(float channel) const
+  std::array<float, 3> ZeroLevels(size_t c) const
   {
-    if (this->Format != Byte8)
+    const float* page = &this->Pages[8 * c];
+    if (this->Format == Short10)
+    {
+      const float z1 = std::floor(page[3] / 1024.0f);
+      return { { page[3] - 1024.0f * z1, z1, page[7] } };
+    }
+    const float z2 = std::floor(page[3] / 65536.0f);
+    const float z1 = std::floor((page[3] - 65536.0f * z2) / 256.0f);
+    return { { page[3] - 65536.0f * z2 - 256.0f * z1, z1, z2 } };
+  }
+  /** (a, b) of brick c's value: value = texel * a + b (texture units). */
+  std::array<float, 2> ValueDecode(size_t c) const
+  {
+    if (!this->Quantised())
     {
       return { { this->ValueScale(), 0.0f } };
     }
-    const float k = std::floor(channel / 256.0f);
-    const float z = channel - 256.0f * k;
-    return { { k / 510.0f, -z * k / (255.0f * 510.0f) } };
+    return { { this->Pages[8 * c + 1], this->Pages[8 * c + 2] } };
   }
+  /** (a, b) of brick c's gradient component `axis`: component = texel * a + b. */
+  std::array<float, 2> GradientDecode(size_t c, int axis) const
+  {
+    if (!this->Quantised())
+    {
+      return { { this->ValueScale(), 0.0f } };
+    }
+    const float s = this->Pages[8 * c + 4 + axis];
+    return { { this->GradientLevels() * s, -this->ZeroLevels(c)[axis] * s } };
+  }
+  /** GPU bytes per texel: 16, 8, 4 and 6. */
   int BytesPerTexel() const
   {
-    return this->Format == Float32 ? 16 : (this->Format == Half16 ? 8 : 4);
+    switch (this->Format)
+    {
+      case Float32:
+        return 16;
+      case Half16:
+        return 8;
+      case Byte8:
+        return 4;
+      default:
+        return 6;
+    }
   }
 
   /** Bytes of texture the pages and the atlas take. */
@@ -106,6 +167,12 @@ struct GradientAtlas
     return this->Pages.size() * sizeof(float) + texels * this->BytesPerTexel();
   }
 
+  /**
+   * Channel `ch` (0: value, 1-3: gradient) of host texel `t` of `main` and `values` (planes in
+   * this atlas's format) as the GPU reads it: floats as they are, levels in [0, 1].
+   */
+  float ReadTexel(const unsigned char* main, const unsigned char* values, size_t t, int ch) const;
+
   /** The first atlas texel of slot `s`. */
   std::array<int, 3> SlotOrigin(int s) const
   {
@@ -114,12 +181,36 @@ struct GradientAtlas
       (s / (this->Grid[0] * this->Grid[1])) * e } };
   }
 
+  /** Layers of slots (Grid[2]), and the texels of one (Dims[0] x Dims[1] x (BrickSize + 1)). */
+  int NumberOfLayers() const { return this->Grid[2]; }
+  size_t LayerTexels() const
+  {
+    return static_cast<size_t>(this->Dims[0]) * this->Dims[1] * (this->BrickSize + 1);
+  }
+
   /**
    * Lays out the bricks that `occupancy` (one byte per brick, non-zero: visible) marks in an
-   * atlas of at most `maxSize` texels per axis and fills it from `values` (dims[0] x dims[1]
-   * x dims[2], x fastest: the bytes of 8-bit data, or floats in texture units), encoded as
-   * Half16 or Byte8 (`compact`) for bytes, Float32 otherwise. False when the visible bricks
-   * do not fit.
+   * atlas of at most `maxSize` texels per axis, in `format`, for values in input units of
+   * `inputUnit` texture units, with room for more bricks when `spare`. The pages are filled as
+   * the layers are encoded. False when the visible bricks do not fit.
+   */
+  bool Plan(const int dims[3], int brickSize, const std::vector<unsigned char>& occupancy,
+    int maxSize, Encoding format, float inputUnit, bool spare = true);
+
+  /**
+   * Encodes the stored bricks of slot layer `layer` into `main` and `values` (LayerTexels()
+   * texels of each plane; free slots left alone) from value(i) (voxel i, x fastest, in input
+   * units). False when a quantised brick meets a NaN.
+   */
+  template <typename Get>
+  bool EncodeLayer(
+    Get value, const int dims[3], int layer, unsigned char* main, unsigned char* values);
+
+  /**
+   * Plan() and every layer into Main and Values, from `values` (dims[0] x dims[1] x dims[2],
+   * x fastest: the bytes of 8-bit data, or floats in texture units): when `compact` Byte8 for
+   * bytes and Short10 otherwise, else (and when a NaN forbids quantising) Half16 for bytes and
+   * Float32 otherwise. False when the visible bricks do not fit.
    */
   template <typename T>
   bool Build(const T* values, const int dims[3], int brickSize,
@@ -141,24 +232,30 @@ struct GradientAtlas
    * After a transfer-function edit: the same volume and brick size, a new `occupancy`.
    * Bricks that stay stored keep their slot (a brick that is no longer visible keeps its
    * texels, its page says empty), newly visible ones take free slots and are encoded into
-   * the Block* arrays (and into Texels or Bytes when those are still held). False when the
-   * free slots do not suffice or stored invisible bricks would outnumber half the visible
-   * ones: then Build again.
+   * the Block* arrays (and into Main and Values when those are still held). False when the
+   * free slots do not suffice, stored invisible bricks would outnumber half the visible
+   * ones, or a new brick cannot be encoded (a NaN in a quantised atlas): then Build again.
    */
   template <typename Get>
   bool RefreshFrom(Get value, const int dims[3], const std::vector<unsigned char>& occupancy);
 
 private:
-  bool Layout(
-    const int dims[3], int brickSize, const std::vector<unsigned char>& occupancy, int maxSize);
   template <typename Get>
-  void Encode(Get value, const int dims[3], size_t brick, float* texels, unsigned char* bytes);
-  void Place(int slot, const float* texels, const unsigned char* bytes);
+  bool Encode(
+    Get value, const int dims[3], size_t brick, unsigned char* main, unsigned char* values);
+  void Quantise(const float* brick, size_t texels, const float lo[4], const float hi[4], size_t c,
+    unsigned char* main, unsigned char* values);
+  /**
+   * Copies a brick's block (both planes) to slot `slot` of the planes that begin at atlas
+   * layer `z0`.
+   */
+  void Place(int slot, int z0, const unsigned char* blockMain, const unsigned char* blockValues,
+    unsigned char* main, unsigned char* values) const;
 };
 
 template <typename Get>
-void GradientAtlas::Encode(
-  Get value, const int dims[3], size_t c, float* texels, unsigned char* bytes)
+bool GradientAtlas::Encode(
+  Get value, const int dims[3], size_t c, unsigned char* main, unsigned char* values)
 {
   const int b = this->BrickSize, e = b + 1;
   const size_t sx = 1, sy = static_cast<size_t>(dims[0]), sz = sy * dims[1];
@@ -166,9 +263,11 @@ void GradientAtlas::Encode(
   const int bi = static_cast<int>(c % this->Bricks[0]);
   const int bj = static_cast<int>((c / this->Bricks[0]) % this->Bricks[1]);
   const int bk = static_cast<int>(c / (static_cast<size_t>(this->Bricks[0]) * this->Bricks[1]));
-  // The brick's texels, clamped to the volume, and the range of each gradient component.
-  std::vector<float> brick(4 * static_cast<size_t>(e) * e * e);
-  float lo[3] = { 1e30f, 1e30f, 1e30f }, hi[3] = { -1e30f, -1e30f, -1e30f };
+  // The brick's texels as floats, clamped to the volume, and the range of each channel.
+  const size_t texels = static_cast<size_t>(e) * e * e;
+  std::vector<float> brick(4 * texels);
+  float lo[4] = { 1e30f, 1e30f, 1e30f, 1e30f }, hi[4] = { -1e30f, -1e30f, -1e30f, -1e30f };
+  bool finite = true;
   size_t t = 0;
   for (int z = 0; z < e; ++z)
   {
@@ -182,85 +281,94 @@ void GradientAtlas::Encode(
         const int ijk[3] = { i, j, k };
         const size_t at = i * sx + j * sy + k * sz;
         const float here = value(at);
-        brick[4 * t] = here;
+        float* out = &brick[4 * t];
+        out[0] = here;
         for (int a = 0; a < 3; ++a)
         {
           const float up = ijk[a] + 1 < dims[a] ? value(at + step[a]) : here;
           const float down = ijk[a] > 0 ? value(at - step[a]) : here;
-          const float g = 0.5f * (up - down);
-          brick[4 * t + 1 + a] = g;
-          lo[a] = g < lo[a] ? g : lo[a]; // NaN: neither
-          hi[a] = g > hi[a] ? g : hi[a];
+          out[1 + a] = 0.5f * (up - down);
+        }
+        for (int ch = 0; ch < 4; ++ch)
+        {
+          finite = finite && std::isfinite(out[ch]);
+          lo[ch] = std::min(lo[ch], out[ch]);
+          hi[ch] = std::max(hi[ch], out[ch]);
         }
       }
     }
   }
-  float* page = &this->Pages[4 * c];
-  if (this->Format != Byte8)
+  if (!this->Quantised())
   {
-    std::copy(brick.begin(), brick.end(), texels);
-    return;
+    std::memcpy(main, brick.data(), brick.size() * sizeof(float));
+    return true;
   }
-  // Byte8: d = 2 g (integers for 8-bit data) on the brick's own scale, zero on a byte.
-  float zero[3], scale[3];
-  for (int a = 0; a < 3; ++a)
+  if (!finite)
   {
-    const float dmin = hi[a] >= lo[a] ? 2.0f * lo[a] : 0.0f;
-    const float dmax = hi[a] >= lo[a] ? 2.0f * hi[a] : 0.0f;
-    zero[a] = dmin >= 0.0f
-      ? 0.0f
-      : (dmax <= 0.0f ? 255.0f : std::floor(255.0f * -dmin / (dmax - dmin) + 0.5f));
-    float k = 1.0f;
-    if (zero[a] > 0.0f)
-    {
-      k = std::max(k, std::ceil(255.0f * -dmin / zero[a]));
-    }
-    if (zero[a] < 255.0f)
-    {
-      k = std::max(k, std::ceil(255.0f * dmax / (255.0f - zero[a])));
-    }
-    scale[a] = k;
-    page[1 + a] = zero[a] + 256.0f * k;
+    return false;
   }
-  for (size_t u = 0; u < brick.size() / 4; ++u)
+  this->Quantise(brick.data(), texels, lo, hi, c, main, values);
+  return true;
+}
+
+template <typename Get>
+bool GradientAtlas::EncodeLayer(
+  Get value, const int dims[3], int layer, unsigned char* main, unsigned char* values)
+{
+  const int e = this->BrickSize + 1;
+  const size_t texels = static_cast<size_t>(e) * e * e;
+  std::vector<unsigned char> blockMain(texels * this->MainBytes());
+  std::vector<unsigned char> blockValues(texels * this->ValueBytes());
+  const int perLayer = this->Grid[0] * this->Grid[1];
+  for (int s = layer * perLayer; s < (layer + 1) * perLayer; ++s)
   {
-    unsigned char* o = bytes + 4 * u;
-    o[0] = static_cast<unsigned char>(brick[4 * u]);
-    for (int a = 0; a < 3; ++a)
+    const int c = this->SlotBricks[s];
+    if (c < 0)
     {
-      const float q = std::floor(zero[a] + 2.0f * brick[4 * u + 1 + a] * 255.0f / scale[a] + 0.5f);
-      o[1 + a] = static_cast<unsigned char>(std::min(255.0f, std::max(0.0f, q)));
+      continue;
     }
+    if (!this->Encode(value, dims, static_cast<size_t>(c), blockMain.data(), blockValues.data()))
+    {
+      return false;
+    }
+    this->Place(s, layer * e, blockMain.data(), blockValues.data(), main, values);
   }
+  return true;
 }
 
 template <typename Get>
 bool GradientAtlas::BuildFrom(Get value, bool bytes, const int dims[3], int brickSize,
   const std::vector<unsigned char>& occupancy, int maxSize, bool compact)
 {
-  if (!this->Layout(dims, brickSize, occupancy, maxSize))
+  const Encoding exact = bytes ? Half16 : Float32;
+  Encoding format = compact ? (bytes ? Byte8 : Short10) : exact;
+  const float unit = bytes ? 1.0f / 255.0f : 1.0f;
+  for (;;)
   {
-    return false;
-  }
-  this->Format = !bytes ? Float32 : (compact ? Byte8 : Half16);
-  const size_t texels = static_cast<size_t>(this->Dims[0]) * this->Dims[1] * this->Dims[2];
-  this->Texels.assign(this->Format == Byte8 ? 0 : 4 * texels, 0.0f);
-  this->Bytes.assign(this->Format == Byte8 ? 4 * texels : 0, 0);
-  const int e = this->BrickSize + 1;
-  std::vector<float> blockTexels(this->Format == Byte8 ? 0 : 4 * static_cast<size_t>(e) * e * e);
-  std::vector<unsigned char> blockBytes(
-    this->Format == Byte8 ? 4 * static_cast<size_t>(e) * e * e : 0);
-  for (size_t c = 0; c < occupancy.size(); ++c)
-  {
-    if (this->Slots[c] >= 0)
+    if (!this->Plan(dims, brickSize, occupancy, maxSize, format, unit))
     {
-      this->Encode(value, dims, c, blockTexels.data(), blockBytes.data());
-      this->Place(this->Slots[c], blockTexels.data(), blockBytes.data());
+      return false;
     }
+    const size_t layer = this->LayerTexels();
+    const size_t layers = static_cast<size_t>(this->NumberOfLayers());
+    this->Main.assign(layer * layers * this->MainBytes(), 0);
+    this->Values.assign(layer * layers * this->ValueBytes(), 0);
+    bool ok = true;
+    for (size_t z = 0; z < layers && ok; ++z)
+    {
+      ok = this->EncodeLayer(value, dims, static_cast<int>(z),
+        this->Main.data() + layer * z * this->MainBytes(),
+        this->Values.data() + layer * z * this->ValueBytes());
+    }
+    if (ok)
+    {
+      break;
+    }
+    format = exact; // a NaN: exact instead
   }
   this->BlockSlots.clear();
-  this->BlockTexels.clear();
-  this->BlockBytes.clear();
+  this->BlockMain.clear();
+  this->BlockValues.clear();
   return true;
 }
 
@@ -272,14 +380,13 @@ bool GradientAtlas::RefreshFrom(
   {
     return false;
   }
-  std::vector<char> used(static_cast<size_t>(this->Grid[0]) * this->Grid[1] * this->Grid[2], 0);
+  const size_t slots = this->SlotBricks.size();
   int visible = 0, stored = 0, needed = 0;
   for (size_t c = 0; c < occupancy.size(); ++c)
   {
     visible += occupancy[c] ? 1 : 0;
     if (this->Slots[c] >= 0)
     {
-      used[this->Slots[c]] = 1;
       ++stored;
     }
     else if (occupancy[c])
@@ -287,36 +394,48 @@ bool GradientAtlas::RefreshFrom(
       ++needed;
     }
   }
-  if (stored + needed > static_cast<int>(used.size()) ||
-    2 * (stored + needed - visible) > visible + 16)
+  if (stored + needed > static_cast<int>(slots) || 2 * (stored + needed - visible) > visible + 16)
   {
     return false;
   }
-  const size_t block =
-    4 * static_cast<size_t>(this->BrickSize + 1) * (this->BrickSize + 1) * (this->BrickSize + 1);
+  const int e = this->BrickSize + 1;
+  const size_t texels = static_cast<size_t>(e) * e * e;
+  const size_t mainBlock = texels * this->MainBytes(), valueBlock = texels * this->ValueBytes();
+  std::vector<int> slotsBefore = this->Slots, bricksBefore = this->SlotBricks;
+  std::vector<float> pagesBefore = this->Pages;
   this->BlockSlots.clear();
-  this->BlockTexels.assign(this->Format == Byte8 ? 0 : block * needed, 0.0f);
-  this->BlockBytes.assign(this->Format == Byte8 ? block * needed : 0, 0);
+  this->BlockMain.assign(mainBlock * needed, 0);
+  this->BlockValues.assign(valueBlock * needed, 0);
+  const int pf = this->PageFloats();
+  const bool held = !this->Main.empty();
   int free = 0;
   for (size_t c = 0; c < occupancy.size(); ++c)
   {
-    float* page = &this->Pages[4 * c];
+    float* page = &this->Pages[pf * c];
     if (occupancy[c] && this->Slots[c] < 0)
     {
-      while (used[free])
+      while (this->SlotBricks[free] >= 0)
       {
         ++free;
       }
-      used[free] = 1;
+      this->SlotBricks[free] = static_cast<int>(c);
       this->Slots[c] = free;
-      const size_t at = block * this->BlockSlots.size();
+      const size_t n = this->BlockSlots.size();
       this->BlockSlots.push_back(free);
-      float* t = this->Format == Byte8 ? nullptr : &this->BlockTexels[at];
-      unsigned char* b = this->Format == Byte8 ? &this->BlockBytes[at] : nullptr;
-      this->Encode(value, dims, c, t, b);
-      if (!this->Texels.empty() || !this->Bytes.empty())
+      unsigned char* m = this->BlockMain.data() + mainBlock * n;
+      unsigned char* v = this->BlockValues.data() + valueBlock * n;
+      if (!this->Encode(value, dims, c, m, v))
       {
-        this->Place(free, t, b);
+        // Undone: the caller builds again.
+        this->Slots.swap(slotsBefore);
+        this->SlotBricks.swap(bricksBefore);
+        this->Pages.swap(pagesBefore);
+        this->BlockSlots.clear();
+        return false;
+      }
+      if (held)
+      {
+        this->Place(free, 0, m, v, this->Main.data(), this->Values.data());
       }
     }
     page[0] = occupancy[c] ? static_cast<float>(this->Slots[c]) : -1.0f;

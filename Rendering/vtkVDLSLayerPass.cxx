@@ -97,6 +97,7 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_EXTREMES " << (s.Extremes ? 1 : 0) << "\n"
     << "#define VDLS_ATLAS " << (s.Atlas ? 1 : 0) << "\n"
     << "#define VDLS_ATLAS_PACKED " << (s.AtlasPacked ? 1 : 0) << "\n"
+    << "#define VDLS_ATLAS_SPLIT " << (s.Atlas && s.AtlasValues ? 1 : 0) << "\n"
     << "#define VDLS_LIGHTS " << s.NumberOfLights << "\n"
     << "#define VDLS_LIGHT_SLOTS " << std::max(1, s.NumberOfLights) << "\n"
     << "#define VDLS_ISO_SLOTS " << std::max(1, s.NumberOfIsoValues) << "\n"
@@ -405,6 +406,11 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     s.Atlas->Activate();
     p->SetUniformi("u_pages", s.Pages->GetTextureUnit());
     p->SetUniformi("u_atlas", s.Atlas->GetTextureUnit());
+    if (s.AtlasValues)
+    {
+      s.AtlasValues->Activate();
+      p->SetUniformi("u_atlasValues", s.AtlasValues->GetTextureUnit());
+    }
     p->SetUniform3f("u_invAtlasDims", s.InvAtlasDims);
     p->SetUniformf("u_atlasValueScale", s.AtlasValueScale);
     p->SetUniform2f("u_atlasGrid", s.AtlasGrid);
@@ -547,9 +553,9 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
     this->OpacitySoFar->Deactivate();
   }
   const Settings& c = this->Current;
-  for (vtkTextureObject* t :
-    { c.Volume, c.ColorTable, c.Occupancy, c.Extremes, c.Pages, c.Atlas, c.MaskVolume, c.LabelTable,
-      c.LabelGradientTable, c.Transfer2DTable, c.YAxis, c.PreIntegrated })
+  for (vtkTextureObject* t : { c.Volume, c.ColorTable, c.Occupancy, c.Extremes, c.Pages, c.Atlas,
+         c.AtlasValues, c.MaskVolume, c.LabelTable, c.LabelGradientTable, c.Transfer2DTable,
+         c.YAxis, c.PreIntegrated })
   {
     if (t)
     {

@@ -284,14 +284,17 @@ int vtkVDLSVolumeMapper::GetNumberOfGradientAtlasRefreshes() const
 
 double vtkVDLSVolumeMapper::GetVolumeTextureBytes() const
 {
-  double occupancy = 0;
-  if (this->Occupancy)
+  double bricks = 0; // occupancy, one byte per brick; extremes, two floats
+  for (vtkTextureObject* t : { this->Occupancy.Get(), this->Extremes.Get() })
   {
-    occupancy = static_cast<double>(this->Occupancy->GetWidth()) * this->Occupancy->GetHeight() *
-      this->Occupancy->GetDepth();
+    if (t)
+    {
+      bricks += static_cast<double>(t->GetWidth()) * t->GetHeight() * t->GetDepth() *
+        (t == this->Extremes ? 8.0 : 1.0);
+    }
   }
   return static_cast<double>(this->Volume->GetTextureBytes()) +
-    static_cast<double>(this->GradientAtlas->GetTextureBytes()) + occupancy +
+    static_cast<double>(this->GradientAtlas->GetTextureBytes()) + bricks +
     static_cast<double>(this->MaskVolume->GetTextureBytes()) +
     static_cast<double>(this->YAxisVolume->GetTextureBytes());
 }
@@ -1560,16 +1563,25 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
       visible.assign(
         static_cast<size_t>((d[0] + b - 1) / b) * ((d[1] + b - 1) / b) * ((d[2] + b - 1) / b), 255);
     }
+    // Within the memory budget: the plain texture's bytes and the extra allowed, less the
+    // brick textures held beside the atlas.
+    const double voxels = static_cast<double>(d[0]) * d[1] * d[2];
+    const double budget = voxels *
+        (vtkVDLSVolumeTexture::BytesPerValue(f.Scalars->GetDataType()) +
+          this->MaximumExtraVolumeBytesPerVoxel) -
+      (this->Occupancy ? static_cast<double>(visible.size()) : 0.0);
     std::string error;
+    bool overBudget = false;
     if (this->GradientAtlas->Update(f.Context, f.Scalars, d, this->Volume->GetValueToData(), b,
-          visible, this->CompactGradients, error))
+          visible, this->CompactGradients, budget, overBudget, error))
     {
       const vdls::GradientAtlas& layout = this->GradientAtlas->GetLayout();
       s.Pages = this->GradientAtlas->GetPages();
       s.Atlas = this->GradientAtlas->GetAtlas();
+      s.AtlasValues = this->GradientAtlas->GetValues();
       s.Occupancy = nullptr; // the pages say which bricks are empty
       s.AtlasValueScale = layout.ValueScale();
-      s.AtlasPacked = layout.Format == vdls::GradientAtlas::Byte8;
+      s.AtlasPacked = layout.Quantised();
       s.AtlasGrid[0] = static_cast<float>(layout.Grid[0]);
       s.AtlasGrid[1] = static_cast<float>(layout.Grid[1]);
       s.BrickSize = static_cast<float>(b);
@@ -1579,11 +1591,12 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
         s.MaxIndex[a] = static_cast<float>(d[a] - 1);
       }
     }
-    else
+    else if (!overBudget)
     {
       this->WarnOnce("PrecomputedGradients", "Gradients computed on the fly: " + error + ".");
     }
   }
+  this->GradientAtlasUsedLastRender = s.Atlas != nullptr;
   // Each volume texture only while the passes read it.
   if (s.Atlas)
   {
@@ -1619,7 +1632,7 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   const int filter = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION
     ? vtkTextureObject::Linear
     : vtkTextureObject::Nearest;
-  for (vtkTextureObject* t : { s.Volume, s.Atlas, s.YAxis })
+  for (vtkTextureObject* t : { s.Volume, s.Atlas, s.AtlasValues, s.YAxis })
   {
     if (t)
     {
@@ -2149,6 +2162,9 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BrickSize: " << this->BrickSize << "\n";
   os << indent << "PrecomputedGradients: " << this->PrecomputedGradients << "\n";
   os << indent << "CompactGradients: " << this->CompactGradients << "\n";
+  os << indent << "MaximumExtraVolumeBytesPerVoxel: " << this->MaximumExtraVolumeBytesPerVoxel
+     << "\n";
+  os << indent << "GradientAtlasUsedLastRender: " << this->GradientAtlasUsedLastRender << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
   os << indent << "EarlyRayTerminationThreshold: " << this->EarlyRayTerminationThreshold << "\n";

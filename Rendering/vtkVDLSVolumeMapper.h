@@ -252,14 +252,33 @@ public:
    * (those BrickSkipping keeps; all of them when it is off) hold value and central-
    * difference gradient per voxel in one atlas texture, so that a sample is one filtered
    * read instead of seven. The same gradient as on the fly (trilinear interpolation commutes
-   * with central differences); for 8-bit data quantised per brick to 1/254 of the brick's
-   * largest component. Only the visible bricks are stored: 4 bytes per stored voxel for
-   * 8-bit data (plus the one-voxel overlap per brick), 16 otherwise. Off: gradients on the
-   * fly, no extra texture.
+   * with central differences); with CompactGradients value and gradient are quantised to a
+   * byte on scales of each brick's own. Only the visible bricks are stored: 4 bytes per
+   * stored voxel (plus the one-voxel overlap per brick) with CompactGradients, else 8 (8-bit
+   * data) or 16. Used only while it fits MaximumExtraVolumeBytesPerVoxel; otherwise, and
+   * off, gradients on the fly from the plain volume texture (the same picture, within the
+   * quality tolerance; about half the shaded speed on llvmpipe).
+   * GetGradientAtlasUsedLastRender() says which the last render took.
    */
   vtkSetMacro(PrecomputedGradients, bool);
   vtkGetMacro(PrecomputedGradients, bool);
   vtkBooleanMacro(PrecomputedGradients, bool);
+  vtkGetMacro(GradientAtlasUsedLastRender, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Memory against speed: the most bytes per voxel of volume texture
+   * (GetVolumeTextureBytes()) that accelerations may hold above the plain volume texture
+   * (VTK's own: 1, 2 or 4 bytes per voxel and component for 8-bit, 16-bit and other data).
+   * Default 1: shaded volumes take at most VTK's bytes per voxel + 1. The gradient atlas of
+   * PrecomputedGradients replaces the plain texture and is used only when it fits (the
+   * CompactGradients atlas fits where the visible bricks hold under about a third of an 8-bit
+   * volume, half of a 16-bit one, 5/6 of a float one); a large value (VTK_FLOAT_MAX) always
+   * allows it, 0 only where it is no larger than the plain texture.
+   */
+  vtkSetClampMacro(MaximumExtraVolumeBytesPerVoxel, double, 0.0, VTK_FLOAT_MAX);
+  vtkGetMacro(MaximumExtraVolumeBytesPerVoxel, double);
   ///@}
 
   ///@{
@@ -283,11 +302,12 @@ public:
 
   ///@{
   /**
-   * With PrecomputedGradients, 8-bit data: 4 bytes per stored voxel, the gradient as bytes
-   * on a per-brick scale (default on: as accurate as VTK's own mapper against a float64
-   * reference, 1.8 bytes per voxel of volume texture on the benchmark's large 8-bit
-   * volumes), or off: 8 bytes, exact (0.3-0.9 dB closer to the fine reference than VTK on
-   * llvmpipe, where 8-bit textures are filtered to whole bytes). See README's benchmark.
+   * With PrecomputedGradients: 4 bytes per stored voxel for every scalar type, the value
+   * and the gradient as bytes on per-brick scales (default on: as accurate as gradients on
+   * the fly against a float64 reference, within 1 dB, see README), or off: exact, 8 bytes for
+   * 8-bit data (0.3-0.9 dB closer to the fine reference than VTK on llvmpipe, where 8-bit
+   * textures are filtered to whole bytes) and 16 for the others. Bricks with a NaN cannot be
+   * quantised: such data takes the exact atlas.
    */
   vtkSetMacro(CompactGradients, bool);
   vtkGetMacro(CompactGradients, bool);
@@ -362,7 +382,8 @@ public:
   double GetTextureBytes() const;
   /**
    * Bytes of the textures that hold the volume itself (scalar texture, gradient atlas and
-   * its pages, brick occupancy), without tables and per-pixel targets.
+   * its pages, brick occupancy and extremes, mask, second array), without tables and
+   * per-pixel targets.
    */
   double GetVolumeTextureBytes() const;
   ///@}
@@ -499,6 +520,8 @@ protected:
   bool BrickSkipping = true;
   bool PrecomputedGradients = true;
   bool CompactGradients = true;
+  bool GradientAtlasUsedLastRender = false;
+  double MaximumExtraVolumeBytesPerVoxel = 1.0;
   bool PreIntegration = false;
   int BrickSize = 8;
   bool EarlyRayTermination = true;

@@ -41,21 +41,48 @@ void FiniteRange(const T* p, size_t n, int stride, int c, double range[2])
   range[1] = hi;
 }
 
-// Each component over its own finite range (x = value * width + lo), interleaved.
+// Each component over its own finite range (x = value * width + lo), interleaved: values
+// [begin, end) into out.
 template <typename T>
-void Normalise(const T* p, size_t n, int stride, const double (*range)[2], std::vector<float>& out)
+void Normalise(
+  const T* p, size_t begin, size_t end, int stride, const double (*range)[2], float* out)
 {
-  out.resize(n * stride);
   for (int c = 0; c < stride; ++c)
   {
     const double width = range[c][1] > range[c][0] ? range[c][1] - range[c][0] : 1.0;
     const double lo = range[c][0], inverse = 1.0 / width;
-    for (size_t i = 0; i < n; ++i)
+    for (size_t i = begin + c; i < end; i += stride)
     {
-      out[i * stride + c] =
-        vtkVDLSVolumeTexture::ToTextureUnits(static_cast<double>(p[i * stride + c]), lo, inverse);
+      out[i - begin] = vtkVDLSVolumeTexture::ToTextureUnits(static_cast<double>(p[i]), lo, inverse);
     }
   }
+}
+
+// Creates the texture and fills it a slab of slices at a time (about 16 MB each):
+// convert(begin, end, out) writes the values [begin, end) of the volume as T.
+template <typename T, typename F>
+bool UploadSlabs(vtkTextureObject* t, const int dims[3], int comps, int vtkType, GLenum format,
+  GLenum glType, F convert)
+{
+  if (!t->Create3DFromRaw(dims[0], dims[1], dims[2], comps, vtkType, nullptr))
+  {
+    return false;
+  }
+  const size_t slice = static_cast<size_t>(dims[0]) * dims[1] * comps;
+  const int per = static_cast<int>(
+    std::max<size_t>(1, std::min<size_t>(dims[2], (size_t(16) << 20) / (slice * sizeof(T)))));
+  std::vector<T> buffer(slice * per);
+  t->Bind();
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (int k0 = 0; k0 < dims[2]; k0 += per)
+  {
+    const int k1 = std::min(dims[2], k0 + per);
+    convert(slice * k0, slice * k1, buffer.data());
+    glTexSubImage3D(
+      GL_TEXTURE_3D, 0, 0, 0, k0, dims[0], dims[1], k1 - k0, format, glType, buffer.data());
+  }
+  t->Deactivate();
+  return true;
 }
 
 // GL formats of 1..4 components.
@@ -107,18 +134,17 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
   const int type = scalars->GetDataType();
   void* raw = scalars->GetVoidPointer(0);
   bool ok = false;
-  std::vector<unsigned char> bytes;
-  std::vector<unsigned short> shorts;
-  std::vector<float> floats;
   this->Texture->SetWrapS(vtkTextureObject::ClampToEdge);
   this->Texture->SetWrapT(vtkTextureObject::ClampToEdge);
   this->Texture->SetWrapR(vtkTextureObject::ClampToEdge);
   this->Texture->SetMinificationFilter(vtkTextureObject::Linear);
   this->Texture->SetMagnificationFilter(vtkTextureObject::Linear);
   this->Texture->ReleaseGraphicsResources(context);
-  this->Texture->SetFormat(Formats[comps - 1]);
+  const GLenum format = Formats[comps - 1];
+  this->Texture->SetFormat(format);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   double valueToData[2] = { 1.0, 0.0 };
+  vtkTextureObject* t = this->Texture;
   switch (type)
   {
     case VTK_UNSIGNED_CHAR:
@@ -127,22 +153,20 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
     {
       const bool isSigned =
         type == VTK_SIGNED_CHAR || (type == VTK_CHAR && VTK_TYPE_CHAR_IS_SIGNED);
-      const unsigned char* src = static_cast<const unsigned char*>(raw);
-      if (isSigned && upload)
-      {
-        bytes.resize(values);
-        const signed char* s = static_cast<const signed char*>(raw);
-        for (size_t i = 0; i < values; ++i)
-        {
-          bytes[i] = static_cast<unsigned char>(s[i] + 128);
-        }
-        src = bytes.data();
-      }
       this->Texture->SetInternalFormat(Bytes[comps - 1]);
       this->Texture->SetDataType(GL_UNSIGNED_BYTE);
+      const signed char* s = static_cast<const signed char*>(raw);
       ok = !upload ||
-        this->Texture->Create3DFromRaw(
-          dims[0], dims[1], dims[2], comps, VTK_UNSIGNED_CHAR, const_cast<unsigned char*>(src));
+        (isSigned ? UploadSlabs<unsigned char>(t, dims, comps, VTK_UNSIGNED_CHAR, format,
+                      GL_UNSIGNED_BYTE,
+                      [s](size_t b, size_t e, unsigned char* out)
+                      {
+                        for (size_t i = b; i < e; ++i)
+                        {
+                          out[i - b] = static_cast<unsigned char>(s[i] + 128);
+                        }
+                      })
+                  : t->Create3DFromRaw(dims[0], dims[1], dims[2], comps, VTK_UNSIGNED_CHAR, raw));
       valueToData[0] = 255.0;
       valueToData[1] = isSigned ? -128.0 : 0.0;
       this->TextureBytes = values;
@@ -151,22 +175,21 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
     case VTK_UNSIGNED_SHORT:
     case VTK_SHORT:
     {
-      const unsigned short* src = static_cast<const unsigned short*>(raw);
-      if (type == VTK_SHORT && upload)
-      {
-        shorts.resize(values);
-        const short* s = static_cast<const short*>(raw);
-        for (size_t i = 0; i < values; ++i)
-        {
-          shorts[i] = static_cast<unsigned short>(s[i] + 32768);
-        }
-        src = shorts.data();
-      }
       this->Texture->SetInternalFormat(Shorts[comps - 1]);
       this->Texture->SetDataType(GL_UNSIGNED_SHORT);
+      const short* s = static_cast<const short*>(raw);
       ok = !upload ||
-        this->Texture->Create3DFromRaw(
-          dims[0], dims[1], dims[2], comps, VTK_UNSIGNED_SHORT, const_cast<unsigned short*>(src));
+        (type == VTK_SHORT
+            ? UploadSlabs<unsigned short>(t, dims, comps, VTK_UNSIGNED_SHORT, format,
+                GL_UNSIGNED_SHORT,
+                [s](size_t b, size_t e, unsigned short* out)
+                {
+                  for (size_t i = b; i < e; ++i)
+                  {
+                    out[i - b] = static_cast<unsigned short>(s[i] + 32768);
+                  }
+                })
+            : t->Create3DFromRaw(dims[0], dims[1], dims[2], comps, VTK_UNSIGNED_SHORT, raw));
       valueToData[0] = 65535.0;
       valueToData[1] = type == VTK_SHORT ? -32768.0 : 0.0;
       this->TextureBytes = 2 * values;
@@ -188,18 +211,18 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
         this->ValueToData[c][0] = r[1] > r[0] ? r[1] - r[0] : 1.0;
         this->ValueToData[c][1] = r[0];
       }
-      if (upload)
-      {
-        switch (type)
-        {
-          vtkTemplateMacro(
-            Normalise(static_cast<const VTK_TT*>(raw), n, comps, this->DataRange, floats));
-        }
-      }
       this->Texture->SetInternalFormat(Floats[comps - 1]);
       this->Texture->SetDataType(GL_FLOAT);
+      const auto* range = this->DataRange;
       ok = !upload ||
-        this->Texture->Create3DFromRaw(dims[0], dims[1], dims[2], comps, VTK_FLOAT, floats.data());
+        UploadSlabs<float>(t, dims, comps, VTK_FLOAT, format, GL_FLOAT,
+          [&](size_t b, size_t e, float* out)
+          {
+            switch (type)
+            {
+              vtkTemplateMacro(Normalise(static_cast<const VTK_TT*>(raw), b, e, comps, range, out));
+            }
+          });
       this->TextureBytes = 4 * values;
       break;
     }

@@ -11,6 +11,9 @@
  * No gradient volume is kept: gradients are computed on the fly only when shading or
  * gradient opacity asks for them.
  *
+ * Data that must be converted (signed to unsigned, other types to float) goes up a slab of
+ * slices at a time, so that the host never holds a converted copy of the whole volume.
+ *
  * It does not resample: a volume beyond the context's 3D texture size is an error.
  */
 #ifndef vtkVDLSVolumeTexture_h
@@ -70,6 +73,14 @@ public:
   {
     return std::isfinite(v) ? static_cast<float>((v - lo) * inverseWidth)
                             : std::numeric_limits<float>::quiet_NaN();
+  }
+
+  /** Bytes per value of the texture for data of VTK type `type`: 1, 2 or 4. */
+  static int BytesPerValue(int type)
+  {
+    return type == VTK_UNSIGNED_CHAR || type == VTK_SIGNED_CHAR || type == VTK_CHAR
+      ? 1
+      : (type == VTK_UNSIGNED_SHORT || type == VTK_SHORT ? 2 : 4);
   }
 
   /** Bytes of texture memory held. */

@@ -21,7 +21,8 @@
 // value cannot beat the ray's extreme so far, and stop at the data's extreme.
 // VDLS_ATLAS: composite rays read value and gradient of the visible bricks from one atlas
 // (vdlsGradientAtlas.h), through a page per brick; empty pages are skipped as VDLS_BRICKS.
-// VDLS_ATLAS_PACKED: its gradients are bytes on a per-brick scale (Byte8).
+// VDLS_ATLAS_PACKED: its values and gradients are levels on per-brick scales (Byte8,
+// Short10); VDLS_ATLAS_SPLIT: the values in a texture of their own (Short10).
 // VDLS_CELL_DATA: the volume texture holds one value per cell, at the cell's centre.
 // VDLS_COMPONENTS (1-4), VDLS_COMPONENT_MODE: several components (composite only),
 // independent (each through its own table row, functions, shading and weight, combined as
@@ -80,6 +81,9 @@ uniform vec4 u_slicePlane; // index space: dot(xyz, p) + w = 0
 #if VDLS_ATLAS
 uniform sampler3D u_pages; // per brick: atlas slot (< 0: empty), packed gradient scales
 uniform sampler3D u_atlas; // (value, gradient) per texel of the visible bricks
+#if VDLS_ATLAS_SPLIT
+uniform sampler3D u_atlasValues; // split: the values (u_atlas: the gradients in rgb)
+#endif
 uniform vec3 u_invAtlasDims;
 uniform vec2 u_atlasGrid;          // slots along x and y
 uniform float u_atlasValueScale;   // texture units per atlas unit (gradients too, unpacked)
@@ -332,6 +336,18 @@ vec3 shade(vec4 k, vec3 color, vec3 gView, vec3 viewDir, vec3 pView)
 #if VDLS_ATLAS && VDLS_BLEND == VDLS_BLEND_COMPOSITE
 vec4 g_page;  // the atlas page and texel of the last sample fetched
 vec4 g_texel;
+
+// The atlas texture coordinate of index-space point p, in the brick of page g_page.
+vec3 atlasCoordinate(vec3 p)
+{
+  vec3 q = clamp(p, vec3(0.0), u_maxIndex);
+  vec3 brick = floor(q / u_brickSize);
+  // Slot -> atlas cell (the +0.5 keeps exact integers exact under inexact division).
+  float row = floor((g_page.x + 0.5) / u_atlasGrid.x);
+  float layer = floor((g_page.x + 0.5) / (u_atlasGrid.x * u_atlasGrid.y));
+  vec3 cell = vec3(g_page.x - row * u_atlasGrid.x, row - layer * u_atlasGrid.y, layer);
+  return (cell * (u_brickSize + 1.0) + (q - brick * u_brickSize) + 0.5) * u_invAtlasDims;
+}
 #endif
 #if VDLS_BRICKS
 vec3 g_occupiedBrick = vec3(-1.0);
@@ -350,19 +366,27 @@ bool fetchValue(vec3 p, vec3 dv, inout int k, out Value v)
   // Value and gradient from the brick's page; an empty page is skipped to its faces.
   vec3 q = clamp(p, vec3(0.0), u_maxIndex);
   vec3 brick = floor(q / u_brickSize);
+#if VDLS_ATLAS_PACKED
+  g_page = texelFetch(u_pages, ivec3(brick) * ivec3(2, 1, 1), 0); // two texels a page
+#else
   g_page = texelFetch(u_pages, ivec3(brick), 0);
+#endif
   if (g_page.x < 0.0)
   {
     k += layersToLeave(p, dv, brick);
     return false;
   }
-  // Slot -> atlas cell (the +0.5 keeps exact integers exact under inexact division).
-  float row = floor((g_page.x + 0.5) / u_atlasGrid.x);
-  float layer = floor((g_page.x + 0.5) / (u_atlasGrid.x * u_atlasGrid.y));
-  vec3 cell = vec3(g_page.x - row * u_atlasGrid.x, row - layer * u_atlasGrid.y, layer);
-  g_texel = texture(
-    u_atlas, (cell * (u_brickSize + 1.0) + (q - brick * u_brickSize) + 0.5) * u_invAtlasDims);
+#if VDLS_ATLAS_SPLIT
+  // The value alone; the gradient is read where it is needed (gradientAt()).
+  g_texel = vec4(texture(u_atlasValues, atlasCoordinate(p)).r, 0.0, 0.0, 0.0);
+#else
+  g_texel = texture(u_atlas, atlasCoordinate(p));
+#endif
+#if VDLS_ATLAS_PACKED
+  v = g_texel.r * g_page.y + g_page.z; // the level on the brick's value scale
+#else
   v = g_texel.r * u_atlasValueScale;
+#endif
 #elif VDLS_BRICKS && VDLS_BLEND == VDLS_BLEND_COMPOSITE
   // In-ray empty-space skipping: a sample in an empty brick is exactly transparent, and so
   // are the following ones up to the brick's faces.
@@ -386,13 +410,24 @@ vec3 gradientAt(vec3 p)
 {
 #if VDLS_ATLAS && VDLS_BLEND == VDLS_BLEND_COMPOSITE
 #if VDLS_ATLAS_PACKED
-  // Bytes on the brick's scale: d = 2 g = (byte - z) k / 255, page = z + 256 k.
-  vec3 scaleK = floor(g_page.yzw / 256.0);
-  vec3 zeroByte = g_page.yzw - 256.0 * scaleK;
-  vec3 gIndex = (g_texel.gba * scaleK - zeroByte * scaleK / 255.0) / 510.0;
-  // A zero decodes to float rounding noise (~1e-9); the smallest true value an
-  // interpolated byte gives is 1/256 of a byte, over 7.7e-6: keep zero a zero (no normal).
-  return gIndex * step(vec3(1e-6), abs(gIndex));
+  // Levels on the brick's scales: component = (level - z) s, the steps s in the page's
+  // second texel, the zero levels z packed in its first (bytes: z0 + 256 z1 + 65536 z2;
+  // split: z0 + 1024 z1, z2 in the second texel's w).
+  vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
+  vec4 scales = texelFetch(u_pages, ivec3(brick) * ivec3(2, 1, 1) + ivec3(1, 0, 0), 0);
+#if VDLS_ATLAS_SPLIT
+  float z1 = floor((g_page.w + 0.5) / 1024.0);
+  vec3 zero = vec3(g_page.w - 1024.0 * z1, z1, scales.w);
+  vec3 levels = texture(u_atlas, atlasCoordinate(p)).rgb * 1023.0 - zero;
+#else
+  float z2 = floor((g_page.w + 0.5) / 65536.0);
+  float z1 = floor((g_page.w - 65536.0 * z2 + 0.5) / 256.0);
+  vec3 zero = vec3(g_page.w - 65536.0 * z2 - 256.0 * z1, z1, z2);
+  vec3 levels = g_texel.gba * 255.0 - zero;
+#endif
+  // A zero decodes to float rounding noise; the smallest true value an interpolated level
+  // gives is 1/256 of a level: keep zero a zero (no normal).
+  return levels * step(vec3(1e-3), abs(levels)) * scales.xyz;
 #else
   return g_texel.gba * u_atlasValueScale;
 #endif

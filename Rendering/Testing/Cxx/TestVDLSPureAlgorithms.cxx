@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -146,7 +147,7 @@ double AtlasError(const std::vector<T>& volume, const int dims[3], int brick, do
       b[a] = static_cast<int>(std::floor(p[a] / brick));
     }
     const size_t c = (static_cast<size_t>(b[2]) * bricks[1] + b[1]) * bricks[0] + b[0];
-    const float* page = &atlas.Pages[4 * c];
+    const float* page = &atlas.Pages[atlas.PageFloats() * c];
     if ((page[0] < 0) != (occupancy[c] == 0))
     {
       return 1e30;
@@ -166,13 +167,13 @@ double AtlasError(const std::vector<T>& volume, const int dims[3], int brick, do
     {
       auto texel = [&](int i, int j, int k)
       {
-        const size_t at =
-          4 * ((static_cast<size_t>(k) * atlas.Dims[1] + j) * atlas.Dims[0] + i) + ch;
-        return compact ? atlas.Bytes[at] / 255.0 : static_cast<double>(atlas.Texels[at]);
+        const size_t at = (static_cast<size_t>(k) * atlas.Dims[1] + j) * atlas.Dims[0] + i;
+        return static_cast<double>(atlas.ReadTexel(atlas.Main.data(), atlas.Values.data(), at, ch));
       };
       const double read = Trilinear(texel, atlas.Dims.data(), local);
-      const std::array<float, 2> ab = atlas.GradientDecode(page[ch]);
-      const double got = ch == 0 ? read * atlas.ValueScale() : read * ab[0] + ab[1];
+      const std::array<float, 2> ab =
+        ch == 0 ? atlas.ValueDecode(c) : atlas.GradientDecode(c, ch - 1);
+      const double got = read * ab[0] + ab[1];
       double want = Trilinear(value, dims, p);
       if (ch > 0)
       {
@@ -520,6 +521,34 @@ int TestVDLSPureAlgorithms(int, char*[])
     const double ef = AtlasError(f, dims, 4, 1.0, false);
     const double eb = AtlasError(bytes, dims, 4, 1.0 / 255.0, false);
     const double ec = AtlasError(bytes, dims, 4, 1.0 / 255.0, true);
+    // Short10 for floats (16-bit and float data, in texture units): 65535 levels of the
+    // value, 1023 of each gradient component over the brick's ranges (about 1 and 1).
+    const double efc = AtlasError(f, dims, 4, 1.0, true);
+    const double efcr = AtlasError(f, dims, 4, 1.0, true, true);
+    std::cout << "gradient atlas: largest error " << efc << " (Short10, floats in [0, 1]), " << efcr
+              << " refreshed\n";
+    if (!(efc <= 0.51 / 1023.0) || !(efc > 1e-6) || !(efcr <= 0.51 / 1023.0))
+    {
+      return Fail("gradient atlas: Short10 of floats");
+    }
+    // A NaN cannot be quantised: that atlas is exact (Float32) instead; without it, Short10.
+    {
+      std::vector<unsigned char> all(4 * 3 * 3, 255);
+      vdls::GradientAtlas atlas;
+      std::vector<float> g = f;
+      if (!atlas.Build(g.data(), dims, 4, all, 256, true) ||
+        atlas.Format != vdls::GradientAtlas::Short10 || atlas.PageFloats() != 8 ||
+        atlas.BytesPerTexel() != 6)
+      {
+        return Fail("gradient atlas: Short10 of finite floats");
+      }
+      g[5 * 13 * 10 + 4 * 13 + 6] = std::numeric_limits<float>::quiet_NaN();
+      if (!atlas.Build(g.data(), dims, 4, all, 256, true) ||
+        atlas.Format != vdls::GradientAtlas::Float32 || atlas.PageFloats() != 4)
+      {
+        return Fail("gradient atlas: a NaN does not give the exact atlas");
+      }
+    }
     // Smooth bytes (small ranges of differences per brick): finer Byte8 scales.
     std::vector<unsigned char> smooth(bytes.size());
     for (size_t i = 0; i < smooth.size(); ++i)

@@ -9,6 +9,8 @@ vdls_add_python_test(VDLSRendering.TestVDLSState
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSState.py")
 vdls_add_python_test(VDLSRendering.TestVDLSAccelerations
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSAccelerations.py")
+vdls_add_python_test(VDLSRendering.TestVDLSGradientMemory
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSGradientMemory.py" TIMEOUT 300)
 vdls_add_python_test(VDLSRendering.TestVDLSExtremes
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSExtremes.py" TIMEOUT 300)
 vdls_add_python_test(VDLSRendering.TestVDLSClipping

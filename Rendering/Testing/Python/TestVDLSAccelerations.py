@@ -15,6 +15,15 @@ from vdls import phantoms, scenes
 
 TOLERANCE_DB = 50.0  # on/off must agree this well (the images differ by rounding only)
 image = phantoms.ct_head((64, 64, 64))
+# The gradient atlas whatever memory it takes (by default it is used only within VTK's bytes
+# per voxel + 1, which this small head's visible bricks exceed: TestVDLSGradientMemory).
+ATLAS = {"MaximumExtraVolumeBytesPerVoxel": 1e30}
+
+
+def atlas_mapper():
+    mapper = vdls.vtkVDLSVolumeMapper()
+    mapper.SetMaximumExtraVolumeBytesPerVoxel(1e30)
+    return mapper
 
 
 def render(**settings):
@@ -59,11 +68,11 @@ for name, stat, extra in checks:
 # against the float64 reference at the same sample distance, and the exact atlas must be
 # at least as close. Compact (the default: 4 bytes a stored voxel, gradients as bytes on a
 # per-brick scale) must stay within the 1 dB quality tolerance of gradients on the fly.
-_, on_m, win_on, vol_on = render()
+_, on_m, win_on, vol_on = render(**ATLAS)
 ren_on = win_on.GetRenderers().GetFirstRenderer()
 reference = np.round(R.render(ren_on, vol_on, on_m.GetSampleDistance(), placement="mapper"))
 compact = t.to_numpy(t.capture(win_on))
-exact, em, win_exact, _ = render(CompactGradients=False)
+exact, em, win_exact, _ = render(CompactGradients=False, **ATLAS)
 off, om, win_off, _ = render(PrecomputedGradients=False)
 p_compact, p_exact, p_off = (R.psnr(compact, reference), R.psnr(t.to_numpy(exact), reference),
                              R.psnr(t.to_numpy(off), reference))
@@ -78,10 +87,12 @@ if p_compact < p_off - 1.0:
     t.fail("compact gradients lose over 1 dB: %.2f against %.2f dB" % (p_compact, p_off))
 if not 0 < om.GetVolumeTextureBytes() < on_m.GetVolumeTextureBytes() < em.GetVolumeTextureBytes():
     t.fail("volume texture bytes: on the fly < compact < exact expected")
+if not on_m.GetGradientAtlasUsedLastRender() or om.GetGradientAtlasUsedLastRender():
+    t.fail("the atlas was not used where asked for, or used with PrecomputedGradients off")
 
 # Back-to-front traversal ("over" blending, bricks and atlas skipped backwards) draws the
 # same picture, with the atlas and with bricks over the plain volume.
-for extra in ({}, {"PrecomputedGradients": False}):
+for extra in (ATLAS, {"PrecomputedGradients": False}):
     front, _, _, _ = render(**extra)
     back, _, _, _ = render(TraversalOrder=1, **extra)
     q = t.psnr(front, back)
@@ -90,7 +101,7 @@ for extra in ({}, {"PrecomputedGradients": False}):
         t.fail("back-to-front traversal changes the image: %.1f dB" % q)
 
 # A transfer-function edit: new boxes, same region scan.
-img, mapper, win, vol = render()
+img, mapper, win, vol = render(**ATLAS)
 boxes_before = mapper.GetNumberOfProxyBoxesLastRender()
 samples_before = mapper.GetNumberOfSamplesLastRender()
 opacity = vol.GetProperty().GetScalarOpacity()
@@ -107,7 +118,7 @@ if mapper.GetNumberOfRegionScans() != 1:
     t.fail("a transfer-function edit rescanned the voxels")
 # Fewer visible bricks: the gradient atlas is refreshed in place (pages only), not rebuilt,
 # and draws what a new mapper draws from scratch with the same transfer function.
-q = t.psnr_against_fresh(win, vol, vdls.vtkVDLSVolumeMapper)
+q = t.psnr_against_fresh(win, vol, atlas_mapper)
 print("atlas after the edit: %d builds, %d refreshes; %.1f dB from a fresh mapper" % (
     mapper.GetNumberOfGradientAtlasBuilds(), mapper.GetNumberOfGradientAtlasRefreshes(), q))
 if mapper.GetNumberOfGradientAtlasBuilds() != 1 or mapper.GetNumberOfGradientAtlasRefreshes() < 1:
@@ -120,7 +131,7 @@ opacity.AddPoint(0, 0)
 opacity.AddPoint(40, 0)
 opacity.AddPoint(60, 0.05)
 opacity.AddPoint(255, 0.6)
-q = t.psnr_against_fresh(win, vol, vdls.vtkVDLSVolumeMapper)
+q = t.psnr_against_fresh(win, vol, atlas_mapper)
 print("after widening: %d builds, %d refreshes; %.1f dB from a fresh mapper" % (
     mapper.GetNumberOfGradientAtlasBuilds(), mapper.GetNumberOfGradientAtlasRefreshes(), q))
 if q < TOLERANCE_DB:

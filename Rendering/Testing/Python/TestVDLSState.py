@@ -12,6 +12,9 @@ from vdls import phantoms, scenes
 
 image = phantoms.ct_head((32, 32, 32))
 mapper = vdls.vtkVDLSVolumeMapper()
+# The gradient atlas whatever memory it takes (by default only within VTK's bytes per voxel
+# + 1, which this small head's visible bricks exceed).
+mapper.SetMaximumExtraVolumeBytesPerVoxel(1e30)
 win, ren, vol = scenes.make_scene(mapper, image, size=96)
 first = t.capture(win)
 
@@ -66,6 +69,7 @@ for k in range(16):
             values.SetValue((k * 16 + j) * 16 + i, 215 - 30 * (i // 8 + 2 * (j // 8) + 4 * (k // 8)))
 blocks.GetPointData().SetScalars(values)
 bm = vdls.vtkVDLSVolumeMapper()
+bm.SetMaximumExtraVolumeBytesPerVoxel(1e30)
 bwin, bren, bvol = scenes.make_scene(bm, blocks, size=64)
 
 
@@ -78,8 +82,14 @@ def step_at(v):
     op.AddPoint(255, 0.8)
 
 
+def atlas_mapper():
+    m = vdls.vtkVDLSVolumeMapper()
+    m.SetMaximumExtraVolumeBytesPerVoxel(1e30)
+    return m
+
+
 def against_fresh(what):
-    q = t.psnr_against_fresh(bwin, bvol, vdls.vtkVDLSVolumeMapper)
+    q = t.psnr_against_fresh(bwin, bvol, atlas_mapper)
     print("%s: atlas builds %d, refreshes %d, %.1f dB from a fresh mapper" % (
         what, bm.GetNumberOfGradientAtlasBuilds(), bm.GetNumberOfGradientAtlasRefreshes(), q))
     if q < 50:
