@@ -177,7 +177,8 @@ public:
       return true;
     }
     const double fraction = std::min(1.0, this->Done / this->Total);
-    this->Next = (std::floor(fraction * 100.0) + 1.0) * this->Total / 100.0;
+    // (The epsilon: Done / Total * 100 may fall just short of the percent Done reached.)
+    this->Next = (std::floor(fraction * 100.0 + 1e-9) + 1.0) * this->Total / 100.0;
     if (this->Options.Progress)
     {
       this->Options.Progress(fraction);
@@ -672,28 +673,40 @@ HomoRegionSet Invalid(HomoRegionSet out, const char* message)
   return out;
 }
 
-//------------------------------------------------------------------------------
+/** One bucket per value: 8-bit integer data, unless range buckets are forced. */
 template <typename T>
-HomoRegionSet ComputeTyped(ScalarKind kind, const T* data, const int dims[3], const int origin[3],
-  const HomoRegionOptions& options)
+bool ValueBucketsFor(const HomoRegionOptions& options)
 {
-  HomoRegionSet out;
+  return std::is_integral<T>::value && sizeof(T) == 1 && !options.ForceRangeBuckets;
+}
+
+//------------------------------------------------------------------------------
+/**
+ * The argument checks of ComputeHomoRegions(): fills out's Kind and VolumeExtent and `g`, or
+ * makes `out` an InvalidInput result and returns false.
+ */
+template <typename T>
+bool Validate(ScalarKind kind, const T* data, const int dims[3], const int origin[3],
+  const HomoRegionOptions& options, HomoRegionSet& out, Geometry& g)
+{
   out.Kind = kind;
   if (!dims || !origin)
   {
-    return Invalid(out, "null dims or origin");
+    out = Invalid(out, "null dims or origin");
+    return false;
   }
-  Geometry g;
   for (int a = 0; a < 3; ++a)
   {
     if (dims[a] < 0)
     {
-      return Invalid(out, "negative dimension");
+      out = Invalid(out, "negative dimension");
+      return false;
     }
     const std::int64_t last = static_cast<std::int64_t>(origin[a]) + dims[a] - 1;
     if (last > std::numeric_limits<int>::max())
     {
-      return Invalid(out, "extent does not fit in int");
+      out = Invalid(out, "extent does not fit in int");
+      return false;
     }
     out.VolumeExtent[2 * a] = origin[a];
     out.VolumeExtent[2 * a + 1] = static_cast<int>(last);
@@ -702,37 +715,45 @@ HomoRegionSet ComputeTyped(ScalarKind kind, const T* data, const int dims[3], co
   g.Nx = static_cast<std::size_t>(dims[0]);
   g.Ny = static_cast<std::size_t>(dims[1]);
   g.Nz = static_cast<std::size_t>(dims[2]);
-
-  const bool valueBuckets =
-    std::is_integral<T>::value && sizeof(T) == 1 && !options.ForceRangeBuckets;
-  if (!valueBuckets)
+  if (!ValueBucketsFor<T>(options))
   {
     if (options.NumberOfBuckets < 1 || options.NumberOfBuckets > MaxNumberOfBuckets)
     {
-      return Invalid(out, "NumberOfBuckets must be in [1, 65535]");
+      out = Invalid(out, "NumberOfBuckets must be in [1, 65535]");
+      return false;
     }
     if (options.UseBucketRange &&
       !(std::isfinite(options.BucketRange[0]) && std::isfinite(options.BucketRange[1]) &&
         options.BucketRange[0] <= options.BucketRange[1]))
     {
-      return Invalid(out, "BucketRange must be finite with BucketRange[0] <= BucketRange[1]");
+      out = Invalid(out, "BucketRange must be finite with BucketRange[0] <= BucketRange[1]");
+      return false;
     }
   }
-
-  const std::size_t voxels = g.Nx * g.Ny * g.Nz;
-  if (voxels > 0 && !data)
+  if (g.Nx * g.Ny * g.Nz > 0 && !data)
   {
-    return Invalid(out, "null scalar pointer");
+    out = Invalid(out, "null scalar pointer");
+    return false;
   }
+  return true;
+}
 
-  const std::size_t rows = g.Ny * g.Nz;
-  Ticker ticker(options, static_cast<double>(rows) * (RangeWork + CountWork + RunWork + FinalWork));
-  if (voxels > 0 && !ScanRange(data, g, ticker, out))
+//------------------------------------------------------------------------------
+/**
+ * The finite range pass and the bucketing of ComputeHomoRegions() (DataRange, the finite and
+ * non-finite counts, ValueBuckets, NumberOfBuckets, BucketLo and BucketHi). False when aborted
+ * (Status Aborted).
+ */
+template <typename T>
+bool ScanAndBucket(const T* data, const Geometry& g, const HomoRegionOptions& options,
+  Ticker& ticker, HomoRegionSet& out)
+{
+  if (g.Nx * g.Ny * g.Nz > 0 && !ScanRange(data, g, ticker, out))
   {
     out.Status = HomoRegionStatus::Aborted;
-    return out;
+    return false;
   }
-
+  const bool valueBuckets = ValueBucketsFor<T>(options);
   out.ValueBuckets = valueBuckets;
   if (valueBuckets)
   {
@@ -753,6 +774,28 @@ HomoRegionSet ComputeTyped(ScalarKind kind, const T* data, const int dims[3], co
       out.BucketLo = out.DataRange[0];
       out.BucketHi = out.DataRange[1];
     }
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+template <typename T>
+HomoRegionSet ComputeTyped(ScalarKind kind, const T* data, const int dims[3], const int origin[3],
+  const HomoRegionOptions& options)
+{
+  HomoRegionSet out;
+  Geometry g;
+  if (!Validate(kind, data, dims, origin, options, out, g))
+  {
+    return out;
+  }
+  const bool valueBuckets = ValueBucketsFor<T>(options);
+  const std::size_t voxels = g.Nx * g.Ny * g.Nz;
+  const std::size_t rows = g.Ny * g.Nz;
+  Ticker ticker(options, static_cast<double>(rows) * (RangeWork + CountWork + RunWork + FinalWork));
+  if (!ScanAndBucket(data, g, options, ticker, out))
+  {
+    return out;
   }
   if (voxels == 0)
   {
@@ -803,6 +846,165 @@ HomoRegionSet ComputeTyped(ScalarKind kind, const T* data, const int dims[3], co
     }
     return out;
   }
+  ticker.Finish();
+  return out;
+}
+
+//------------------------------------------------------------------------------
+/** Float bounds of a double interval, rounded outwards. */
+float FloatBelow(double v)
+{
+  float f = static_cast<float>(v);
+  return static_cast<double>(f) > v ? std::nextafter(f, -std::numeric_limits<float>::infinity())
+                                    : f;
+}
+
+float FloatAbove(double v)
+{
+  float f = static_cast<float>(v);
+  return static_cast<double>(f) < v ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+
+//------------------------------------------------------------------------------
+template <typename T>
+BrickRegionSet ComputeBrickTyped(ScalarKind kind, const T* data, const int dims[3],
+  const int origin[3], int brickSize, const HomoRegionOptions& options)
+{
+  BrickRegionSet out;
+  HomoRegionSet& h = out.Header;
+  Geometry g;
+  if (!Validate(kind, data, dims, origin, options, h, g))
+  {
+    return out;
+  }
+  const int bs = std::max(2, std::min(32, brickSize));
+  out.BrickSize = bs;
+  const std::size_t n[3] = { g.Nx, g.Ny, g.Nz };
+  std::size_t bricks = 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    out.Bricks[a] = static_cast<int>((n[a] + bs - 1) / bs);
+    bricks *= static_cast<std::size_t>(out.Bricks[a]);
+  }
+  const std::size_t rows = g.Ny * g.Nz;
+  // Range pass, then each row once per brick along x.
+  Ticker ticker(options, static_cast<double>(rows) * (RangeWork + std::max(1, out.Bricks[0])));
+  if (!ScanAndBucket(data, g, options, ticker, h))
+  {
+    return out;
+  }
+  if (bricks == 0 || g.Nx * g.Ny * g.Nz == 0)
+  {
+    out.First.assign(bricks + 1, 0);
+    ticker.Finish();
+    return out;
+  }
+  const bool valueBuckets = h.ValueBuckets;
+  const Bucketer<T> bucketer(
+    valueBuckets, RangeBucketing(h.BucketLo, h.BucketHi, h.NumberOfBuckets));
+  // One slot per bucket, valid for the brick whose stamp it carries.
+  struct Slot
+  {
+    std::uint64_t Stamp = 0;
+    int Lo[3];
+    int Hi[3];
+    std::uint32_t Count;
+    double ValueLo;
+    double ValueHi;
+  };
+  std::vector<Slot> table(static_cast<std::size_t>(h.NumberOfBuckets));
+  std::vector<std::uint16_t> touched;
+  std::vector<std::uint16_t> codes(static_cast<std::size_t>(bs));
+  out.First.reserve(bricks + 1);
+  out.First.push_back(0);
+  std::uint64_t stamp = 0;
+  for (int bk = 0; bk < out.Bricks[2]; ++bk)
+  {
+    const int k0 = bk * bs, k1 = std::min(static_cast<int>(g.Nz), k0 + bs);
+    for (int bj = 0; bj < out.Bricks[1]; ++bj)
+    {
+      const int j0 = bj * bs, j1 = std::min(static_cast<int>(g.Ny), j0 + bs);
+      for (int bi = 0; bi < out.Bricks[0]; ++bi)
+      {
+        const int i0 = bi * bs, i1 = std::min(static_cast<int>(g.Nx), i0 + bs);
+        const int w = i1 - i0;
+        ++stamp;
+        touched.clear();
+        for (int k = k0; k < k1; ++k)
+        {
+          for (int j = j0; j < j1; ++j)
+          {
+            const T* row = data + (static_cast<std::size_t>(k) * g.Ny + j) * g.Nx + i0;
+            bucketer.Fill(row, static_cast<std::size_t>(w), codes.data());
+            for (int x = 0; x < w; ++x)
+            {
+              const std::uint16_t b = codes[x];
+              if (b == NonFiniteBucket)
+              {
+                continue;
+              }
+              Slot& slot = table[b];
+              const int at[3] = { x, j - j0, k - k0 };
+              const double v = static_cast<double>(row[x]);
+              if (slot.Stamp != stamp)
+              {
+                slot.Stamp = stamp;
+                for (int a = 0; a < 3; ++a)
+                {
+                  slot.Lo[a] = slot.Hi[a] = at[a];
+                }
+                slot.Count = 0;
+                slot.ValueLo = slot.ValueHi = v;
+                touched.push_back(b);
+              }
+              for (int a = 0; a < 3; ++a)
+              {
+                slot.Lo[a] = std::min(slot.Lo[a], at[a]);
+                slot.Hi[a] = std::max(slot.Hi[a], at[a]);
+              }
+              ++slot.Count;
+              if (!valueBuckets)
+              {
+                slot.ValueLo = std::min(slot.ValueLo, v);
+                slot.ValueHi = std::max(slot.ValueHi, v);
+              }
+            }
+          }
+        }
+        for (std::uint16_t b : touched)
+        {
+          const Slot& slot = table[b];
+          out.Bucket.push_back(b);
+          std::uint32_t box = 0;
+          for (int a = 0; a < 3; ++a)
+          {
+            box |= static_cast<std::uint32_t>(slot.Lo[a]) << (10 * a);
+            box |= static_cast<std::uint32_t>(slot.Hi[a]) << (10 * a + 5);
+          }
+          out.Box.push_back(box);
+          out.VoxelCount.push_back(static_cast<std::uint16_t>(slot.Count));
+          if (!valueBuckets)
+          {
+            out.ValueLo.push_back(FloatBelow(slot.ValueLo));
+            out.ValueHi.push_back(FloatAbove(slot.ValueHi));
+          }
+        }
+        out.First.push_back(out.Bucket.size());
+        if (!ticker.Advance(static_cast<double>((k1 - k0) * (j1 - j0))))
+        {
+          BrickRegionSet aborted;
+          aborted.Header = h;
+          aborted.Header.Status = HomoRegionStatus::Aborted;
+          return aborted;
+        }
+      }
+    }
+  }
+  out.Bucket.shrink_to_fit();
+  out.Box.shrink_to_fit();
+  out.VoxelCount.shrink_to_fit();
+  out.ValueLo.shrink_to_fit();
+  out.ValueHi.shrink_to_fit();
   ticker.Finish();
   return out;
 }
@@ -1126,6 +1328,148 @@ private:
   std::vector<std::int64_t> Pool;
 };
 
+//------------------------------------------------------------------------------
+/**
+ * ComputeVisibleBoxes()'s method over the visible boxes that forEach(add) hands to
+ * add(extent, voxels) (inclusive extents in caller coordinates).
+ */
+template <typename ForEach>
+VisibleBoxSet CoverBoxes(const std::array<int, 6>& whole, int maxBoxes, ForEach forEach)
+{
+  VisibleBoxSet result;
+  const int budget = std::max(1, maxBoxes);
+  int dims[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
+    if (dims[a] <= 0)
+    {
+      return result;
+    }
+  }
+
+  // Brick grid of at most 'target' bricks, as close to cubic bricks as the dims allow. The tree
+  // knapsack costs about bricks * min(budget, bricks) steps, so the brick count per box shrinks
+  // for large budgets: 16 per box up to 1024 boxes, then 2^24 / budget bricks, and from 4096
+  // boxes on as many bricks as boxes (then every brick box is output, no knapsack needed).
+  const std::int64_t total = static_cast<std::int64_t>(dims[0]) * dims[1] * dims[2];
+  std::int64_t target;
+  if (budget <= 1024)
+  {
+    target = 16 * static_cast<std::int64_t>(budget);
+  }
+  else if (budget < 4096)
+  {
+    target = (std::int64_t(1) << 24) / budget;
+  }
+  else
+  {
+    target = budget;
+  }
+  target = std::max<std::int64_t>(64, std::min<std::int64_t>(32768, target));
+  int brick[3] = { 1, 1, 1 };
+  int grid[3] = { dims[0], dims[1], dims[2] };
+  if (total > target)
+  {
+    double s = std::cbrt(static_cast<double>(total) / static_cast<double>(target));
+    for (;;)
+    {
+      std::int64_t count = 1;
+      for (int a = 0; a < 3; ++a)
+      {
+        brick[a] = std::max(1, std::min(dims[a], static_cast<int>(std::lround(s))));
+        grid[a] = (dims[a] + brick[a] - 1) / brick[a];
+        count *= grid[a];
+      }
+      if (count <= target)
+      {
+        break;
+      }
+      s *= 1.05;
+    }
+  }
+
+  // Each brick keeps the bounding box of the visible boxes clipped to it (local coords).
+  std::vector<Box> leaves(static_cast<std::size_t>(grid[0]) * grid[1] * grid[2], EmptyBox());
+  forEach(
+    [&](const std::array<int, 6>& extent, std::int64_t voxels)
+    {
+      ++result.NumberOfVisibleRegions;
+      result.VisibleVoxels += voxels;
+      Box b;
+      int b0[3];
+      int b1[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        b[2 * a] = std::max(0, extent[2 * a] - whole[2 * a]);
+        b[2 * a + 1] = std::min(dims[a] - 1, extent[2 * a + 1] - whole[2 * a]);
+        b0[a] = b[2 * a] / brick[a];
+        b1[a] = b[2 * a + 1] / brick[a];
+      }
+      if (IsEmptyBox(b) || b[2] > b[3] || b[4] > b[5])
+      {
+        return;
+      }
+      for (int bz = b0[2]; bz <= b1[2]; ++bz)
+      {
+        for (int by = b0[1]; by <= b1[1]; ++by)
+        {
+          for (int bx = b0[0]; bx <= b1[0]; ++bx)
+          {
+            const int cell[3] = { bx, by, bz };
+            Box clipped;
+            for (int a = 0; a < 3; ++a)
+            {
+              clipped[2 * a] = std::max(b[2 * a], cell[a] * brick[a]);
+              clipped[2 * a + 1] = std::min(b[2 * a + 1], cell[a] * brick[a] + brick[a] - 1);
+            }
+            MergeBox(leaves[static_cast<std::size_t>(bx) +
+                       static_cast<std::size_t>(grid[0]) *
+                         (static_cast<std::size_t>(by) + static_cast<std::size_t>(grid[1]) * bz)],
+              clipped);
+          }
+        }
+      }
+    });
+  if (result.NumberOfVisibleRegions == 0)
+  {
+    return result;
+  }
+
+  std::int64_t occupied = 0;
+  for (const Box& leaf : leaves)
+  {
+    occupied += IsEmptyBox(leaf) ? 0 : 1;
+  }
+  if (occupied <= budget)
+  {
+    // Every brick box fits the budget; merging could only add volume.
+    for (const Box& leaf : leaves)
+    {
+      if (!IsEmptyBox(leaf))
+      {
+        result.Boxes.push_back(leaf);
+      }
+    }
+  }
+  else
+  {
+    BoxPacker packer(leaves, grid, budget);
+    const int root = packer.Build();
+    packer.Emit(root, std::min(budget, packer.RootBudget(root)), result.Boxes);
+  }
+  for (Box& b : result.Boxes)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      b[2 * a] += whole[2 * a];
+      b[2 * a + 1] += whole[2 * a];
+    }
+    result.CoveredVoxels += BoxVolume(b);
+  }
+  return result;
+}
+
 } // anonymous namespace
 
 //------------------------------------------------------------------------------
@@ -1369,143 +1713,134 @@ std::vector<std::uint8_t> VisibleRegionsFromBuckets(
 VisibleBoxSet ComputeVisibleBoxes(
   const HomoRegionSet& regions, const std::vector<std::uint8_t>& regionVisible, int maxBoxes)
 {
-  VisibleBoxSet result;
-  const int budget = std::max(1, maxBoxes);
-  const std::array<int, 6>& whole = regions.VolumeExtent;
-  int dims[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
-    if (dims[a] <= 0)
+  return CoverBoxes(regions.VolumeExtent, maxBoxes,
+    [&](auto&& add)
     {
-      return result;
-    }
-  }
-
-  // Brick grid of at most 'target' bricks, as close to cubic bricks as the dims allow. The tree
-  // knapsack costs about bricks * min(budget, bricks) steps, so the brick count per box shrinks
-  // for large budgets: 16 per box up to 1024 boxes, then 2^24 / budget bricks, and from 4096
-  // boxes on as many bricks as boxes (then every brick box is output, no knapsack needed).
-  const std::int64_t total = static_cast<std::int64_t>(dims[0]) * dims[1] * dims[2];
-  std::int64_t target;
-  if (budget <= 1024)
-  {
-    target = 16 * static_cast<std::int64_t>(budget);
-  }
-  else if (budget < 4096)
-  {
-    target = (std::int64_t(1) << 24) / budget;
-  }
-  else
-  {
-    target = budget;
-  }
-  target = std::max<std::int64_t>(64, std::min<std::int64_t>(32768, target));
-  int brick[3] = { 1, 1, 1 };
-  int grid[3] = { dims[0], dims[1], dims[2] };
-  if (total > target)
-  {
-    double s = std::cbrt(static_cast<double>(total) / static_cast<double>(target));
-    for (;;)
-    {
-      std::int64_t count = 1;
-      for (int a = 0; a < 3; ++a)
+      const std::size_t n = regions.GetNumberOfRegions();
+      for (std::size_t r = 0; r < n; ++r)
       {
-        brick[a] = std::max(1, std::min(dims[a], static_cast<int>(std::lround(s))));
-        grid[a] = (dims[a] + brick[a] - 1) / brick[a];
-        count *= grid[a];
-      }
-      if (count <= target)
-      {
-        break;
-      }
-      s *= 1.05;
-    }
-  }
-
-  // Each brick keeps the bounding box of the visible region boxes clipped to it (local coords).
-  std::vector<Box> leaves(static_cast<std::size_t>(grid[0]) * grid[1] * grid[2], EmptyBox());
-  const std::size_t n = regions.GetNumberOfRegions();
-  for (std::size_t r = 0; r < n; ++r)
-  {
-    if (r < regionVisible.size() && !regionVisible[r])
-    {
-      continue;
-    }
-    ++result.NumberOfVisibleRegions;
-    result.VisibleVoxels += regions.VoxelCount[r];
-    Box b;
-    int b0[3];
-    int b1[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      b[2 * a] = std::max(0, regions.Extent[r][2 * a] - whole[2 * a]);
-      b[2 * a + 1] = std::min(dims[a] - 1, regions.Extent[r][2 * a + 1] - whole[2 * a]);
-      b0[a] = b[2 * a] / brick[a];
-      b1[a] = b[2 * a + 1] / brick[a];
-    }
-    if (IsEmptyBox(b) || b[2] > b[3] || b[4] > b[5])
-    {
-      continue;
-    }
-    for (int bz = b0[2]; bz <= b1[2]; ++bz)
-    {
-      for (int by = b0[1]; by <= b1[1]; ++by)
-      {
-        for (int bx = b0[0]; bx <= b1[0]; ++bx)
+        if (r >= regionVisible.size() || regionVisible[r])
         {
-          const int cell[3] = { bx, by, bz };
-          Box clipped;
-          for (int a = 0; a < 3; ++a)
-          {
-            clipped[2 * a] = std::max(b[2 * a], cell[a] * brick[a]);
-            clipped[2 * a + 1] = std::min(b[2 * a + 1], cell[a] * brick[a] + brick[a] - 1);
-          }
-          MergeBox(leaves[static_cast<std::size_t>(bx) +
-                     static_cast<std::size_t>(grid[0]) *
-                       (static_cast<std::size_t>(by) + static_cast<std::size_t>(grid[1]) * bz)],
-            clipped);
+          add(regions.Extent[r], regions.VoxelCount[r]);
         }
       }
-    }
-  }
-  if (result.NumberOfVisibleRegions == 0)
-  {
-    return result;
-  }
+    });
+}
 
-  std::int64_t occupied = 0;
-  for (const Box& leaf : leaves)
+//------------------------------------------------------------------------------
+BrickRegionSet ComputeBrickRegions(ScalarKind kind, const void* scalars, const int dims[3],
+  const int origin[3], int brickSize, const HomoRegionOptions& options)
+{
+  switch (kind)
   {
-    occupied += IsEmptyBox(leaf) ? 0 : 1;
+    case ScalarKind::Int8:
+      return ComputeBrickTyped(
+        kind, static_cast<const std::int8_t*>(scalars), dims, origin, brickSize, options);
+    case ScalarKind::UInt8:
+      return ComputeBrickTyped(
+        kind, static_cast<const std::uint8_t*>(scalars), dims, origin, brickSize, options);
+    case ScalarKind::Int16:
+      return ComputeBrickTyped(
+        kind, static_cast<const std::int16_t*>(scalars), dims, origin, brickSize, options);
+    case ScalarKind::UInt16:
+      return ComputeBrickTyped(
+        kind, static_cast<const std::uint16_t*>(scalars), dims, origin, brickSize, options);
+    case ScalarKind::Int32:
+      return ComputeBrickTyped(
+        kind, static_cast<const std::int32_t*>(scalars), dims, origin, brickSize, options);
+    case ScalarKind::UInt32:
+      return ComputeBrickTyped(
+        kind, static_cast<const std::uint32_t*>(scalars), dims, origin, brickSize, options);
+    case ScalarKind::Int64:
+      return ComputeBrickTyped(
+        kind, static_cast<const std::int64_t*>(scalars), dims, origin, brickSize, options);
+    case ScalarKind::UInt64:
+      return ComputeBrickTyped(
+        kind, static_cast<const std::uint64_t*>(scalars), dims, origin, brickSize, options);
+    case ScalarKind::Float32:
+      return ComputeBrickTyped(
+        kind, static_cast<const float*>(scalars), dims, origin, brickSize, options);
+    case ScalarKind::Float64:
+      return ComputeBrickTyped(
+        kind, static_cast<const double*>(scalars), dims, origin, brickSize, options);
   }
-  if (occupied <= budget)
+  BrickRegionSet out;
+  out.Header = Invalid(out.Header, "unknown scalar kind");
+  return out;
+}
+
+//------------------------------------------------------------------------------
+std::array<int, 6> BrickRegionSet::GetEntryExtent(std::size_t b, std::size_t e) const
+{
+  const std::size_t bx = b % this->Bricks[0];
+  const std::size_t by = (b / this->Bricks[0]) % this->Bricks[1];
+  const std::size_t bz = b / (static_cast<std::size_t>(this->Bricks[0]) * this->Bricks[1]);
+  const std::size_t at[3] = { bx, by, bz };
+  const std::uint32_t box = this->Box[e];
+  std::array<int, 6> extent;
+  for (int a = 0; a < 3; ++a)
   {
-    // Every brick box fits the budget; merging could only add volume.
-    for (const Box& leaf : leaves)
+    const int base = this->Header.VolumeExtent[2 * a] + static_cast<int>(at[a]) * this->BrickSize;
+    extent[2 * a] = base + static_cast<int>((box >> (10 * a)) & 31u);
+    extent[2 * a + 1] = base + static_cast<int>((box >> (10 * a + 5)) & 31u);
+  }
+  return extent;
+}
+
+//------------------------------------------------------------------------------
+std::array<double, 2> BrickRegionSet::GetEntryValueRange(std::size_t e) const
+{
+  if (this->Header.ValueBuckets)
+  {
+    const double v = this->Header.BucketLo + this->Bucket[e];
+    return { { v, v } };
+  }
+  return { { static_cast<double>(this->ValueLo[e]), static_cast<double>(this->ValueHi[e]) } };
+}
+
+//------------------------------------------------------------------------------
+std::size_t BrickRegionSet::GetMemoryBytes() const
+{
+  return this->First.capacity() * sizeof(std::uint64_t) +
+    this->Bucket.capacity() * sizeof(std::uint16_t) + this->Box.capacity() * sizeof(std::uint32_t) +
+    this->VoxelCount.capacity() * sizeof(std::uint16_t) +
+    (this->ValueLo.capacity() + this->ValueHi.capacity()) * sizeof(float);
+}
+
+//------------------------------------------------------------------------------
+VisibleBoxSet ComputeVisibleBoxes(
+  const BrickRegionSet& regions, const OpacityFunction& opacity, int maxBoxes, int samplesPerBucket)
+{
+  const OpacitySampler sampler(regions.Header, opacity, samplesPerBucket);
+  // Value buckets: one test per bucket.
+  std::vector<std::uint8_t> bucketVisible;
+  if (regions.Header.ValueBuckets)
+  {
+    bucketVisible.resize(256);
+    for (int b = 0; b < 256; ++b)
     {
-      if (!IsEmptyBox(leaf))
+      const double v = regions.Header.BucketLo + b;
+      bucketVisible[b] = sampler.Any(v, v) ? 1 : 0;
+    }
+  }
+  return CoverBoxes(regions.Header.VolumeExtent, maxBoxes,
+    [&](auto&& add)
+    {
+      const std::size_t bricks = regions.First.empty() ? 0 : regions.First.size() - 1;
+      for (std::size_t b = 0; b < bricks; ++b)
       {
-        result.Boxes.push_back(leaf);
+        for (std::uint64_t e = regions.First[b]; e < regions.First[b + 1]; ++e)
+        {
+          const bool visible = regions.Header.ValueBuckets
+            ? bucketVisible[regions.Bucket[e]] != 0
+            : sampler.Any(regions.ValueLo[e], regions.ValueHi[e]);
+          if (visible)
+          {
+            add(regions.GetEntryExtent(b, e), regions.VoxelCount[e]);
+          }
+        }
       }
-    }
-  }
-  else
-  {
-    BoxPacker packer(leaves, grid, budget);
-    const int root = packer.Build();
-    packer.Emit(root, std::min(budget, packer.RootBudget(root)), result.Boxes);
-  }
-  for (Box& b : result.Boxes)
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      b[2 * a] += whole[2 * a];
-      b[2 * a + 1] += whole[2 * a];
-    }
-    result.CoveredVoxels += BoxVolume(b);
-  }
-  return result;
+    });
 }
 
 } // namespace vdls

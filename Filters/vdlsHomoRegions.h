@@ -326,6 +326,70 @@ struct VisibleBoxSet
 VDLSFILTERS_EXPORT VisibleBoxSet ComputeVisibleBoxes(
   const HomoRegionSet& regions, const std::vector<std::uint8_t>& regionVisible, int maxBoxes = 512);
 
+/**
+ * Homo-regions cut at the faces of bricks of BrickSize^3 voxels, with the pieces of one bucket
+ * in one brick joined: per brick, one entry per bucket that occurs in it, holding the bounding
+ * box of that bucket's voxels in the brick, their number and (range buckets) their value
+ * range. This is what space leaping reads of the regions (the boxes around the voxels a
+ * transfer function shows), in a fraction of their memory on noisy data: entries are bounded
+ * by the buckets a brick holds, where regions multiply with the noise (52 bytes a region and
+ * a region every 3-4 voxels on the noisy CT phantom; here 8 bytes an entry, 16 with range
+ * buckets, and an entry per ~100 voxels there). Every box lies inside its brick, so the
+ * cover of the visible entries is never coarser than that of the visible regions clipped to
+ * the same bricks.
+ *
+ * Header holds what ComputeHomoRegions() would report besides the regions (status, extent,
+ * bucketing, ranges, counts); its per-region vectors stay empty. Entries are numbered brick
+ * by brick (x fastest), within a brick by the first voxel of their bucket in scan order.
+ */
+struct VDLSFILTERS_EXPORT BrickRegionSet
+{
+  HomoRegionSet Header;
+  int BrickSize = 16;                       ///< 2..32
+  std::array<int, 3> Bricks{ { 0, 0, 0 } }; ///< bricks per axis
+  /** Per brick (x fastest) and one more: brick b's entries are [First[b], First[b + 1]). */
+  std::vector<std::uint64_t> First;
+  std::vector<std::uint16_t> Bucket; ///< per entry
+  std::vector<std::uint32_t> Box; ///< per entry: i0, i1, j0, j1, k0, k1 in the brick, 5 bits each
+  std::vector<std::uint16_t> VoxelCount; ///< per entry
+  /**
+   * Per entry, range buckets only (empty in value-bucket mode, where an entry's value is its
+   * bucket's): the smallest and largest value, rounded outwards to float.
+   */
+  std::vector<float> ValueLo;
+  std::vector<float> ValueHi;
+
+  std::size_t GetNumberOfEntries() const { return this->Bucket.size(); }
+  /** Inclusive extent {i0,i1,j0,j1,k0,k1} of entry e of brick b, in caller coordinates. */
+  std::array<int, 6> GetEntryExtent(std::size_t b, std::size_t e) const;
+  /** {min, max} value of entry e (a bucket value's own in value-bucket mode). */
+  std::array<double, 2> GetEntryValueRange(std::size_t e) const;
+  /** Bytes the set holds (for memory accounting). */
+  std::size_t GetMemoryBytes() const;
+};
+
+/**
+ * The brick-cut homo-regions of a volume (see BrickRegionSet): arguments, bucketing, Status
+ * and the Progress and Abort callbacks as for ComputeHomoRegions(); LabelOutput and the other
+ * per-voxel outputs of @p options are ignored. One pass over the voxels after the range pass,
+ * brick by brick, with no label volume and no union-find: working memory besides the result is
+ * a table of one entry per bucket (about 48 bytes each).
+ *
+ * @param brickSize edge of the bricks in voxels, clamped to [2, 32]
+ */
+VDLSFILTERS_EXPORT BrickRegionSet ComputeBrickRegions(ScalarKind kind, const void* scalars,
+  const int dims[3], const int origin[3], int brickSize = 16,
+  const HomoRegionOptions& options = HomoRegionOptions());
+
+/**
+ * ComputeVisibleBoxes() for brick-cut regions: the entries whose value range @p opacity leaves
+ * non-transparent (sampled as ComputeVisibleRegions() samples it) covered by at most
+ * @p maxBoxes disjoint boxes, by the same method. NumberOfVisibleRegions counts visible
+ * entries.
+ */
+VDLSFILTERS_EXPORT VisibleBoxSet ComputeVisibleBoxes(const BrickRegionSet& regions,
+  const OpacityFunction& opacity, int maxBoxes = 512, int samplesPerBucket = 16);
+
 } // namespace vdls
 
 #endif

@@ -265,6 +265,23 @@ std::unique_ptr<vdls::HomoRegionSet> vtkHomoRegionFilter::ComputeRegions(vtkImag
     kind, scalars->GetVoidPointer(0), dims, origin, this->GetRegionOptions(), threads));
 }
 
+std::unique_ptr<vdls::BrickRegionSet> vtkHomoRegionFilter::ComputeBrickRegions(
+  vtkImageData* input, int brickSize)
+{
+  vtkDataArray* scalars = nullptr;
+  vdls::ScalarKind kind;
+  if (!input || !this->CheckRegionInput(input, scalars, kind))
+  {
+    return nullptr;
+  }
+  int dims[3];
+  input->GetDimensions(dims);
+  const int* extent = input->GetExtent();
+  const int origin[3] = { extent[0], extent[2], extent[4] };
+  return std::make_unique<vdls::BrickRegionSet>(vdls::ComputeBrickRegions(
+    kind, scalars->GetVoidPointer(0), dims, origin, brickSize, this->GetRegionOptions()));
+}
+
 int vtkHomoRegionFilter::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {

@@ -44,6 +44,7 @@ namespace vdls
 {
 struct HomoRegionOptions;
 struct HomoRegionSet;
+struct BrickRegionSet;
 enum class ScalarKind;
 }
 
@@ -179,6 +180,15 @@ public:
   {
     return this->Regions.get();
   }
+
+  /**
+   * The brick-cut homo-regions of `input` (vdls::ComputeBrickRegions(): one box per bucket
+   * per brick of `brickSize`^3 voxels) with this filter's bucketing, progress and abort
+   * (SetAbortExecute), outside the pipeline: what the mapper's space leaping keeps, a few
+   * percent of the region set's memory on noisy data. Null (and an error) for input the
+   * filter would refuse. Touches none of the filter's outputs.
+   */
+  std::unique_ptr<vdls::BrickRegionSet> ComputeBrickRegions(vtkImageData* input, int brickSize);
 #endif
 
 protected:

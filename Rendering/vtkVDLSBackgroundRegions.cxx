@@ -8,6 +8,8 @@
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
 
+#include "vdlsHomoRegions.h"
+
 #include <chrono>
 
 vtkStandardNewMacro(vtkVDLSBackgroundRegions);
@@ -19,8 +21,22 @@ struct vtkVDLSBackgroundRegions::Job
   Key For;
   vtkSmartPointer<vtkHomoRegionFilter> Filter;
   vtkSmartPointer<vtkImageData> Image;
+  std::unique_ptr<vdls::BrickRegionSet> Regions;
   std::future<void> Finished;
 };
+
+namespace
+{
+// Edge of the bricks the regions are cut at: about the cells of the box query's grid
+// (vdls::ComputeVisibleBoxes: 8192 cells for the default budget, 3^3 voxels at 64^3, 25^3 at
+// 512^3), so that the cut costs the hull little, and at most 16: 0.05-0.6 bytes per voxel on
+// smooth to noisy 8-bit data there (8^3: 0.2-3.6; small volumes can afford it).
+int RegionBrickSize(vtkImageData* image)
+{
+  const double voxels = static_cast<double>(image->GetNumberOfPoints());
+  return voxels <= 64.0 * 64 * 64 ? 4 : (voxels <= 128.0 * 128 * 128 ? 8 : 16);
+}
+}
 
 vtkVDLSBackgroundRegions::vtkVDLSBackgroundRegions() = default;
 
@@ -51,11 +67,8 @@ namespace
 {
 vtkSmartPointer<vtkHomoRegionFilter> MakeFilter()
 {
-  auto filter = vtkSmartPointer<vtkHomoRegionFilter>::New();
-  filter->GenerateGeometryOff();
-  filter->GenerateFieldDataOff(); // the region set is all space leaping reads
-  filter->SetNumberOfThreads(1);  // the other core renders meanwhile
-  return filter;
+  // Its bucketing, input checks and abort flag; not its pipeline.
+  return vtkSmartPointer<vtkHomoRegionFilter>::New();
 }
 }
 
@@ -69,17 +82,20 @@ void vtkVDLSBackgroundRegions::Start(vtkImageData* input, const Key& key)
   job->Image->ShallowCopy(input);
   job->Filter->SetInputData(job->Image);
   ++this->NumberOfScans;
-  vtkHomoRegionFilter* filter = job->Filter;
-  job->Finished = std::async(std::launch::async, [filter]() { filter->Update(); });
+  job->Finished = std::async(std::launch::async,
+    [job]()
+    { job->Regions = job->Filter->ComputeBrickRegions(job->Image, RegionBrickSize(job->Image)); });
 }
 
-const vdls::HomoRegionSet* vtkVDLSBackgroundRegions::Get(vtkImageData* input, bool background)
+const vdls::BrickRegionSet* vtkVDLSBackgroundRegions::Get(vtkImageData* input, bool background)
 {
   const Key key = this->KeyOf(input);
   if (this->Done && this->DoneKey == key)
   {
-    return this->Done->GetRegionSet();
+    return this->Failed ? nullptr : this->Done.get();
   }
+  // The regions of other data are of no more use: freed before the next pass.
+  this->Done.reset();
   if (this->Running)
   {
     Job& job = *this->Running;
@@ -95,11 +111,14 @@ const vdls::HomoRegionSet* vtkVDLSBackgroundRegions::Get(vtkImageData* input, bo
     std::unique_ptr<Job> finished = std::move(this->Running);
     if (finished->For == key)
     {
-      this->Done = finished->Filter;
+      // (Aborted passes are of older keys; input the filter refuses gives no set.)
+      const bool computed = finished->Regions != nullptr;
+      this->Done =
+        computed ? std::move(finished->Regions) : std::make_unique<vdls::BrickRegionSet>();
+      this->Failed = !computed || this->Done->Header.Status != vdls::HomoRegionStatus::Success;
       this->DoneKey = key;
-      this->Failed = this->Done->GetRegionSet() == nullptr;
-      this->RegionsTime = this->Done->GetOutput()->GetMTime();
-      return this->Done->GetRegionSet();
+      this->RegionsTime.Modified();
+      return this->Failed ? nullptr : this->Done.get();
     }
   }
   this->Start(input, key);

@@ -3,9 +3,11 @@
  * @class   vtkVDLSBackgroundRegions
  * @brief   The homo-regions space leaping needs, computed on a worker thread.
  *
- * Space leaping needs the volume's homo-regions (vtkHomoRegionFilter), a pass over every
- * voxel that takes longer than a frame on large volumes (about 5 s for 512^3 on two cores
- * here). A first frame need not wait for it: with Background on, Get() starts the pass on a
+ * Space leaping needs the volume's homo-regions, cut at the faces of bricks (16^3 from 128^3
+ * voxels on, 4^3 and 8^3 below) with the pieces of one bucket in one brick joined
+ * (vdls::BrickRegionSet, by vtkHomoRegionFilter's bucketing): the boxes it reads, at
+ * 0.05-0.6 bytes per voxel where the full region set takes 8-52. A pass over every voxel
+ * that takes longer than a frame on large volumes. A first frame need not wait for it: with Background on, Get() starts the pass on a
  * worker thread for the data it is given (a shallow copy of the image, so that the user's
  * pipeline objects are never touched from the thread) and returns null until it is done;
  * frames meanwhile are drawn without the hull (exactly, only slower). A new time step starts
@@ -19,6 +21,7 @@
 
 #include "vtkObject.h"
 #include "vtkSmartPointer.h" // For members
+#include "vtkTimeStamp.h"    // For the regions' time
 
 #include <future> // For the worker
 #include <memory> // For the job
@@ -28,7 +31,7 @@ class vtkHomoRegionFilter;
 class vtkImageData;
 namespace vdls
 {
-struct HomoRegionSet;
+struct BrickRegionSet;
 }
 
 class vtkVDLSBackgroundRegions : public vtkObject
@@ -42,7 +45,7 @@ public:
    * The regions of `input`'s active point scalars, or null: while a background pass runs, or
    * after an error (GetFailed()).
    */
-  const vdls::HomoRegionSet* Get(vtkImageData* input, bool background);
+  const vdls::BrickRegionSet* Get(vtkImageData* input, bool background);
 
   /** The last pass failed (bad input, out of memory). */
   bool GetFailed() const { return this->Failed; }
@@ -73,11 +76,11 @@ private:
   Key KeyOf(vtkImageData* input) const;
   void Start(vtkImageData* input, const Key& key);
 
-  vtkSmartPointer<vtkHomoRegionFilter> Done; ///< the filter holding the regions in use
+  std::unique_ptr<vdls::BrickRegionSet> Done; ///< the regions in use
   Key DoneKey;
   std::unique_ptr<Job> Running;
   bool Failed = false;
-  vtkMTimeType RegionsTime = 0;
+  vtkTimeStamp RegionsTime;
   int NumberOfScans = 0;
 };
 

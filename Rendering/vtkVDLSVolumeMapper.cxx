@@ -762,7 +762,7 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(vtkVolume* vol, const Frame& f, boo
   const double* valueScale = f.ValueScale;
   const bool transfer2D = f.Transfer2DMode != vtkVDLSLayerPass::TF2D_NONE;
   ready = false;
-  const vdls::HomoRegionSet* regions = this->Regions->Get(input, this->BackgroundSpaceLeaping);
+  const vdls::BrickRegionSet* regions = this->Regions->Get(input, this->BackgroundSpaceLeaping);
   this->NumberOfRegionScans = this->Regions->GetNumberOfScans();
   if (!regions)
   {
@@ -795,7 +795,8 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(vtkVolume* vol, const Frame& f, boo
   {
     opacity->GetRange(range);
   }
-  const std::vector<std::uint8_t> visible = vdls::ComputeVisibleRegions(*regions,
+  const vdls::VisibleBoxSet boxes = vdls::ComputeVisibleBoxes(
+    *regions,
     [&](double v)
     {
       if (transfer2D)
@@ -805,10 +806,9 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(vtkVolume* vol, const Frame& f, boo
       }
       const double x = std::min(range[1], std::max(range[0], v * valueScale[0] + valueScale[1]));
       return opacity ? vdls::PiecewiseValue(opacity, x) : 1.0;
-    });
-  const vdls::VisibleBoxSet boxes =
-    vdls::ComputeVisibleBoxes(*regions, visible, this->SpaceLeapingBoxBudget);
-  const int* e = regions->VolumeExtent.data();
+    },
+    this->SpaceLeapingBoxBudget);
+  const int* e = regions->Header.VolumeExtent.data();
   this->VisibleBoxes.clear();
   for (const auto& b : boxes.Boxes)
   {

@@ -7,8 +7,10 @@
  * documented formula, then a BFS flood fill with 6-connectivity per unvisited voxel) on random
  * volumes of all ten scalar kinds, many shapes and extent origins, noisy / layered / blobby /
  * constant data, NaN and Inf; checks bucket boxes, the visibility helpers and the box query
- * (budget, disjointness, conservative coverage, covered-voxel count); then prints timings and
- * peak extra memory on a 197x233x189 volume (informational, not asserted).
+ * (budget, disjointness, conservative coverage, covered-voxel count); checks the brick-cut
+ * regions (ComputeBrickRegions()) brick by brick against the same bucketing and their box
+ * query's coverage; then prints timings and peak extra memory of both on a 197x233x189 volume
+ * (informational, not asserted).
  *
  * Returns 0 when every check passed, 1 otherwise; each failure is printed.
  */
@@ -538,6 +540,145 @@ void CheckQueries(const std::string& ctx, const std::vector<T>& v, const Volume&
 }
 
 //------------------------------------------------------------------------------
+/**
+ * Brick-cut regions against the reference bucketing: per brick and bucket the box, count and
+ * value range of its voxels, the same header as the regions', and box queries that cover every
+ * voxel of positive opacity.
+ */
+template <typename T>
+void CheckBrickRegions(const std::string& ctx0, const std::vector<T>& v, const Volume& vol,
+  const HomoRegionOptions& options, const HomoRegionSet& set, const RefResult& ref, int brickSize,
+  bool queries)
+{
+  const std::string ctx = ctx0 + " bricks=" + std::to_string(brickSize);
+  std::vector<double> progress;
+  HomoRegionOptions opt = options;
+  opt.Progress = [&](double f) { progress.push_back(f); };
+  const vdls::BrickRegionSet bs =
+    vdls::ComputeBrickRegions(Traits<T>::Kind, v.data(), vol.Dims, vol.Origin, brickSize, opt);
+  const HomoRegionSet& h = bs.Header;
+  EXPECT(ctx, h.Status == HomoRegionStatus::Success);
+  EXPECT(ctx, h.ValueBuckets == set.ValueBuckets && h.NumberOfBuckets == set.NumberOfBuckets);
+  EXPECT(ctx, h.BucketLo == set.BucketLo && h.BucketHi == set.BucketHi);
+  EXPECT(ctx, h.DataRange == set.DataRange && h.VolumeExtent == set.VolumeExtent);
+  EXPECT(ctx, h.NumberOfFiniteVoxels == set.NumberOfFiniteVoxels);
+  EXPECT(ctx, h.NumberOfNonFiniteVoxels == set.NumberOfNonFiniteVoxels);
+  EXPECT(ctx, h.GetNumberOfRegions() == 0);
+  EXPECT(ctx, !progress.empty() && progress.size() <= 102 && progress.back() == 1.0);
+  EXPECT(ctx, std::is_sorted(progress.begin(), progress.end()));
+  const int b = std::max(2, std::min(32, brickSize));
+  EXPECT(ctx, bs.BrickSize == b);
+  std::size_t bricks = 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    EXPECT(ctx, bs.Bricks[a] == (vol.Dims[a] + b - 1) / b);
+    bricks *= static_cast<std::size_t>(bs.Bricks[a]);
+  }
+  EXPECT(ctx, bs.First.size() == bricks + 1 && bs.First.back() == bs.GetNumberOfEntries());
+  EXPECT(ctx, bs.Box.size() == bs.GetNumberOfEntries());
+  EXPECT(ctx, bs.VoxelCount.size() == bs.GetNumberOfEntries());
+  EXPECT(ctx, bs.ValueLo.size() == (h.ValueBuckets ? 0 : bs.GetNumberOfEntries()));
+  if (bs.First.size() != bricks + 1)
+  {
+    return;
+  }
+  // Brute force: per brick, its buckets in order of first voxel, with box, count and range.
+  bool same = true;
+  for (std::size_t c = 0; c < bricks && same; ++c)
+  {
+    const int at[3] = { static_cast<int>(c % bs.Bricks[0]),
+      static_cast<int>(c / bs.Bricks[0] % bs.Bricks[1]),
+      static_cast<int>(c / (static_cast<std::size_t>(bs.Bricks[0]) * bs.Bricks[1])) };
+    std::vector<int> order;
+    std::vector<RefRegion> per(static_cast<std::size_t>(std::max(ref.N, 1)));
+    std::vector<bool> used(per.size(), false);
+    for (int k = at[2] * b; k < std::min(vol.Dims[2], at[2] * b + b); ++k)
+    {
+      for (int j = at[1] * b; j < std::min(vol.Dims[1], at[1] * b + b); ++j)
+      {
+        for (int i = at[0] * b; i < std::min(vol.Dims[0], at[0] * b + b); ++i)
+        {
+          const std::size_t idx = static_cast<std::size_t>(i) +
+            vol.Dims[0] * (static_cast<std::size_t>(j) + static_cast<std::size_t>(vol.Dims[1]) * k);
+          const int bucket = ref.Buckets[idx];
+          if (bucket < 0)
+          {
+            continue;
+          }
+          const int x[3] = { i + vol.Origin[0], j + vol.Origin[1], k + vol.Origin[2] };
+          const double value = static_cast<double>(v[idx]);
+          RefRegion& r = per[bucket];
+          if (!used[bucket])
+          {
+            used[bucket] = true;
+            order.push_back(bucket);
+            r.Bucket = bucket;
+            r.Extent = { { x[0], x[0], x[1], x[1], x[2], x[2] } };
+            r.Min = r.Max = value;
+          }
+          for (int a = 0; a < 3; ++a)
+          {
+            r.Extent[2 * a] = std::min(r.Extent[2 * a], x[a]);
+            r.Extent[2 * a + 1] = std::max(r.Extent[2 * a + 1], x[a]);
+          }
+          ++r.Count;
+          r.Min = std::min(r.Min, value);
+          r.Max = std::max(r.Max, value);
+        }
+      }
+    }
+    same = bs.First[c + 1] - bs.First[c] == order.size();
+    for (std::size_t e = 0; e < order.size() && same; ++e)
+    {
+      const std::size_t entry = bs.First[c] + e;
+      const RefRegion& r = per[order[e]];
+      const std::array<double, 2> range = bs.GetEntryValueRange(entry);
+      same = bs.Bucket[entry] == r.Bucket && bs.GetEntryExtent(c, entry) == r.Extent &&
+        bs.VoxelCount[entry] == r.Count && range[0] <= r.Min && range[1] >= r.Max &&
+        (!(range[0] < r.Min) || static_cast<float>(range[0]) == static_cast<float>(r.Min) ||
+          std::nextafter(static_cast<float>(r.Min), -INFINITY) == static_cast<float>(range[0])) &&
+        (!h.ValueBuckets || (range[0] == r.Min && range[1] == r.Max));
+    }
+  }
+  EXPECT(ctx, same);
+  if (!queries)
+  {
+    return;
+  }
+  const double lo = set.DataRange[0], w = set.DataRange[1] - set.DataRange[0];
+  const double mid = lo + 0.5 * w;
+  const vdls::OpacityFunction functions[] = {
+    [](double) { return 0.0; },
+    [](double) { return 1.0; },
+    [=](double x) { return x >= lo + 0.6 * w ? 0.7 : 0.0; },
+    [=](double x) { return std::fabs(x - mid) <= 0.15 * w ? 1.0 : 0.0; },
+  };
+  int f = 0;
+  for (const auto& tf : functions)
+  {
+    for (int budget : { 1, 7, 512, 100000 })
+    {
+      const std::string cb = ctx + " tf=" + std::to_string(f) + " budget=" + std::to_string(budget);
+      const vdls::VisibleBoxSet boxes = vdls::ComputeVisibleBoxes(bs, tf, budget);
+      CheckBoxes(cb, vol, boxes, budget,
+        [&](std::size_t idx)
+        { return ref.Buckets[idx] >= 0 && tf(static_cast<double>(v[idx])) > 0.0; });
+      if (f == 0)
+      {
+        EXPECT(cb, boxes.Boxes.empty() && boxes.VisibleVoxels == 0);
+      }
+      if (f == 1)
+      {
+        EXPECT(cb, boxes.VisibleVoxels == set.NumberOfFiniteVoxels);
+        EXPECT(
+          cb, boxes.NumberOfVisibleRegions == static_cast<std::int64_t>(bs.GetNumberOfEntries()));
+      }
+    }
+    ++f;
+  }
+}
+
+//------------------------------------------------------------------------------
 /** Runs one labelling case against the reference; optionally the queries. */
 template <typename T>
 void RunCase(const std::string& name, const std::vector<T>& v, const Volume& vol,
@@ -662,6 +803,10 @@ void RunCase(const std::string& name, const std::vector<T>& v, const Volume& vol
   if (queries)
   {
     CheckQueries(ctx, v, vol, set, labels);
+  }
+  for (int brickSize : { 2, 5, 16, 40 })
+  {
+    CheckBrickRegions(ctx, v, vol, options, set, ref, brickSize, queries && brickSize != 40);
   }
 }
 
@@ -1025,6 +1170,16 @@ HomoRegionSet TimeOne(const char* name, const std::vector<T>& v, const int dims[
   const double out = static_cast<double>(ResultBytes(best));
   std::printf("  %-28s %9zu regions  %.3f s  peak extra %.2f B/voxel (result %.2f, working %.2f)\n",
     name, best.GetNumberOfRegions(), bestTime, peak / voxels, out / voxels, (peak - out) / voxels);
+  // The brick-cut regions space leaping keeps, for comparison.
+  const std::size_t before = LiveBytes;
+  PeakBytes = LiveBytes;
+  const auto t0 = std::chrono::steady_clock::now();
+  const vdls::BrickRegionSet bricks =
+    vdls::ComputeBrickRegions(Traits<T>::Kind, v.data(), dims, origin, 16);
+  const double t = Seconds(t0);
+  std::printf("  %-28s %9zu entries  %.3f s  peak extra %.2f B/voxel (result %.2f)\n",
+    "  brick-cut (16^3)", bricks.GetNumberOfEntries(), t, (PeakBytes - before) / voxels,
+    bricks.GetMemoryBytes() / voxels);
   return best;
 }
 
@@ -1110,6 +1265,17 @@ void Timing()
     static_cast<long long>(boxes.CoveredVoxels), static_cast<long long>(boxes.VisibleVoxels),
     100.0 * boxes.VisibleVoxels / std::max<std::int64_t>(1, boxes.CoveredVoxels),
     100.0 * boxes.CoveredVoxels / static_cast<double>(n));
+  {
+    const int zero[3] = { 0, 0, 0 };
+    const vdls::BrickRegionSet bricks =
+      vdls::ComputeBrickRegions(ScalarKind::UInt8, smooth.data(), dims, zero, 16);
+    t0 = std::chrono::steady_clock::now();
+    const vdls::VisibleBoxSet bb = vdls::ComputeVisibleBoxes(bricks, tf, 512);
+    std::printf("  query on the brick-cut regions: %.2f ms, covered %lld voxels (%.1f%% of the "
+                "volume)\n",
+      1e3 * Seconds(t0), static_cast<long long>(bb.CoveredVoxels),
+      100.0 * bb.CoveredVoxels / static_cast<double>(n));
+  }
   const vdls::VisibleBoxSet b64 = vdls::ComputeVisibleBoxes(set, vis, 64);
   std::printf("  query: 64 boxes cover %.1f%% of the volume; 256 bucket boxes: %zu\n",
     100.0 * b64.CoveredVoxels / static_cast<double>(n), bucketBoxes.GetNumberOfRegions());
