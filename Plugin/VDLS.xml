@@ -155,10 +155,20 @@
         number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
         <Documentation>
-          8-bit data with precomputed gradients: 4 bytes per stored voxel, gradients as
-          bytes on a per-brick scale (on), or 8 bytes, exact (off).
+          Precomputed gradients quantised on per-brick scales (on): 4 bytes per stored
+          voxel for 8-bit data, 6 for others; or exact (off): 8 and 16 bytes.
         </Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="MaximumExtraVolumeBytesPerVoxel"
+        command="SetMaximumExtraVolumeBytesPerVoxel" number_of_elements="1"
+        default_values="1" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>
+          Memory against speed: the most bytes of volume texture per voxel beyond the plain
+          volume texture (VTK's own 1, 2 or 4) that the gradient atlas may take; where it
+          does not fit, gradients are computed on the fly (the same picture, slower).
+        </Documentation>
+      </DoubleVectorProperty>
       <!-- ParaView's SliceFunction without its proxy-list domain: the display's SliceFunction
            (the "Volume" subproxy's) reaches this subproxy through ShareProperties, and a
            proxy property with a proxy-list domain on both sides is copied as a copy of the
@@ -198,6 +208,7 @@
             <Property name="TraversalOrder"/>
             <Property name="PrecomputedGradients"/>
             <Property name="CompactGradients"/>
+            <Property name="MaximumExtraVolumeBytesPerVoxel"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                 property="Representation" value="VDLS Volume"/>

@@ -98,6 +98,11 @@ void vtkVDLSVolumeRepresentation::SetCompactGradients(int on)
   this->GetVDLSMapper()->SetCompactGradients(on != 0);
 }
 
+void vtkVDLSVolumeRepresentation::SetMaximumExtraVolumeBytesPerVoxel(double bytes)
+{
+  this->GetVDLSMapper()->SetMaximumExtraVolumeBytesPerVoxel(bytes);
+}
+
 void vtkVDLSVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

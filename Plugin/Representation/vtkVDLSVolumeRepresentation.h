@@ -52,13 +52,15 @@ public:
   ///@{
   /**
    * Forwarded to vtkVDLSVolumeMapper (see there): layers per layer pass, pixels per ray,
-   * front-to-back (0) or back-to-front (1) traversal, precomputed and compact gradients.
+   * front-to-back (0) or back-to-front (1) traversal, precomputed and compact gradients and
+   * the memory they may take.
    */
   void SetLayersPerPass(int layers);
   void SetImageSampleDistance(double distance);
   void SetTraversalOrder(int order);
   void SetPrecomputedGradients(int on);
   void SetCompactGradients(int on);
+  void SetMaximumExtraVolumeBytesPerVoxel(double bytes);
   ///@}
 
   ///@{

@@ -18,7 +18,8 @@ window, shaded composite, the CT transfer functions of ``vdls.scenes``):
   from the parent across fork and exec on Linux), and the part above the RSS before the mapper
   saw the data (the input and the next time step), per voxel;
 * ``texture B/voxel``: VDLS: ``GetVolumeTextureBytes()`` (measured, the volume's own textures:
-  scalars, bricks, gradient atlas) and ``GetTextureBytes()`` (all textures);
+  scalars, bricks, gradient atlas; with shading the atlas only within VTK's bytes per voxel +
+  1, ``--tradeoff`` adds VDLS without that bound) and ``GetTextureBytes()`` (all textures);
   vtkGPUVolumeRayCastMapper: *estimated* from VTK 9.2's vtkVolumeTexture formats, the scalar
   texture only (R8 for 8-bit, R16 for 16-bit scalars; gradients are computed in the shader, no
   texture); vtkFixedPointVolumeRayCastMapper: no texture (a CPU ray caster), its shading
@@ -74,8 +75,10 @@ sys.path.append(os.path.join(HERE, "..", "Python"))
 
 MAPPERS = ("vdls", "vtk-gpu", "vtk-fixed")
 VARIANTS = ("vdls-noleap", "vdls-nograd")  # --breakdown
+TRADEOFF = ("vdls-atlas",)  # --tradeoff
 LABELS = {"vdls": "VDLS", "vtk-gpu": "vtkGPU", "vtk-fixed": "vtkFixedPoint",
-          "vdls-noleap": "VDLS, SpaceLeaping off", "vdls-nograd": "VDLS, PrecomputedGradients off"}
+          "vdls-noleap": "VDLS, SpaceLeaping off", "vdls-nograd": "VDLS, PrecomputedGradients off",
+          "vdls-atlas": "VDLS, atlas unbounded"}
 SIZE = 512
 GB = 1024.0 ** 3
 
@@ -169,6 +172,8 @@ def make_mapper(kind, vtk, vdls):
             m.SpaceLeapingOff()
         elif kind == "vdls-nograd":
             m.PrecomputedGradientsOff()
+        elif kind == "vdls-atlas":
+            m.SetMaximumExtraVolumeBytesPerVoxel(1e30)  # memory for speed: always the atlas
         return m
     if kind == "vtk-gpu":
         return vtk.vtkGPUVolumeRayCastMapper()
@@ -239,6 +244,7 @@ def worker(args):
     if hasattr(mapper, "GetVolumeTextureBytes"):
         result["volume_texture_bytes"] = float(mapper.GetVolumeTextureBytes())
         result["texture_bytes"] = float(mapper.GetTextureBytes())
+        result["gradient_atlas_used"] = bool(mapper.GetGradientAtlasUsedLastRender())
     result["peak_rss_bytes"] = peak_rss()
     emit()
     if args.first_only:
@@ -274,6 +280,7 @@ def worker(args):
     if hasattr(mapper, "GetVolumeTextureBytes"):
         result["volume_texture_bytes"] = float(mapper.GetVolumeTextureBytes())
         result["texture_bytes"] = float(mapper.GetTextureBytes())
+        result["gradient_atlas_used"] = bool(mapper.GetGradientAtlasUsedLastRender())
     emit()
 
     # The homo-region pass alone (after the peak RSS was taken).
@@ -521,6 +528,27 @@ def make_report(results, args, wall, renderer):
                 lines.append(f"| {n}^3 {t} | {fmt(v.get('first_frame_s'))} "
                              f"| {fmt(a.get('first_frame_s'))} | {fmt(b.get('first_frame_s'))} "
                              f"| {fmt(hs)} | {fmt(ht)} | {sp} | {v.get('regions', '-')} |")
+    tradeoff = [r for r in results if r["mapper"] in TRADEOFF]
+    if tradeoff:
+        lines += ["", "Memory against speed: VDLS with its defaults (the gradient atlas only "
+                  "within VTK's bytes per voxel + 1, else gradients on the fly) beside VDLS with "
+                  "MaximumExtraVolumeBytesPerVoxel unbounded (the atlas always):", "",
+                  "| volume | default: gradients | fps | volume texture B/voxel | peak RSS GB "
+                  "| unbounded: fps | volume texture B/voxel | peak RSS GB | fps cost of the bound |",
+                  "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
+        for n in sizes:
+            for t in types:
+                v, a = by.get(("vdls", n, t)), by.get(("vdls-atlas", n, t))
+                if not v or not a:
+                    continue
+                used = "atlas" if v.get("gradient_atlas_used") else "on the fly"
+                fv, fa = value_of(v, "fps"), value_of(a, "fps")
+                cost = f"{fv / fa:.2f}x" if fv and fa else "-"
+                lines.append(f"| {n}^3 {t} | {used} | {fmt(fv)} "
+                             f"| {fmt(value_of(v, 'texture_b_per_voxel'))} "
+                             f"| {fmt(value_of(v, 'peak_rss_gb'))} | {fmt(fa)} "
+                             f"| {fmt(value_of(a, 'texture_b_per_voxel'))} "
+                             f"| {fmt(value_of(a, 'peak_rss_gb'))} | {cost} |")
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as f:
@@ -598,6 +626,11 @@ def main():
                         help="also VDLS with SpaceLeaping off and PrecomputedGradients off")
     parser.add_argument("--breakdown-sizes", default="256,512",
                         help="sizes of the --breakdown runs (default %(default)s)")
+    parser.add_argument("--tradeoff", action="store_true",
+                        help="also VDLS with MaximumExtraVolumeBytesPerVoxel unbounded (the "
+                             "gradient atlas always: memory for speed)")
+    parser.add_argument("--tradeoff-sizes", default="64,128,256,512",
+                        help="sizes of the --tradeoff runs (default %(default)s)")
     parser.add_argument("--frames", type=int, default=8)
     parser.add_argument("--fps-budget", type=float, default=45.0)
     parser.add_argument("--timeout", type=float, default=420.0)
@@ -641,6 +674,8 @@ def main():
                 continue
             extra = list(VARIANTS) if args.breakdown and str(n) in args.breakdown_sizes.split(
                 ",") else []
+            if args.tradeoff and str(n) in args.tradeoff_sizes.split(","):
+                extra += list(TRADEOFF)
             for m in mappers + extra:
                 plan.append((m, n, t))
     t_start = time.perf_counter()
@@ -671,7 +706,7 @@ def main():
         # The files after every run: a long run stopped early still leaves its results.
         order = {k: j for j, k in enumerate(
             (m2, n2, t2) for n2 in sorted({r["size"] for r in results + kept})
-            for t2 in ("uint8", "int16") for m2 in MAPPERS + VARIANTS)}
+            for t2 in ("uint8", "int16") for m2 in MAPPERS + VARIANTS + TRADEOFF)}
         merged = sorted(results + kept, key=lambda r: order[(r["mapper"], r["size"], r["type"])])
         report = write_outputs(merged, args, time.perf_counter() - t_start, renderer,
                                final=i == len(plan))
