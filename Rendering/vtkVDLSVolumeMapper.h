@@ -254,8 +254,8 @@ public:
    * read instead of seven. The same gradient as on the fly (trilinear interpolation commutes
    * with central differences); with CompactGradients value and gradient are quantised to a
    * byte on scales of each brick's own. Only the visible bricks are stored: 4 bytes per
-   * stored voxel (plus the one-voxel overlap per brick) with CompactGradients, else 8 (8-bit
-   * data) or 16. Used only while it fits MaximumExtraVolumeBytesPerVoxel; otherwise, and
+   * stored voxel for 8-bit data and 6 for other data (plus the one-voxel overlap per brick)
+   * with CompactGradients, else 8 (8-bit data) or 16. Used only while it fits MaximumExtraVolumeBytesPerVoxel; otherwise, and
    * off, gradients on the fly from the plain volume texture (the same picture, within the
    * quality tolerance; about half the shaded speed on llvmpipe).
    * GetGradientAtlasUsedLastRender() says which the last render took.
@@ -274,8 +274,8 @@ public:
    * Default 1: shaded volumes take at most VTK's bytes per voxel + 1. The gradient atlas of
    * PrecomputedGradients replaces the plain texture and is used only when it fits (the
    * CompactGradients atlas fits where the visible bricks hold under about a third of an 8-bit
-   * volume, half of a 16-bit one, 5/6 of a float one); a large value (VTK_FLOAT_MAX) always
-   * allows it, 0 only where it is no larger than the plain texture.
+   * or 16-bit volume, 5/9 of a float one); a large value (VTK_FLOAT_MAX) always allows it, 0
+   * only where it is no larger than the plain texture.
    */
   vtkSetClampMacro(MaximumExtraVolumeBytesPerVoxel, double, 0.0, VTK_FLOAT_MAX);
   vtkGetMacro(MaximumExtraVolumeBytesPerVoxel, double);
@@ -302,9 +302,10 @@ public:
 
   ///@{
   /**
-   * With PrecomputedGradients: 4 bytes per stored voxel for every scalar type, the value
-   * and the gradient as bytes on per-brick scales (default on: as accurate as gradients on
-   * the fly against a float64 reference, within 1 dB, see README), or off: exact, 8 bytes for
+   * With PrecomputedGradients: value and gradient quantised on per-brick scales, as bytes
+   * for 8-bit data (4 bytes per stored voxel), for other data as a 16-bit value and 10-bit
+   * gradient components (6 bytes) (default on: within 1 dB of gradients on the fly against a
+   * float64 reference, see README), or off: exact, 8 bytes for
    * 8-bit data (0.3-0.9 dB closer to the fine reference than VTK on llvmpipe, where 8-bit
    * textures are filtered to whole bytes) and 16 for the others. Bricks with a NaN cannot be
    * quantised: such data takes the exact atlas.
