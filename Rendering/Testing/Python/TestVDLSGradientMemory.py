@@ -8,8 +8,9 @@ data. Held against the float64 reference at the same sample distance, as the 8-b
 in TestVDLSAccelerations: the compact atlas within 1 dB of gradients on the fly, the exact
 one at least as close. By default the atlas is used only within
 MaximumExtraVolumeBytesPerVoxel (1) above the plain texture; otherwise gradients go on the
-fly, and GetVolumeTextureBytes() stays within the bound either way. A NaN voxel forbids
-quantising: such data takes the exact atlas, or the fly."""
+fly, and GetVolumeTextureBytes() stays within the bound either way. A transfer-function edit
+refreshes the 16-bit compact atlas in place. A NaN voxel forbids quantising: such data takes
+the exact atlas, or the fly."""
 
 import numpy as np
 
@@ -55,12 +56,14 @@ for name, (array, vtk_bytes) in VOLUMES.items():
     keep.append(rest)
     p_compact, p_exact, p_fly, p_default = (R.psnr(x, reference)
                                             for x in (compact, exact, fly, default))
+    p_vs_fly, p_vs_exact = t.psnr(compact, fly), t.psnr(compact, exact)
     per_voxel = [m.GetVolumeTextureBytes() / voxels for m in (cm, em, fm, dm)]
     print("%-7s against the float64 reference: compact %.2f dB, exact %.2f, on the fly %.2f, "
           "default %.2f (atlas %s); volume texture B/voxel %.2f, %.2f, %.2f, default %.2f "
-          "(bound %d)" % (name, p_compact, p_exact, p_fly, p_default,
-                          "used" if dm.GetGradientAtlasUsedLastRender() else "not used",
-                          *per_voxel, vtk_bytes + 1))
+          "(bound %d); compact %.1f dB from on the fly, %.1f from exact" % (
+              name, p_compact, p_exact, p_fly, p_default,
+              "used" if dm.GetGradientAtlasUsedLastRender() else "not used",
+              *per_voxel, vtk_bytes + 1, p_vs_fly, p_vs_exact))
     if not (cm.GetGradientAtlasUsedLastRender() and em.GetGradientAtlasUsedLastRender()):
         t.fail("%s: the atlas was not used with an unlimited budget" % name)
     if p_compact < p_fly - 1.0:
@@ -92,6 +95,32 @@ for name, array, vtk_bytes in (("uint8", blobs.astype(np.uint8), 1),
         name, "used" if m.GetGradientAtlasUsedLastRender() else "not used", per_voxel))
     if not m.GetGradientAtlasUsedLastRender() or per_voxel > vtk_bytes + 1:
         t.fail("sparse %s: the compact atlas should fit the bound and be used" % name)
+
+# A transfer-function edit on 16-bit data: the compact atlas refreshed in place (or rebuilt)
+# draws what a fresh mapper draws.
+image = phantoms.to_image(VOLUMES["int16"][0])
+_, em, win, ren, vol = render(image, MaximumExtraVolumeBytesPerVoxel=UNLIMITED)
+opacity = vol.GetProperty().GetScalarOpacity()
+lo, hi = image.GetPointData().GetScalars().GetRange()
+opacity.RemoveAllPoints()  # bone only: fewer visible bricks
+opacity.AddPoint(lo, 0.0)
+opacity.AddPoint(lo + 0.78 * (hi - lo), 0.0)
+opacity.AddPoint(lo + 0.85 * (hi - lo), 0.6)
+opacity.AddPoint(hi, 0.6)
+t.capture(win)
+
+
+def unbounded():
+    m = vdls.vtkVDLSVolumeMapper()
+    m.SetMaximumExtraVolumeBytesPerVoxel(UNLIMITED)
+    return m
+
+
+q = t.psnr_against_fresh(win, vol, unbounded)
+print("int16 after an opacity edit: %d builds, %d refreshes; %.1f dB from a fresh mapper" % (
+    em.GetNumberOfGradientAtlasBuilds(), em.GetNumberOfGradientAtlasRefreshes(), q))
+if em.GetNumberOfGradientAtlasRefreshes() < 1 or q < 50:
+    t.fail("int16: the edit did not refresh the compact atlas, or it draws another picture")
 
 # A NaN voxel: no quantised atlas; the exact one where the budget allows, the same picture.
 array = VOLUMES["float32"][0].copy()
