@@ -7,6 +7,7 @@ set(classes
 set(private_classes
   vdlsFloatTexture
   vdlsUnhonouredSettings
+  vtkVDLSAccuracyTarget
   vtkVDLSBackgroundRegions
   vtkVDLSClassification
   vtkVDLSObjectFactory
@@ -22,6 +23,7 @@ set(private_classes
 # itself (Testing/Cxx).
 set(pure_classes
   vdlsBrickMap
+  vdlsErrorModel
   vdlsGradientAtlas
   vdlsPreIntegration
   vdlsRayFrame

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vdlsBrickMap.h"
 
+#include <cmath>
+
 namespace vdls
 {
 
@@ -13,6 +15,68 @@ std::vector<unsigned char> BrickMap::Occupancy(
     if (this->Min[c] <= this->Max[c] && visible(this->Min[c], this->Max[c]))
     {
       out[c] = 255;
+    }
+  }
+  return out;
+}
+
+std::vector<std::array<double, 6>> BrickMap::Uncovered(const std::vector<unsigned char>& occupancy,
+  const int dims[3], const std::vector<std::array<double, 6>>& boxes) const
+{
+  const int b = this->BrickSize;
+  const std::array<int, 3>& n = this->Bricks;
+  const size_t count = static_cast<size_t>(n[0]) * n[1] * n[2];
+  std::vector<std::array<double, 6>> out;
+  if (occupancy.size() != count)
+  {
+    return out;
+  }
+  auto lo = [b](int i) { return static_cast<double>(i) * b; };
+  auto hi = [&](int a, int i) { return static_cast<double>(std::min((i + 1) * b, dims[a] - 1)); };
+  std::vector<unsigned char> covered(count, 0);
+  for (const auto& box : boxes)
+  {
+    // The bricks inside the box on every axis: [first, last].
+    int first[3], last[3];
+    bool any = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      first[a] = std::max(0, static_cast<int>(std::ceil(box[2 * a] / b)));
+      last[a] = n[a] - 1;
+      while (last[a] >= first[a] && hi(a, last[a]) > box[2 * a + 1])
+      {
+        --last[a];
+      }
+      any = any && last[a] >= first[a];
+    }
+    for (int k = first[2]; any && k <= last[2]; ++k)
+    {
+      for (int j = first[1]; j <= last[1]; ++j)
+      {
+        const size_t row = (static_cast<size_t>(k) * n[1] + j) * n[0];
+        std::fill(covered.begin() + row + first[0], covered.begin() + row + last[0] + 1, 1);
+      }
+    }
+  }
+  for (int k = 0; k < n[2]; ++k)
+  {
+    for (int j = 0; j < n[1]; ++j)
+    {
+      const size_t row = (static_cast<size_t>(k) * n[1] + j) * n[0];
+      for (int i = 0; i < n[0]; ++i)
+      {
+        if (occupancy[row + i] == 0 || covered[row + i])
+        {
+          continue;
+        }
+        int end = i;
+        while (end + 1 < n[0] && occupancy[row + end + 1] != 0 && !covered[row + end + 1])
+        {
+          ++end;
+        }
+        out.push_back({ lo(i), hi(0, end), lo(j), hi(1, j), lo(k), hi(2, k) });
+        i = end;
+      }
     }
   }
   return out;

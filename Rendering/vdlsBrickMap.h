@@ -45,6 +45,17 @@ struct BrickMap
    * is empty (no finite voxel) or invisible.
    */
   std::vector<unsigned char> Occupancy(const std::function<bool(double, double)>& visible) const;
+
+  /**
+   * Boxes in index space ({lo, hi} per axis, x first, as the homo-region hull's) that cover
+   * every visible brick of `occupancy` (255) that none of `boxes` contains whole; bricks in
+   * a run along x are one box. A brick spans voxels [i b, min((i + 1) b, dims - 1)].
+   * Completes the hull: a sample between voxels of invisible regions can be visible (an
+   * opacity peak between two values), and only the bricks, whose ranges hold every voxel a
+   * sample inside them reads, see it.
+   */
+  std::vector<std::array<double, 6>> Uncovered(const std::vector<unsigned char>& occupancy,
+    const int dims[3], const std::vector<std::array<double, 6>>& boxes) const;
 };
 
 template <typename T>

@@ -10,6 +10,7 @@
 #include "vdlsUnhonouredSettings.h"
 #include "vdlsVTKCompat.h"
 #include "vdlsVolumeClip.h"
+#include "vtkVDLSAccuracyTarget.h"
 #include "vtkVDLSBackgroundRegions.h"
 #include "vtkVDLSClassification.h"
 #include "vtkVDLSGradientAtlasTexture.h"
@@ -63,6 +64,7 @@
 #include <cfloat>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -198,6 +200,8 @@ struct vtkVDLSVolumeMapper::Frame
   vdls::Box Box{ { 0, 0, 0, 0, 0, 0 } };
   vdls::RayFrame Rays;
   double SampleDistance = 1.0;
+  bool PreIntegration = false; ///< this frame's: PreIntegration, or TargetError's choice
+  bool Target = false;         ///< TargetError chose the sample distance (image sample distance 1)
   double ValueScale[2] = { 1.0, 0.0 }; ///< VTK's integer normalisation, when asked
   int Width = 1;
   int Height = 1;
@@ -613,10 +617,10 @@ bool vtkVDLSVolumeMapper::UpdateTables(vtkVolume* vol, Frame& f)
     this->BlendMode == vtkVolumeMapper::ADDITIVE_BLEND;
   r.LabelMap = f.MaskMode == vtkVDLSLayerPass::MASK_LABEL;
   r.Transfer2D = f.Transfer2DMode != vtkVDLSLayerPass::TF2D_NONE;
-  r.PreIntegrated = this->PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND &&
+  r.PreIntegrated = f.PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND &&
     f.ComponentMode == vtkVDLSClassification::SINGLE && !r.Transfer2D && !r.LabelMap;
-  if (this->PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND &&
-    !r.PreIntegrated)
+  this->PreIntegrationLastRender = r.PreIntegrated;
+  if (f.PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND && !r.PreIntegrated)
   {
     this->WarnOnce("PreIntegration",
       "PreIntegration is for one component with 1D transfer functions (no label map): "
@@ -822,6 +826,7 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(vtkVolume* vol, const Frame& f, boo
   }
   this->BoxesTime = mtime;
   this->VisibleBoxesKey = key;
+  ++this->VisibleBoxesBuilds;
   return true;
 }
 
@@ -1010,6 +1015,7 @@ vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(const Frame& f)
   }
   this->OccupancyBuiltFor = key;
   this->OccupancyBytes = occupancy;
+  ++this->OccupancyBuilds;
   this->OccupiedBrickFraction = occupancy.empty()
     ? 1.0
     : std::count(occupancy.begin(), occupancy.end(), 255) / static_cast<double>(occupancy.size());
@@ -1190,6 +1196,70 @@ double vtkVDLSVolumeMapper::ComputeSampleDistance(vtkImageData* input, vtkVolume
   return d;
 }
 
+void vtkVDLSVolumeMapper::ChooseForTarget(vtkRenderer* ren, vtkVolume* vol, Frame& f)
+{
+  if (f.Blend != vtkVDLSLayerPass::COMPOSITE || f.Components != 1 || f.CellData ||
+    f.Transfer2DMode != vtkVDLSLayerPass::TF2D_NONE || f.MaskMode == vtkVDLSLayerPass::MASK_LABEL)
+  {
+    this->WarnOnce("TargetError",
+      "TargetError is for composite blending of one component of point data with 1D "
+      "transfer functions (no label map): SampleDistance and PreIntegration are used.");
+    return;
+  }
+  // Distances in the smallest world spacing (VTK's automatic sample distance).
+  double spacing = VTK_DOUBLE_MAX;
+  for (int a = 0; a < 3; ++a)
+  {
+    spacing = std::min(spacing, glm::length(f.Rays.IndexToWorldLinear[a]));
+  }
+  const std::array<vtkMTimeType, 6> key{ { f.Scalars->GetMTime(), f.Property->GetMTime(),
+    f.Input->GetMTime(), vol->GetMatrix()->GetMTime(), static_cast<vtkMTimeType>(f.Blend),
+    static_cast<vtkMTimeType>(f.Viewport[2]) << 32 | static_cast<vtkMTimeType>(f.Viewport[3]) } };
+  if (key != this->TargetKey || this->TargetFor != this->TargetError)
+  {
+    if (!this->AccuracyTarget)
+    {
+      this->AccuracyTarget = vtkSmartPointer<vtkVDLSAccuracyTarget>::New();
+    }
+    vtkVDLSAccuracyTarget::Scene scene;
+    scene.Scalars = f.Scalars;
+    scene.Dims = f.Dims;
+    scene.ValueScale[0] = f.ValueScale[0];
+    scene.ValueScale[1] = f.ValueScale[1];
+    scene.Property = f.Property;
+    scene.Rays = &f.Rays;
+    scene.Box = f.Box;
+    ren->GetBackground(scene.Background);
+    scene.MeanSpacing = spacing;
+    scene.Width = f.Viewport[2];
+    scene.Height = f.Viewport[3];
+    vtkVDLSAccuracyTarget::Choice choice;
+    if (!this->AccuracyTarget->Choose(scene, this->TargetError, choice))
+    {
+      this->WarnOnce(
+        "TargetError", "TargetError: this scalar type cannot be modelled; SampleDistance is used.");
+      return;
+    }
+    if (!choice.Reached)
+    {
+      std::ostringstream text;
+      text << std::fixed << std::setprecision(1) << "TargetError " << this->TargetError
+           << " dB is beyond this scene's reach: the finest setting is estimated at "
+           << choice.EstimatedPSNR << " dB.";
+      this->WarnOnce("TargetError", text.str());
+    }
+    this->TargetKey = key;
+    this->TargetFor = this->TargetError;
+    this->TargetDistance = choice.SampleDistance / spacing;
+    this->TargetPreIntegration = choice.PreIntegration;
+    this->TargetEstimate = choice.EstimatedPSNR;
+  }
+  f.SampleDistance = this->TargetDistance * spacing;
+  f.PreIntegration = this->TargetPreIntegration;
+  f.Target = true;
+  this->EstimatedErrorLastRender = this->TargetEstimate;
+}
+
 bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
 {
   if (!ren || !vol)
@@ -1272,8 +1342,16 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   {
     return false;
   }
+  f.PreIntegration = this->PreIntegration;
+  this->EstimatedErrorLastRender = 0.0;
+  if (this->TargetError > 0.0)
+  {
+    this->ChooseForTarget(ren, vol, f);
+  }
   // Interaction: the renderer's time budget for the volume decides how coarse this frame is.
-  const double isd = this->ImageSampleDistance > 0.0f ? this->ImageSampleDistance : 1.0;
+  const double isd = f.Target          ? 1.0
+    : this->ImageSampleDistance > 0.0f ? this->ImageSampleDistance
+                                       : 1.0;
   f.FullImageSampleDistance = isd;
   vdls::Reduction& reduction = f.Reduction;
   reduction.ImageSampleDistance = isd;
@@ -1377,11 +1455,24 @@ bool vtkVDLSVolumeMapper::SetUpHull(vtkVolume* vol, Frame& f)
   {
     return true; // the regions are being computed in the background
   }
-  if (this->VisibleBoxes.empty())
+  // Interpolation can make a sample between voxels of invisible regions visible (an opacity
+  // peak between two values): the visible bricks that no box holds whole join the hull.
+  if (!this->UpdateOccupancy(f))
+  {
+    return true; // without the bricks the boxes are no bound: no hull
+  }
+  const std::array<int, 2> built{ { this->VisibleBoxesBuilds, this->OccupancyBuilds } };
+  if (built != this->HullBricksFor)
+  {
+    this->HullBricks = this->Bricks[0]->Uncovered(this->OccupancyBytes, f.Dims, this->VisibleBoxes);
+    this->HullBricksFor = built;
+  }
+  f.Hull.assign(this->VisibleBoxes.begin(), this->VisibleBoxes.end());
+  f.Hull.insert(f.Hull.end(), this->HullBricks.begin(), this->HullBricks.end());
+  if (f.Hull.empty())
   {
     return false; // the transfer function leaves nothing visible
   }
-  f.Hull.assign(this->VisibleBoxes.begin(), this->VisibleBoxes.end());
   // The near plane inside a box: rays start there.
   for (const auto& b : f.Hull)
   {
@@ -1584,14 +1675,20 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
       this->WarnOnce("PrecomputedGradients", "Gradients computed on the fly: " + error + ".");
     }
   }
-  // Each volume texture only while the passes read it.
-  if (s.Atlas)
+  // Each volume texture only while the passes read it (pre-integration reads the segment
+  // ends in skipped bricks from the volume texture).
+  const bool preIntegrated =
+    blend == vtkVDLSLayerPass::COMPOSITE && table->GetPreIntegrated() != nullptr;
+  if (!s.Atlas)
+  {
+    this->GradientAtlas->ReleaseGraphicsResources(f.Context);
+  }
+  if (s.Atlas && !preIntegrated)
   {
     this->Volume->ReleaseTexture();
   }
   else
   {
-    this->GradientAtlas->ReleaseGraphicsResources(f.Context);
     std::string error;
     if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error, true, f.CellData))
     {
@@ -1608,7 +1705,7 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   s.LabelRows = static_cast<float>(table->GetNumberOfLabelRows());
   s.MaskBlend = static_cast<float>(std::min(1.0f, std::max(0.0f, this->MaskBlendFactor)));
   s.Transfer2DTable = table->GetTransfer2D();
-  s.PreIntegrated = blend == vtkVDLSLayerPass::COMPOSITE ? table->GetPreIntegrated() : nullptr;
+  s.PreIntegrated = preIntegrated ? table->GetPreIntegrated() : nullptr;
   if (s.PreIntegrated)
   {
     // The 1D table's coordinate (the normalised value) -> the segment table's texel centres.
@@ -2150,6 +2247,9 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PrecomputedGradients: " << this->PrecomputedGradients << "\n";
   os << indent << "CompactGradients: " << this->CompactGradients << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
+  os << indent << "TargetError: " << this->TargetError << "\n";
+  os << indent << "EstimatedErrorLastRender: " << this->EstimatedErrorLastRender << "\n";
+  os << indent << "PreIntegrationLastRender: " << this->PreIntegrationLastRender << "\n";
   os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
   os << indent << "EarlyRayTerminationThreshold: " << this->EarlyRayTerminationThreshold << "\n";
   os << indent << "TerminationCheckInterval: " << this->TerminationCheckInterval << "\n";

@@ -67,6 +67,7 @@ class ReductionModel;
 class vtkImageData;
 class vtkOpenGLRenderWindow;
 class vtkTextureObject;
+class vtkVDLSAccuracyTarget;
 class vtkVDLSBackgroundRegions;
 class vtkVDLSClassification;
 class vtkVDLSLayerPass;
@@ -270,15 +271,41 @@ public:
    * for a value varying linearly from the front sample's to the back sample's, from a
    * 256 x 256 table built in double from the functions (rebuilt when they or the sample
    * distance change; VTK's unit distance, so that on and off converge to the same picture).
-   * Shading and gradient opacity are the back sample's. A segment whose front sample was
-   * skipped (cropped, masked, NaN, an empty brick or atlas page, the ray's start) is the
-   * point sample. Sharp functions (spikes, narrow bands) then need a far longer sample
+   * A segment is shaded (and weighted by gradient opacity) with the mean of its two ends'
+   * gradients; the ray's tail, from its last sample to where it ends, is one more, shorter
+   * segment; a segment with one end in a skipped brick, atlas page or outside the hull reads
+   * that end from the volume texture (kept while pre-integrating), so that every
+   * acceleration leaves the picture as it is. A segment whose front is cropped, masked or NaN
+   * is the point sample. Sharp functions (spikes, narrow bands) then need a far longer sample
    * distance for the same accuracy; see README's trade-off study. Ignored, with a warning,
-   * for several components, label maps and 2D transfer functions.
+   * for several components, label maps and 2D transfer functions. TargetError, when set,
+   * decides it instead.
    */
   vtkSetMacro(PreIntegration, bool);
   vtkGetMacro(PreIntegration, bool);
   vtkBooleanMacro(PreIntegration, bool);
+  ///@}
+
+  ///@{
+  /**
+   * An accuracy target instead of a sample distance: the PSNR (dB) that the still picture
+   * should reach against the converged image (the float64 reference's); 0, the default, for
+   * none. With a target, frames of composite, one-component point data with 1D functions use
+   * the sample distance (1/8 to 64 voxel spacings) and pre-integration that an error model
+   * chooses (vtkVDLSAccuracyTarget: the view's rays on a sparse grid, integrated on the CPU in
+   * double at the candidate settings and converged): the cheapest whose estimated PSNR
+   * reaches the target, drawn at image sample distance 1. SampleDistance, PreIntegration and
+   * ImageSampleDistance are then not read;
+   * AutoAdjustSampleDistances still coarsens interactive frames. The choice is made again
+   * when the data, the volume property or the target change, for the view of that frame.
+   * Other scenes warn once and use SampleDistance. GetEstimatedErrorLastRender(): the
+   * model's PSNR estimate (dB) of the last render's choice (0 without a target);
+   * GetPreIntegrationLastRender(): whether the last render pre-integrated.
+   */
+  vtkSetClampMacro(TargetError, double, 0.0, 200.0);
+  vtkGetMacro(TargetError, double);
+  vtkGetMacro(EstimatedErrorLastRender, double);
+  vtkGetMacro(PreIntegrationLastRender, bool);
   ///@}
 
   ///@{
@@ -423,6 +450,8 @@ protected:
    * distance changed.
    */
   bool UpdateTables(vtkVolume* vol, Frame& f);
+  /** TargetError: sets f's sample distance and pre-integration from the error model. */
+  void ChooseForTarget(vtkRenderer* ren, vtkVolume* vol, Frame& f);
 
   /**
    * The kind of data of this frame: several components (independent, LA, RGBA), the mask
@@ -500,6 +529,9 @@ protected:
   bool PrecomputedGradients = true;
   bool CompactGradients = true;
   bool PreIntegration = false;
+  double TargetError = 0.0;
+  double EstimatedErrorLastRender = 0.0;
+  bool PreIntegrationLastRender = false;
   int BrickSize = 8;
   bool EarlyRayTermination = true;
   double EarlyRayTerminationThreshold = 1.0 - 1.0 / 255.0;
@@ -558,6 +590,18 @@ private:
   vtkMTimeType BoxesTime = 0;
   BoxesKey VisibleBoxesKey;
   std::vector<std::array<double, 6>> VisibleBoxes;
+  int VisibleBoxesBuilds = 0;
+  vtkSmartPointer<vtkVDLSAccuracyTarget> AccuracyTarget;
+  std::array<vtkMTimeType, 6> TargetKey{ { 0, 0, 0, 0, 0, 0 } }; ///< what the choice is for
+  double TargetFor = 0.0;
+  double TargetDistance = 1.0; ///< the choice, in mean voxel spacings
+  bool TargetPreIntegration = false;
+  double TargetEstimate = 0.0;
+  // The visible bricks the boxes leave out (vdls::BrickMap::Uncovered), for the builds of
+  // VisibleBoxes and of the occupancy they were computed from.
+  std::vector<std::array<double, 6>> HullBricks;
+  std::array<int, 2> HullBricksFor{ { -1, -1 } };
+  int OccupancyBuilds = 0;
   std::vector<std::unique_ptr<vdls::BrickMap>> Bricks; ///< per component
   vtkDataArray* BricksArray = nullptr;
   vtkMTimeType BricksTime = 0;

@@ -246,6 +246,7 @@ struct Ray
   int n;
   int first;
   int end;
+  float tail; // from the last sample to the ray's end, in steps (vdlsRaySetupFS)
 };
 
 #if VDLS_GRADIENTS && VDLS_COMPONENTS > 1
@@ -651,7 +652,8 @@ struct SegmentEnd
 {
   float v;
   vec3 p;
-  bool valid; // read: not skipped, not NaN
+  bool valid; // read: not cropped, masked out or NaN
+  bool raw;   // read from the volume texture (its gradient too), not as a sample
 #if VDLS_ATLAS
   vec4 page; // its atlas page and texel (gradientAt() reads them)
   vec4 texel;
@@ -668,6 +670,7 @@ SegmentEnd segmentEnd(float v, vec3 p, bool valid)
   e.v = v;
   e.p = p;
   e.valid = valid;
+  e.raw = false;
 #if VDLS_ATLAS
   e.page = g_page;
   e.texel = g_texel;
@@ -679,6 +682,23 @@ SegmentEnd segmentEnd(float v, vec3 p, bool valid)
   return e;
 }
 
+// The end at p read straight from the volume texture: the end of a segment whose other end
+// is a sample but which itself was skipped (an empty brick or atlas page, the hull's
+// margin), so that the segment is integrated as without skipping. Cropped, masked out and
+// NaN ends stay invalid.
+SegmentEnd rawEnd(vec3 p, inout float evaluated)
+{
+  if (cropped(p))
+  {
+    return segmentEnd(0.0, p, false);
+  }
+  float v = sampleValue(p);
+  evaluated += 1.0;
+  SegmentEnd e = segmentEnd(v, p, !isnan(v));
+  e.raw = true;
+  return e;
+}
+
 #if VDLS_GRADIENTS
 // The gradient at a segment end (computed once per end).
 vec3 endGradient(inout SegmentEnd e)
@@ -686,13 +706,20 @@ vec3 endGradient(inout SegmentEnd e)
   if (!e.haveGradient)
   {
 #if VDLS_ATLAS
-    vec4 page = g_page;
-    vec4 texel = g_texel;
-    g_page = e.page;
-    g_texel = e.texel;
-    e.g = gradientAt(e.p);
-    g_page = page;
-    g_texel = texel;
+    if (e.raw)
+    {
+      e.g = gradientIndex(e.p);
+    }
+    else
+    {
+      vec4 page = g_page;
+      vec4 texel = g_texel;
+      g_page = e.page;
+      g_texel = e.texel;
+      e.g = gradientAt(e.p);
+      g_page = page;
+      g_texel = texel;
+    }
 #else
     e.g = gradientAt(e.p);
 #endif
@@ -702,12 +729,14 @@ vec3 endGradient(inout SegmentEnd e)
 }
 #endif
 
-// The colour (not premultiplied) of the segment from `front` to `back` (a valid sample).
-// Where the front sample was not read (cropped, masked out, NaN, in an empty brick or atlas
-// page, or in front of the ray's first sample) the segment is the point sample at the back,
-// as without pre-integration. Gradient opacity and shading take the mean of the gradients at
-// the two ends (the segment's middle), at the middle's position.
-vec4 preIntegratedColor(inout SegmentEnd front, inout SegmentEnd back, vec3 viewDir)
+// The colour (not premultiplied) of the segment from `front` to `back` (a valid end),
+// `fraction` of a sample distance long (1, or less for the ray's tail: VTK's opacity
+// correction of the table's entry). Where the front could not be read (cropped, masked out,
+// NaN) the segment is the point sample at the back, as without pre-integration. Gradient
+// opacity and shading take the mean of the gradients at the two ends (the segment's middle),
+// at the middle's position.
+vec4 preIntegratedColor(inout SegmentEnd front, inout SegmentEnd back, float fraction,
+  vec3 viewDir)
 {
   vec4 s = segmentTable(front.valid ? front.v : back.v, back.v);
   if (s.a <= 0.0)
@@ -722,70 +751,114 @@ vec4 preIntegratedColor(inout SegmentEnd front, inout SegmentEnd back, vec3 view
     g = 0.5 * (g + endGradient(front));
     p = 0.5 * (p + front.p);
   }
-  return segmentColor(s, g, p, viewDir);
+  vec4 c = segmentColor(s, g, p, viewDir);
 #else
-  return segmentColor(s, vec3(0.0), back.p, viewDir);
+  vec4 c = segmentColor(s, vec3(0.0), back.p, viewDir);
 #endif
+  if (fraction < 1.0)
+  {
+    c.a = c.a < 1.0 ? 1.0 - pow(1.0 - c.a, fraction) : 1.0;
+  }
+  return c;
 }
 
-// Composite with pre-integration: the segment of sample k spans from sample k - 1 to k. A
-// segment's front sample in the previous pass is read again (one sample more per pass).
-// Back to front, sample k waits for sample k - 1.
+// Composite with pre-integration: the segment of sample k spans from sample k - 1 to k (the
+// first sample's from the entry, sample -1); the ray's tail, from its last sample to where it
+// ends, is one more, shorter segment. A segment's front sample in the previous pass is read
+// again (one sample more per pass). A segment with one end in a skipped stretch reads that
+// end from the volume texture; segments with both ends there are transparent (every value
+// between them is). Back to front, sample k waits for sample k - 1.
 vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout float pickLayer)
 {
   vec4 acc = vec4(0.0);
+  bool tail = ray.end == ray.n && ray.tail > 0.0;
+  vec3 tailPosition = ray.entry + (float(ray.n - 1) + ray.tail) * ray.dv;
 #if VDLS_BACK_TO_FRONT
-  SegmentEnd back = segmentEnd(0.0, vec3(0.0), false);
+  // back: the sample after this front, when its segment belongs to this pass.
+  SegmentEnd back = tail ? rawEnd(tailPosition, evaluated) : segmentEnd(0.0, vec3(0.0), false);
+  bool haveBack = tail;
+  float fraction = tail ? ray.tail : 1.0;
   for (int k = ray.end - 1; k >= ray.first - 1; --k)
   {
     vec3 p = ray.entry + float(k) * ray.dv;
     float v = 0.0;
-    bool fetched = k >= 0 && fetchValue(p, ray.dv, k, v);
+    bool fetched = fetchValue(p, ray.dv, k, v); // k moves to the brick's start when skipped
     evaluated += fetched ? 1.0 : 0.0;
     SegmentEnd front = segmentEnd(v, p, fetched && !isnan(v));
-    if (back.valid)
+    if (haveBack && (front.valid || back.valid))
     {
-      vec4 c = preIntegratedColor(front, back, viewDir);
-      if (c.a > 0.0)
+      if (!fetched)
       {
-        acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
+        front = rawEnd(p, evaluated);
+      }
+      if (!back.valid)
+      {
+        back = rawEnd(back.p, evaluated);
+      }
+      if (back.valid)
+      {
+        vec4 c = preIntegratedColor(front, back, fraction, viewDir);
+        if (c.a > 0.0)
+        {
+          acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
+        }
       }
     }
-    back = front;
-    back.valid = front.valid && k >= ray.first;
+    fraction = 1.0;
+    back = fetched ? front : segmentEnd(0.0, ray.entry + float(k) * ray.dv, false);
+    haveBack = k >= ray.first;
   }
 #else
-  SegmentEnd front = segmentEnd(0.0, vec3(0.0), false);
-  if (ray.first > 0)
+  vec3 p = ray.entry + float(ray.first - 1) * ray.dv;
+  float v;
+  int k = ray.first - 1;
+  bool fetched = fetchValue(p, ray.dv, k, v);
+  evaluated += fetched ? 1.0 : 0.0;
+  SegmentEnd front = segmentEnd(v, p, fetched && !isnan(v));
+  bool done = false;
+  for (k = ray.first; k < ray.end; ++k)
   {
-    int k = ray.first - 1;
-    vec3 p = ray.entry + float(k) * ray.dv;
-    float v;
-    bool fetched = fetchValue(p, ray.dv, k, v);
-    evaluated += fetched ? 1.0 : 0.0;
-    front = segmentEnd(v, p, fetched && !isnan(v));
-  }
-  for (int k = ray.first; k < ray.end; ++k)
-  {
-    vec3 p = ray.entry + float(k) * ray.dv;
-    float v;
-    bool fetched = fetchValue(p, ray.dv, k, v);
+    p = ray.entry + float(k) * ray.dv;
+    int kBack = k;
+    fetched = fetchValue(p, ray.dv, k, v); // k moves to the brick's end when skipped
     evaluated += fetched ? 1.0 : 0.0;
     SegmentEnd back = segmentEnd(v, p, fetched && !isnan(v));
-    if (!back.valid)
+    if (front.valid || back.valid)
     {
-      front = back;
-      continue;
+      if (!fetched)
+      {
+        back = rawEnd(p, evaluated);
+      }
+      if (!front.valid)
+      {
+        front = rawEnd(ray.entry + float(kBack - 1) * ray.dv, evaluated);
+      }
+      if (back.valid)
+      {
+        vec4 c = preIntegratedColor(front, back, 1.0, viewDir);
+        if (c.a > 0.0 && under(acc, c, kBack, pickLayer))
+        {
+          done = true;
+          break;
+        }
+      }
     }
-    vec4 c = preIntegratedColor(front, back, viewDir);
-    front = back;
-    if (c.a <= 0.0)
+    front = fetched ? back : segmentEnd(0.0, ray.entry + float(k) * ray.dv, false);
+  }
+  if (tail && !done)
+  {
+    if (!front.valid)
     {
-      continue;
+      front = rawEnd(ray.entry + float(ray.n - 1) * ray.dv, evaluated);
     }
-    if (under(acc, c, k, pickLayer))
+    SegmentEnd back = rawEnd(tailPosition, evaluated);
+    if (front.valid && back.valid)
     {
-      break;
+      vec4 c = preIntegratedColor(front, back, ray.tail, viewDir);
+      if (c.a > 0.0)
+      {
+        under(acc, c, ray.n - 1, pickLayer);
+      }
     }
   }
 #endif
@@ -1084,7 +1157,9 @@ void main()
   {
     discard;
   }
-  ray.entry = texelFetch(u_entry, px, 0).xyz;
+  vec4 entry = texelFetch(u_entry, px, 0);
+  ray.entry = entry.xyz;
+  ray.tail = entry.w;
   ray.dv = dv.xyz;
   ray.first = u_firstLayer;
   ray.end = min(ray.n, u_firstLayer + u_layerCount);

@@ -4,8 +4,12 @@
 //VTK::Output::Dec
 // VDLS ray set-up, fragment stage: one fragment per ray, drawn for the back faces of the
 // proxy box. Writes the two view-dependent buffers of the paper:
-//   layer sample texture L  = (entry point in index space, 1)
+//   layer sample texture L  = (entry point in index space, tail)
 //   delta vector texture dv = (step between two samples in index space, sample count n)
+// tail: the distance in steps, in [0, 1], from the ray's last sample to where it really ends
+// (the box's exit, opaque geometry, a clipping plane, the peeling interval's end); 0 where
+// the last sample is not the ray's last (the hull's exit, the sample budget). Point samples
+// leave it out, as VTK's do; pre-integration integrates it.
 // The ray runs from the near plane through the back-face fragment; it is clipped to the box
 // analytically (slab test), to the near plane (camera inside) and to the depth of opaque
 // geometry. Samples are a world distance u_sampleDistance apart; as in VTK's ray caster the
@@ -95,10 +99,12 @@ void main()
   vec3 step = dir * (u_sampleDistance / max(worldLength, 1e-30));
   float kFirst = 1.0;
   float kLast = 0.0;
+  float endSteps = 0.0; // where the ray ends, in steps from the entry
   if (tOpaque > tEntry && worldLength > 0.0)
   {
     float len = (min(tExit, tOpaque) - tEntry) * worldLength;
-    kLast = max(floor(len / u_sampleDistance), 1.0);
+    endSteps = len / u_sampleDistance;
+    kLast = max(floor(endSteps), 1.0);
   }
   // Lattice: sample k lies at tEntry + (k + jitter) stepT, jitter in (-1, 0].
   float jitter = 0.0;
@@ -120,6 +126,7 @@ void main()
       float tE = dot(pEnd - a, dir) / dot(dir, dir);
       kFirst = max(kFirst, ceil((tS - tEntry) / stepT - jitter));
       kLast = min(kLast, ceil((tE - tEntry) / stepT - jitter) - 1.0);
+      endSteps = min(endSteps, (tE - tEntry) / stepT);
     }
     else
     {
@@ -152,8 +159,10 @@ void main()
     float stepT = u_sampleDistance / worldLength;
     kFirst = max(kFirst, ceil((tIn - tEntry) / stepT - jitter));
     kLast = min(kLast, floor((tOut - tEntry) / stepT - jitter));
+    endSteps = min(endSteps, (tOut - tEntry) / stepT);
   }
 #endif
+  float kEnd = kLast; // the last sample before the ray's real end
   if (u_useHull != 0 && kLast >= kFirst)
   {
     float zx = texture(u_hullExit, uv).r;
@@ -179,6 +188,8 @@ void main()
   }
   float n = kLast >= kFirst ? min(kLast - kFirst + 1.0, float(u_maxSamples)) : 0.0;
   float offset = kFirst + jitter;
-  gl_FragData[0] = vec4(a + tEntry * dir + offset * step, 1.0);
+  float last = kFirst + n - 1.0;
+  float tail = n > 0.0 && last == kEnd ? clamp(endSteps - (last + jitter), 0.0, 1.0) : 0.0;
+  gl_FragData[0] = vec4(a + tEntry * dir + offset * step, tail);
   gl_FragData[1] = vec4(step, n);
 }

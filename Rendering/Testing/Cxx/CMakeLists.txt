@@ -10,7 +10,7 @@ vtk_test_cxx_executable(VDLSRenderingCxxTests tests
 # The pure geometry is private to the library (hidden symbols): its test builds it from
 # its own sources.
 set(_vdls_pure_sources)
-foreach (_vdls_pure IN ITEMS vdlsBrickMap vdlsGradientAtlas vdlsRayFrame vdlsReduction
+foreach (_vdls_pure IN ITEMS vdlsBrickMap vdlsErrorModel vdlsGradientAtlas vdlsRayFrame vdlsReduction
     vdlsScreenQuadtree vdlsVolumeClip vdlsPreIntegration)
   list(APPEND _vdls_pure_sources "${CMAKE_CURRENT_SOURCE_DIR}/../../${_vdls_pure}.cxx")
 endforeach ()

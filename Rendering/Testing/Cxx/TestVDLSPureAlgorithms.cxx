@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The GL-free algorithms of the mapper: the screen quadtree, the ray frame geometry and the
 // gradient atlas.
+#include "vdlsBrickMap.h"
+#include "vdlsErrorModel.h"
 #include "vdlsGradientAtlas.h"
 #include "vdlsRayFrame.h"
 #include "vdlsReduction.h"
@@ -366,9 +368,123 @@ int TestReduction()
   return 0;
 }
 
+// The bricks that complete the hull: a thin visible value between two voxels no region box
+// holds, found by the bricks, and nothing added where the boxes cover every visible brick.
+int TestUncoveredBricks()
+{
+  const int dims[3] = { 20, 12, 9 };
+  std::vector<float> data(static_cast<size_t>(dims[0]) * dims[1] * dims[2], 0.0f);
+  // A step from 0 to 1 between x = 9 and x = 10: only the cells across it reach 0.5.
+  for (size_t v = 0; v < data.size(); ++v)
+  {
+    data[v] = static_cast<int>(v % dims[0]) >= 10 ? 1.0f : 0.0f;
+  }
+  vdls::BrickMap bricks;
+  bricks.Compute(data.data(), dims, 4);
+  const auto occupancy =
+    bricks.Occupancy([](double lo, double hi) { return lo <= 0.5 && 0.5 <= hi; });
+  // Bricks across the step: x brick 2 ([8, 12]) only, every y and z brick.
+  const auto uncovered = bricks.Uncovered(occupancy, dims, {});
+  if (uncovered.size() != 3 * 3 || uncovered[0] != std::array<double, 6>{ { 8, 12, 0, 4, 0, 4 } } ||
+    uncovered.back() != std::array<double, 6>{ { 8, 12, 8, 11, 8, 8 } })
+  {
+    return Fail("Uncovered: the bricks across the step");
+  }
+  // A box over the step's bricks covers them; one short of a brick's end does not.
+  if (!bricks.Uncovered(occupancy, dims, { { { 7, 13, 0, 11, 0, 8 } } }).empty() ||
+    bricks.Uncovered(occupancy, dims, { { { 8, 11.5, 0, 11, 0, 8 } } }).size() != 9)
+  {
+    return Fail("Uncovered: covering boxes");
+  }
+  // Runs along x are one box.
+  const std::vector<unsigned char> all(occupancy.size(), 255);
+  if (bricks.Uncovered(all, dims, {}).size() != 3 * 3 ||
+    bricks.Uncovered(all, dims, {})[0] != std::array<double, 6>{ { 0, 19, 0, 4, 0, 4 } })
+  {
+    return Fail("Uncovered: a run along x");
+  }
+  return 0;
+}
+
+// The error model on analytic volumes: a constant is integrated exactly with pre-integration
+// (its tail included) and not by point samples (which leave the tail out); a ramp through an
+// opacity spike converges with the sample distance, pre-integration ahead; Largest() keeps
+// the target.
+struct RampSampler
+{
+  double Slope = 0.0, Offset = 0.5;
+  double Value(const double p[3]) const { return this->Offset + this->Slope * p[2]; }
+  void Gradient(const double*, double g[3]) const
+  {
+    g[0] = g[1] = 0.0;
+    g[2] = this->Slope;
+  }
+};
+
+int TestErrorModel()
+{
+  vdls::ErrorModel model;
+  const int entries = 201;
+  for (int e = 0; e < entries; ++e)
+  {
+    const double x = e / (entries - 1.0);
+    const double a = std::abs(x - 0.5) < 0.02 ? 0.8 : 0.02;
+    model.Rgba.insert(model.Rgba.end(), { 1.0, x, 0.2, a });
+  }
+  model.Shade = true;
+  for (int r = 0; r < 16; ++r)
+  {
+    vdls::ErrorModel::Ray ray;
+    ray.Entry = { { 0.0, 0.0, 0.0 } };
+    ray.Length = 10.0 + 0.37 * r; // tails of every length
+    model.Rays.push_back(ray);
+  }
+  model.Rays.emplace_back(); // a background pixel
+  model.FloorPSNR = 200.0;
+  RampSampler constant;
+  constant.Offset = 0.3; // faint: the tail shows
+  model.Converge(constant);
+  const double pointConstant = model.Estimate(constant, 1.0, false);
+  const double preConstant = model.Estimate(constant, 1.0, true);
+  if (!(preConstant > 90.0) || !(pointConstant < preConstant - 20.0))
+  {
+    std::cerr << "constant: point " << pointConstant << " dB, pre-integrated " << preConstant
+              << " dB\n";
+    return Fail("error model: a constant volume");
+  }
+  RampSampler ramp;
+  ramp.Slope = 0.1;
+  ramp.Offset = 0.02;
+  model.Converge(ramp);
+  double previous = 0.0;
+  for (double d : { 2.0, 1.0, 0.5, 0.25 })
+  {
+    const double point = model.Estimate(ramp, d, false), pre = model.Estimate(ramp, d, true);
+    if (!(point > previous) || !(pre > point + 3.0))
+    {
+      std::cerr << "ramp at " << d << ": point " << point << " dB, pre-integrated " << pre
+                << " dB\n";
+      return Fail("error model: the ramp does not converge, or pre-integration is not ahead");
+    }
+    previous = point;
+  }
+  double estimate = 0.0;
+  const double d = vdls::ErrorModel::Largest(
+    [&](double x) { return model.Estimate(ramp, x, false); }, 30.0, 0.05, 4.0, estimate);
+  if (!(estimate >= 30.0) || !(model.Estimate(ramp, 1.2 * d, false) < 30.0 + 1.0))
+  {
+    return Fail("error model: Largest() does not keep the target");
+  }
+  return 0;
+}
+
 int TestVDLSPureAlgorithms(int, char*[])
 {
-  if (TestVolumeClip() || TestReduction())
+  if (TestErrorModel())
+  {
+    return 1;
+  }
+  if (TestVolumeClip() || TestReduction() || TestUncoveredBricks())
   {
     return 1;
   }

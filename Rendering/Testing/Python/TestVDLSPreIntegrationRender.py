@@ -1,9 +1,11 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """PreIntegration on a sharp opacity spike (Marschner-Lobb, shaded): closer to the float64
-reference than point classification at the same sample distance; back-to-front traversal,
-gradients on the fly, the quadtree, early ray termination and the number of layers per
-pass leave the picture as it is (segments cross passes); a smooth ramp stays nearly as
-accurate; and it is ignored, with a warning, where it does not apply (two components)."""
+reference than point classification at the same sample distance; a smooth ramp no less
+accurate (within 0.3 dB); space leaping and brick skipping (with and without
+pre-integration), back-to-front traversal, gradients on the fly, the quadtree, early ray
+termination and the number of layers per pass leave the picture as it is (segments cross
+skipped bricks and passes); and it is ignored, with a warning, where it does not apply (two
+components)."""
 
 import numpy as np
 import vtk
@@ -46,10 +48,8 @@ def render(kind="spike", distance=1.0, **settings):
     return t.to_numpy(t.capture(win)), ren, vol
 
 
-# The ramp: not yet within the issue's 0.3 dB (measured -0.9 dB here): the segment from the
-# ray's last sample to its exit is left out, as without pre-integration, where the point
-# samples' bias happens to make up for it (see README, pre-integration).
-for kind, gain in (("spike", 3.0), ("ramp", -1.5)):
+# The issue's bound for smooth functions: pre-integration no less accurate (within 0.3 dB).
+for kind, gain in (("spike", 3.0), ("ramp", -0.3)):
     off, ren, vol = render(kind)
     reference = R.render(ren, vol, sample_distance=0.0625)
     on, _, _ = render(kind, PreIntegration=1)
@@ -58,9 +58,21 @@ for kind, gain in (("spike", 3.0), ("ramp", -1.5)):
     if not p_on >= p_off + gain:
         t.fail("%s: pre-integration %.2f dB against %.2f dB without" % (kind, p_on, p_off))
 
-# (Not yet: space leaping and brick skipping. A segment whose front sample was skipped is
-# the point sample, which misses a spike crossed between an empty brick and a visible one:
-# measured 32.6 dB from the picture without them. See README, pre-integration.)
+# Every acceleration leaves the picture as it is: the segments that leave or enter a skipped
+# brick or the hull read their skipped end from the volume texture, and the hull holds the
+# bricks where only interpolation between invisible voxels reaches the spike (point
+# sampling too).
+plain = dict(SpaceLeaping=0, BrickSkipping=0)
+for pre in (0, 1):
+    off, _, _ = render(PreIntegration=pre, **plain)
+    for name, settings in (("space leaping", dict(BrickSkipping=0)),
+                           ("brick skipping", dict(SpaceLeaping=0)), ("both", {})):
+        other, _, _ = render(PreIntegration=pre, **settings)
+        p = R.psnr(other, off)
+        print("PreIntegration %d, %s on against off: %.1f dB" % (pre, name, p))
+        if p < 60.0:
+            t.fail("PreIntegration %d: %s changes the picture (%.1f dB)" % (pre, name, p))
+
 same = {
     "back to front": dict(TraversalOrder=1),
     "no quadtree, no termination": dict(ScreenQuadtree=0, EarlyRayTermination=0),
