@@ -24,6 +24,11 @@ beside vtkGPUVolumeRayCastMapper, over the sample distance): three transfer func
 phantom, Marschner-Lobb, Gaussian blobs), shaded, each against the float64 reference at a
 sixteenth of a voxel (fine point sampling: the exact integral within the PSNR shown by
 its convergence column). Writes ``tradeoff_preintegration.md``/``.png``/``.json``.
+
+``--target`` runs the accuracy-target study instead: SetTargetError at 25-40 dB on the
+pre-integration study's scenes (the model's calibration) and on scenes that did not
+calibrate it (Testing/Python/vdls_target_scenes.py), the model's estimate against the
+measured PSNR, and the chosen setting's time. Writes ``tradeoff_target.md``/``.png``/``.json``.
 """
 
 import argparse
@@ -244,6 +249,7 @@ def preintegration_study(args):
     vdls_distances = [0.5, 1.0, 2.0, 4.0] if args.quick else [0.25, 0.5, 1.0, 2.0, 4.0]
     vtk_distances = [0.5, 1.0] if args.quick else [0.25, 0.5, 1.0, 2.0]
     rows = []  # (volume, tf, mapper, sample distance, seconds, PSNR)
+    segments = {}  # (volume, tf, sample distance): pre-integrated VDLS vs exact segments, dB
     notes = []
     total = len(PRE_VOLUMES) * len(PRE_TFS)
     done = 0
@@ -270,6 +276,14 @@ def preintegration_study(args):
                     m.SetPreIntegration(pre)
                     s, q = pre_measure(m, image, tf, reference, args.size, args.frames)
                     rows.append((vol_kind, tf, "VDLS pre-integrated" if pre else "VDLS", d, s, q))
+                    if pre:
+                        # The implementation against its own model: the reference's exact
+                        # integral of the piecewise-linear segments at this distance.
+                        w2, r2, v2 = scenes.make_scene(m, image, size=args.size)
+                        set_transfer_function(v2, image, tf)
+                        w2.Render()
+                        segments[(vol_kind, tf, d)] = vdls_reference.psnr(
+                            pictures.grab(w2), vdls_reference.render_segments(r2, v2, d))
             for d in vtk_distances:
                 progress("[%d/%d] %s, %s: VTK GPU %g" % (done, total, vol_kind, tf, d))
                 m = vtk.vtkGPUVolumeRayCastMapper()
@@ -316,12 +330,15 @@ def preintegration_study(args):
              % (args.shape, args.size, args.size, " --quick" if args.quick else "",
                 args.reference_distance, base_d, edit[0], edit[1]), "",
              "| volume | transfer function | ref. conv. dB | mapper | sample distance | "
-             "time (rel.) | PSNR dB |", "|---|---|---:|---|---:|---:|---:|"]
+             "time (rel.) | PSNR dB | pre-integrated: PSNR vs exact segments dB |",
+             "|---|---|---:|---|---:|---:|---:|---:|"]
     conv = {(n[0], n[1]): n[3] for n in notes}
     for r in rows:
         base = find(r[0], r[1], "VDLS", base_d)
-        lines.append("| %s | %s | %.1f | %s | %g | %.2f | %.2f |" % (
-            r[0], r[1], conv[(r[0], r[1])], r[2], r[3], r[4] / base[4], r[5]))
+        seg = segments.get((r[0], r[1], r[3])) if r[2] == "VDLS pre-integrated" else None
+        lines.append("| %s | %s | %.1f | %s | %g | %.2f | %.2f | %s |" % (
+            r[0], r[1], conv[(r[0], r[1])], r[2], r[3], r[4] / base[4], r[5],
+            "%.1f" % seg if seg is not None else ""))
     # The issue's checks.
     lines += ["", "## Checks", "",
               "| volume | transfer function | check | value |", "|---|---|---|---|"]
@@ -340,6 +357,22 @@ def preintegration_study(args):
                 off = find(vol_kind, tf, "VDLS", d)
                 lines.append("| %s | %s | on vs off at %g: PSNR, time | %+.2f dB, %.2fx |" % (
                     vol_kind, tf, d, on[5] - off[5], on[4] / off[4]))
+    # Every error level VTK's mapper reaches: the fastest VDLS setting (either mode, any
+    # sample distance) at least as accurate, and its time over VTK's.
+    lines += ["", "## VTK's error levels: VDLS's fastest setting that reaches each", "",
+              "| volume | transfer function | VTK GPU at | VTK PSNR dB | VDLS setting | VDLS PSNR dB "
+              "| time VDLS / VTK |", "|---|---|---:|---:|---|---:|---:|"]
+    for r in rows:
+        if r[2] != "VTK GPU":
+            continue
+        reach = [q for q in rows if q[0] == r[0] and q[1] == r[1] and q[2] != "VTK GPU" and
+                 q[5] >= r[5]]
+        if not reach:
+            lines.append("| %s | %s | %g | %.2f | none reaches it | | |" % (r[0], r[1], r[3], r[5]))
+            continue
+        best = min(reach, key=lambda q: q[4])
+        lines.append("| %s | %s | %g | %.2f | %s at %g | %.2f | %.3f |" % (
+            r[0], r[1], r[3], r[5], best[2], best[3], best[5], best[4] / r[4]))
     text = "\n".join(lines) + "\n"
     print(text)
     with open(os.path.join(args.output_dir, "tradeoff_preintegration.md"), "w") as f:
@@ -347,6 +380,7 @@ def preintegration_study(args):
     import json
     with open(os.path.join(args.output_dir, "tradeoff_preintegration.json"), "w") as f:
         json.dump({"rows": rows, "reference": notes, "edit_seconds": edit,
+                   "segments": [list(k) + [v] for k, v in segments.items()],
                    "shape": args.shape, "size": args.size}, f, indent=1)
 
     import matplotlib
@@ -384,6 +418,136 @@ def preintegration_study(args):
     return 0
 
 
+TARGETS = (25.0, 30.0, 35.0, 40.0)
+
+
+def target_study(args):
+    """SetTargetError: the model's estimate and the measured PSNR of what it chose, for each
+    target, on the pre-integration study's scenes (which calibrated the model: its error
+    floor) and on scenes that did not (vdls_target_scenes); the chosen setting's time
+    relative to VDLS at 1 voxel without pre-integration."""
+    import vdls_target_scenes
+    cases = []  # (set, name, image, colour, opacity, view)
+    for vol_kind in PRE_VOLUMES:
+        image = pre_volume(vol_kind, args.shape)
+        for tf in PRE_TFS:
+            cases.append(("calibration", "%s, %s" % (vol_kind, tf), image, tf, None, {}))
+    for name, make in vdls_target_scenes.SCENES:
+        image, color, opacity, view = make()
+        cases.append(("validation", name, image, color, opacity, view))
+
+    def scene(case, mapper):
+        _, _, image, tf, opacity, view = case
+        window, renderer, volume = scenes.make_scene(mapper, image, size=args.size, **view)
+        if opacity is None:
+            set_transfer_function(volume, image, tf)
+        else:
+            volume.GetProperty().SetColor(tf)
+            volume.GetProperty().SetScalarOpacity(opacity)
+        return window, renderer, volume
+
+    rows = []
+    for i, case in enumerate(cases):
+        progress("[%d/%d] %s: reference" % (i + 1, len(cases), case[1]))
+        win, ren, vol = scene(case, vdls.vtkVDLSVolumeMapper())
+        win.Render()
+        reference = vdls_reference.render(ren, vol, sample_distance=args.reference_distance)
+        m = vdls.vtkVDLSVolumeMapper()
+        m.SetAutoAdjustSampleDistances(0)
+        m.SetSampleDistance(1.0)
+        window, _, _ = scene(case, m)
+        base = frame_time(window, args.frames)
+        for target in TARGETS:
+            progress("[%d/%d] %s: target %g dB" % (i + 1, len(cases), case[1], target))
+            m = vdls.vtkVDLSVolumeMapper()
+            m.SetAutoAdjustSampleDistances(0)
+            m.SetTargetError(target)
+            window, _, _ = scene(case, m)
+            t0 = time.perf_counter()
+            window.Render()
+            choose = time.perf_counter() - t0
+            seconds = frame_time(window, args.frames)
+            measured = vdls_reference.psnr(pictures.grab(window), reference)
+            rows.append(dict(set=case[0], scene=case[1], target=target,
+                             estimate=m.GetEstimatedErrorLastRender(), measured=measured,
+                             distance=m.GetSampleDistanceLastRender(),
+                             pre=bool(m.GetPreIntegrationLastRender()),
+                             time=seconds / base, first=choose))
+    progress("done\n")
+
+    def summary(which):
+        sel = [r for r in rows if r["set"] == which]
+        err = [r["estimate"] - r["measured"] for r in sel]
+        # Within 3 dB of the target, where a coarser setting was possible (the model's
+        # coarsest, 64 voxels, can still be above a low target).
+        free = [r for r in sel if r["distance"] < 63.9]
+        hit = sum(abs(r["measured"] - r["target"]) <= 3.0 for r in free)
+        return (len(sel), float(np.mean(err)), float(np.sqrt(np.mean(np.square(err)))),
+                float(np.max(np.abs(err))), hit, len(free))
+
+    lines = ["# Speed against accuracy: the accuracy target", "",
+             "`SetTargetError(dB)`, %dx%d, shaded composite (TradeOffStudy.py --target%s). "
+             "Measured: PSNR against the float64 reference at %.4g voxel. Time: the chosen "
+             "setting's frame relative to VDLS at 1 voxel without pre-integration; first "
+             "frame: the render that chooses (the model's CPU rays included). Calibration: "
+             "the pre-integration study's scenes (%d^3), which set the model's one constant "
+             "(its error floor, 46 dB); validation: scenes that did not (wavelet, shell, CT "
+             "preset; vdls_target_scenes.py)." % (
+                 args.size, args.size, " --quick" if args.quick else "",
+                 args.reference_distance, args.shape), "",
+             "| set | estimate - measured: mean dB | RMS dB | worst dB | measured within 3 dB "
+             "of the target |", "|---|---:|---:|---:|---:|"]
+    for which in ("calibration", "validation"):
+        n, mean, rms, worst, hit, free = summary(which)
+        lines.append("| %s (%d runs) | %+.2f | %.2f | %.2f | %d of %d (%d more at the coarsest "
+                     "setting, above the target) |" % (which, n, mean, rms, worst, hit, free,
+                                                      n - free))
+    lines += ["", "| set | scene | target dB | estimate dB | measured dB | sample distance | "
+              "pre-integration | time (rel.) | first frame s |",
+              "|---|---|---:|---:|---:|---:|---|---:|---:|"]
+    for r in rows:
+        lines.append("| %s | %s | %g | %.1f | %.1f | %.3g | %s | %.2f | %.2f |" % (
+            r["set"], r["scene"], r["target"], r["estimate"], r["measured"], r["distance"],
+            "on" if r["pre"] else "off", r["time"], r["first"]))
+    text = "\n".join(lines) + "\n"
+    print(text)
+    with open(os.path.join(args.output_dir, "tradeoff_target.md"), "w") as f:
+        f.write(text)
+    import json
+    with open(os.path.join(args.output_dir, "tradeoff_target.json"), "w") as f:
+        json.dump(rows, f, indent=1)
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5))
+    for which, marker in (("calibration", "o"), ("validation", "s")):
+        sel = [r for r in rows if r["set"] == which]
+        axes[0].scatter([r["estimate"] for r in sel], [r["measured"] for r in sel],
+                        marker=marker, label=which, alpha=0.8)
+        axes[1].scatter([r["target"] + (0.3 if which == "validation" else -0.3) for r in sel],
+                        [r["measured"] for r in sel], marker=marker, label=which, alpha=0.8)
+    for ax, xlabel in ((axes[0], "estimated PSNR (GetEstimatedErrorLastRender), dB"),
+                       (axes[1], "target (SetTargetError), dB")):
+        lo, hi = 20, 50
+        ax.plot([lo, hi], [lo, hi], "k-", lw=1)
+        ax.fill_between([lo, hi], [lo - 3, hi - 3], [lo + 3, hi + 3], color="0.85", zorder=0,
+                        label="within 3 dB")
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(lo, hi)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("measured PSNR vs float64 reference, dB")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left")
+    axes[0].set_title("the model against the measurement")
+    axes[1].set_title("what the target gives")
+    fig.tight_layout()
+    path = os.path.join(args.output_dir, "tradeoff_target.png")
+    fig.savefig(path, dpi=100)
+    print("wrote", path)
+    return 0
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--shape", type=int, default=64)
@@ -398,12 +562,16 @@ def main(argv=None):
                         "(writes tradeoff_interactive.md)")
     p.add_argument("--preintegration", action="store_true",
                    help="the pre-integration study instead (writes tradeoff_preintegration.*)")
+    p.add_argument("--target", action="store_true",
+                   help="the accuracy-target study instead (writes tradeoff_target.*)")
     args = p.parse_args(argv)
     if args.quick:
         args.shape, args.size, args.frames = 48, 128, 2
     os.makedirs(args.output_dir, exist_ok=True)
     if args.preintegration:
         return preintegration_study(args)
+    if args.target:
+        return target_study(args)
 
     image = phantoms.ct_head((args.shape,) * 3)
     # The reference: same scene, the CPU renderer at a small sample distance.

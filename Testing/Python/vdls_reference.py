@@ -991,6 +991,95 @@ class Scene:
                                    crop_samples, segment, termination)
         return 255.0 * out.reshape(self.height, self.width, 3)
 
+    # ---------------------------------------------------------------------------------
+    def render_segments(self, sample_distance, chunk=128, resolution=1024, termination=1e-7):
+        """Pre-integration's own integral, exactly (composite, one component, 1D functions,
+        no clipping, cropping or mask): on the mapper's lattice (the entry, then samples k h,
+        k = 1 .. n, then the exit), the value varying linearly along each segment between
+        consecutive points, the segment's colour and opacity integrated in float64 at
+        `resolution` sub-steps per data range crossed (at least 16; the midpoint rule on a
+        piecewise-linear function that fine: exact to well below a grey level), then
+        weighted by gradient opacity and shaded with the mean of its ends' gradients at its
+        middle, as vtkVDLSVolumeMapper with PreIntegration does. The image as render()."""
+        if (self.blend != 0 or self.components > 1 or self.table_2d is not None or
+                self.crop is not None or self.mask_field is not None or self.clip_planes):
+            raise NotImplementedError("render_segments: composite, one component, 1D "
+                                      "functions, no clipping, cropping or mask")
+        a, d, t_entry, t_exit, wpt = self.rays()
+        h = float(sample_distance)
+        hit = t_exit >= t_entry
+        out = np.tile(self.background, (len(a), 1))
+        length = np.where(hit, (t_exit - t_entry) * wpt, 0.0)
+        n = np.where(hit, np.maximum(np.floor(length / h), 1), 0).astype(np.int64)
+        rays = np.nonzero(hit)[0]
+        rays = rays[np.argsort(n[rays], kind="stable")]
+        span = self.hi - self.lo
+        for c0 in range(0, len(rays), chunk):
+            idx = rays[c0:c0 + chunk]
+            m = len(idx)
+            k = int(n[idx].max())
+            entry = a[idx] + t_entry[idx, None] * d[idx]
+            dir_index = d[idx] / wpt[idx, None]
+            # Points 0 (entry) .. n (last sample), then the tail's end (the exit, where it
+            # lies past the last sample); segment j from point j to point j + 1.
+            dist = np.arange(k + 2, dtype=float)[None, :] * h
+            last = n[idx, None]
+            tail = np.maximum(length[idx] - n[idx] * h, 0.0)
+            dist = np.where(np.arange(k + 2)[None, :] == last + 1,
+                            (n[idx] * h + tail)[:, None], dist)
+            seg_len = np.diff(dist, axis=1)  # [m, k + 1]
+            seg_ok = (np.arange(k + 1)[None, :] < last) | \
+                ((np.arange(k + 1)[None, :] == last) & (tail[:, None] > 0))
+            seg_len = np.where(seg_ok, seg_len, 0.0)
+            pts = entry[:, None, :] + dist[:, :, None] * dir_index[:, None, :]
+            field = self.field(pts.reshape(-1, 3))
+            v = field[:, 0].reshape(m, k + 2)
+            grad = field[:, 1:4].reshape(m, k + 2, 3) if field.shape[1] > 1 else None
+            v0, v1 = v[:, :-1], v[:, 1:]
+            ok = seg_ok & np.isfinite(v0) & np.isfinite(v1)
+            steps = int(np.clip(np.ceil(np.nanmax(np.where(ok, np.abs(v1 - v0), 0.0)) / span *
+                                        resolution), 16, 4096))
+            frac = (np.arange(steps) + 0.5) / steps
+            vs = v0[:, :, None] + (v1 - v0)[:, :, None] * frac  # [m, k + 1, steps]
+            vs = np.where(ok[:, :, None], vs, self.lo)
+            rgb = self.color(vs.ravel()).reshape(m, k + 1, steps, 3)
+            al = np.clip(self.opacity(vs.ravel())[:, 0], 0.0, 1.0).reshape(m, k + 1, steps)
+            al = self._correct(al, (seg_len / steps)[:, :, None], self.unit)
+            al = np.where(ok[:, :, None], al, 0.0)
+            t_before = np.cumprod(np.concatenate([np.ones(al.shape[:2] + (1,)),
+                                                  1.0 - al[:, :, :-1]], axis=2), axis=2)
+            seg_c = np.sum((t_before * al)[..., None] * rgb, axis=2)  # premultiplied
+            seg_a = 1.0 - t_before[:, :, -1] * (1.0 - al[:, :, -1])
+            mid = 0.5 * (pts[:, :-1] + pts[:, 1:])
+            g = 0.5 * (grad[:, :-1] + grad[:, 1:]) if grad is not None else None
+            flat = lambda x: x.reshape((m * (k + 1),) + x.shape[2:])
+            if self.gradient_opacity is not None:
+                gw = np.clip(self._gradient_weight(flat(g)), *self.gradient_range)
+                go = self.gradient_opacity(gw)[:, 0].reshape(m, k + 1)
+                seg_c, seg_a = seg_c * go[:, :, None], seg_a * go
+            colour = np.where(seg_a[:, :, None] > 0, seg_c / np.where(seg_a > 0, seg_a, 1.0)
+                              [:, :, None], 0.0)
+            if self.shade:
+                p0 = entry + h * dir_index  # the view direction from the first sample
+                p0_view = p0 @ self.index_to_view_affine[:3, :3].T + \
+                    self.index_to_view_affine[:3, 3]
+                view_dir = -p0_view / np.linalg.norm(p0_view, axis=1)[:, None]
+                p_view = flat(mid) @ self.index_to_view_affine[:3, :3].T + \
+                    self.index_to_view_affine[:3, 3]
+                colour = self._shade(flat(colour), flat(g),
+                                     np.repeat(view_dir, k + 1, axis=0), p_view).reshape(
+                                         m, k + 1, 3)
+            trans = np.cumprod(np.concatenate([np.ones((m, 1)), 1.0 - seg_a[:, :-1]], axis=1),
+                               axis=1)
+            trans = np.where(trans > termination, trans, 0.0)
+            acc = np.sum((trans * seg_a)[:, :, None] * colour, axis=1)
+            alpha = 1.0 - trans[:, -1] * (1.0 - seg_a[:, -1])
+            rgb_out = acc / self.final_window + (0.5 - self.final_level / self.final_window) * \
+                alpha[:, None]
+            out[idx] = np.clip(np.clip(rgb_out, 0.0, 1.0) + (1.0 - alpha[:, None]) *
+                               self.background, 0.0, 1.0)
+        return 255.0 * out.reshape(self.height, self.width, 3)
+
     def _slice(self, a, d, t_entry, t_exit):
         """Slice blend mode: the classified (and shaded) sample where each ray meets the
         plane, if that point is in the volume (and kept by clipping and cropping): opacity
@@ -1192,6 +1281,12 @@ def render(renderer, volume, sample_distance=None, placement="midpoint", size=No
         else:
             sample_distance = mapper.GetSampleDistance()
     return scene.render(sample_distance, placement, **kw)
+
+
+def render_segments(renderer, volume, sample_distance, size=None, **kw):
+    """Pre-integration's own integral at world sample distance `sample_distance`, exactly
+    (Scene.render_segments); the image as render()."""
+    return Scene(renderer, volume, size, None, False).render_segments(sample_distance, **kw)
 
 
 def convergence(renderer, volume, distances, **kw):

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """PreIntegration on a sharp opacity spike (Marschner-Lobb, shaded): closer to the float64
 reference than point classification at the same sample distance; a smooth ramp no less
-accurate (within 0.3 dB); space leaping and brick skipping (with and without
+accurate (within 0.3 dB); the float64 reference's exact integral of the piecewise-linear
+segments agrees with the picture; space leaping and brick skipping (with and without
 pre-integration), back-to-front traversal, gradients on the fly, the quadtree, early ray
 termination and the number of layers per pass leave the picture as it is (segments cross
 skipped bricks and passes); and it is ignored, with a warning, where it does not apply (two
@@ -57,6 +58,14 @@ for kind, gain in (("spike", 3.0), ("ramp", -0.3)):
     print("%s at 1 voxel: %.2f dB off, %.2f dB on" % (kind, p_off, p_on))
     if not p_on >= p_off + gain:
         t.fail("%s: pre-integration %.2f dB against %.2f dB without" % (kind, p_on, p_off))
+
+# The implementation against its own model: the float64 reference integrates each segment
+# of the mapper's lattice exactly for a value varying linearly along it (render_segments).
+on, ren, vol = render("spike", distance=2.0, PreIntegration=1)
+p = R.psnr(on, R.render_segments(ren, vol, 2.0))
+print("spike at 2 voxels: %.1f dB from the exact segment integral" % p)
+if p < 45.0:
+    t.fail("pre-integration: %.1f dB from the exact segment integral" % p)
 
 # Every acceleration leaves the picture as it is: the segments that leave or enter a skipped
 # brick or the hull read their skipped end from the volume texture, and the hull holds the
