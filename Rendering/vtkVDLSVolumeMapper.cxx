@@ -620,6 +620,15 @@ bool vtkVDLSVolumeMapper::UpdateTables(vtkVolume* vol, Frame& f)
   r.PreIntegrated = f.PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND &&
     f.ComponentMode == vtkVDLSClassification::SINGLE && !r.Transfer2D && !r.LabelMap;
   this->PreIntegrationLastRender = r.PreIntegrated;
+  if (f.PreIntegration && this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND &&
+    this->BlendMode != vtkVolumeMapper::ISOSURFACE_BLEND)
+  {
+    // (The iso-surface blend finds each surface on the segment between two samples
+    // exactly already: pre-integration is what it does.)
+    this->WarnOnce("PreIntegration",
+      "PreIntegration applies to composite blending (and the iso-surface blend, which "
+      "integrates every segment exactly already): this blend mode classifies samples.");
+  }
   if (f.PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND && !r.PreIntegrated)
   {
     this->WarnOnce("PreIntegration",

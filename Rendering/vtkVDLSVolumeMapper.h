@@ -278,8 +278,11 @@ public:
    * acceleration leaves the picture as it is. A segment whose front is cropped, masked or NaN
    * is the point sample. Sharp functions (spikes, narrow bands) then need a far longer sample
    * distance for the same accuracy; see README's trade-off study. Ignored, with a warning,
-   * for several components, label maps and 2D transfer functions. TargetError, when set,
-   * decides it instead.
+   * for several components, label maps and 2D transfer functions, and for the maximum,
+   * minimum, average and additive blends (which classify samples, not segments). The
+   * iso-surface blend needs no table: it finds each iso-surface on the segment between two
+   * samples exactly (the band filter's pre-integration), with or without this setting.
+   * TargetError, when set, decides it instead.
    */
   vtkSetMacro(PreIntegration, bool);
   vtkGetMacro(PreIntegration, bool);

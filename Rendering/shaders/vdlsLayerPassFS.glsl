@@ -647,17 +647,12 @@ vec4 segmentColor(vec4 s, vec3 gIndex, vec3 p, vec3 viewDir)
   return c;
 }
 
-// One end of a segment: its value and position, and (gradients) what gives its gradient.
+// One end of a segment: its value and position, and (gradients) its gradient.
 struct SegmentEnd
 {
   float v;
   vec3 p;
   bool valid; // read: not cropped, masked out or NaN
-  bool raw;   // read from the volume texture (its gradient too), not as a sample
-#if VDLS_ATLAS
-  vec4 page; // its atlas page and texel (gradientAt() reads them)
-  vec4 texel;
-#endif
 #if VDLS_GRADIENTS
   vec3 g;
   bool haveGradient;
@@ -670,11 +665,6 @@ SegmentEnd segmentEnd(float v, vec3 p, bool valid)
   e.v = v;
   e.p = p;
   e.valid = valid;
-  e.raw = false;
-#if VDLS_ATLAS
-  e.page = g_page;
-  e.texel = g_texel;
-#endif
 #if VDLS_GRADIENTS
   e.g = vec3(0.0);
   e.haveGradient = false;
@@ -682,10 +672,10 @@ SegmentEnd segmentEnd(float v, vec3 p, bool valid)
   return e;
 }
 
-// The end at p read straight from the volume texture: the end of a segment whose other end
-// is a sample but which itself was skipped (an empty brick or atlas page, the hull's
-// margin), so that the segment is integrated as without skipping. Cropped, masked out and
-// NaN ends stay invalid.
+// The end at p read straight from the volume texture, without a gradient: the end of a
+// segment whose other end is a sample but which itself was skipped (an empty brick or atlas
+// page), so that the segment is integrated as without skipping.
+// Cropped, masked out and NaN ends stay invalid.
 SegmentEnd rawEnd(vec3 p, inout float evaluated)
 {
   if (cropped(p))
@@ -694,40 +684,22 @@ SegmentEnd rawEnd(vec3 p, inout float evaluated)
   }
   float v = sampleValue(p);
   evaluated += 1.0;
-  SegmentEnd e = segmentEnd(v, p, !isnan(v));
-  e.raw = true;
-  return e;
+  return segmentEnd(v, p, !isnan(v));
 }
 
-#if VDLS_GRADIENTS
-// The gradient at a segment end (computed once per end).
-vec3 endGradient(inout SegmentEnd e)
+// A sample read as one (not raw), as a segment end: its gradient computed now, once.
+SegmentEnd sampleEnd(float v, vec3 p, bool fetched)
 {
-  if (!e.haveGradient)
+  SegmentEnd e = segmentEnd(v, p, fetched && !isnan(v));
+#if VDLS_GRADIENTS
+  if (e.valid)
   {
-#if VDLS_ATLAS
-    if (e.raw)
-    {
-      e.g = gradientIndex(e.p);
-    }
-    else
-    {
-      vec4 page = g_page;
-      vec4 texel = g_texel;
-      g_page = e.page;
-      g_texel = e.texel;
-      e.g = gradientAt(e.p);
-      g_page = page;
-      g_texel = texel;
-    }
-#else
-    e.g = gradientAt(e.p);
-#endif
+    e.g = gradientAt(p);
     e.haveGradient = true;
   }
-  return e.g;
-}
 #endif
+  return e;
+}
 
 // The colour (not premultiplied) of the segment from `front` to `back` (a valid end),
 // `fraction` of a sample distance long (1, or less for the ray's tail: VTK's opacity
@@ -744,14 +716,24 @@ vec4 preIntegratedColor(inout SegmentEnd front, inout SegmentEnd back, float fra
     return vec4(0.0);
   }
 #if VDLS_GRADIENTS
-  vec3 g = endGradient(back);
+  // The mean of the ends' gradients (each computed when the end was read) at the middle;
+  // an end read from the volume texture (in a skipped brick) has none, and the other end's
+  // alone shades.
+  vec3 g = vec3(0.0);
   vec3 p = back.p;
-  if (front.valid)
+  float ends = 0.0;
+  if (back.haveGradient)
   {
-    g = 0.5 * (g + endGradient(front));
-    p = 0.5 * (p + front.p);
+    g = back.g;
+    ends = 1.0;
   }
-  vec4 c = segmentColor(s, g, p, viewDir);
+  if (front.valid && front.haveGradient)
+  {
+    g += front.g;
+    p = ends > 0.0 ? 0.5 * (p + front.p) : front.p;
+    ends += 1.0;
+  }
+  vec4 c = segmentColor(s, g / max(ends, 1.0), p, viewDir);
 #else
   vec4 c = segmentColor(s, vec3(0.0), back.p, viewDir);
 #endif
@@ -760,6 +742,17 @@ vec4 preIntegratedColor(inout SegmentEnd front, inout SegmentEnd back, float fra
     c.a = c.a < 1.0 ? 1.0 - pow(1.0 - c.a, fraction) : 1.0;
   }
   return c;
+}
+
+// The ray's end (its tail's back end): read as a sample, with its gradient; from the volume
+// texture where its brick is skipped.
+SegmentEnd tailEnd(vec3 p, vec3 dv, inout float evaluated)
+{
+  int k = 0;
+  float v;
+  bool fetched = fetchValue(p, dv, k, v);
+  evaluated += fetched ? 1.0 : 0.0;
+  return fetched ? sampleEnd(v, p, fetched) : rawEnd(p, evaluated);
 }
 
 // Composite with pre-integration: the segment of sample k spans from sample k - 1 to k (the
@@ -775,7 +768,8 @@ vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout 
   vec3 tailPosition = ray.entry + (float(ray.n - 1) + ray.tail) * ray.dv;
 #if VDLS_BACK_TO_FRONT
   // back: the sample after this front, when its segment belongs to this pass.
-  SegmentEnd back = tail ? rawEnd(tailPosition, evaluated) : segmentEnd(0.0, vec3(0.0), false);
+  SegmentEnd back =
+    tail ? tailEnd(tailPosition, ray.dv, evaluated) : segmentEnd(0.0, vec3(0.0), false);
   bool haveBack = tail;
   float fraction = tail ? ray.tail : 1.0;
   for (int k = ray.end - 1; k >= ray.first - 1; --k)
@@ -784,16 +778,21 @@ vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout 
     float v = 0.0;
     bool fetched = fetchValue(p, ray.dv, k, v); // k moves to the brick's start when skipped
     evaluated += fetched ? 1.0 : 0.0;
-    SegmentEnd front = segmentEnd(v, p, fetched && !isnan(v));
-    if (haveBack && (front.valid || back.valid))
+    SegmentEnd front = sampleEnd(v, p, fetched);
+    if (haveBack)
     {
-      if (!fetched)
+      bool rawFront = !fetched && back.valid;
+      if (rawFront || (fetched && !back.valid))
       {
-        front = rawEnd(p, evaluated);
-      }
-      if (!back.valid)
-      {
-        back = rawEnd(back.p, evaluated);
+        SegmentEnd e = rawEnd(rawFront ? p : back.p, evaluated);
+        if (rawFront)
+        {
+          front = e;
+        }
+        else
+        {
+          back = e;
+        }
       }
       if (back.valid)
       {
@@ -814,7 +813,7 @@ vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout 
   int k = ray.first - 1;
   bool fetched = fetchValue(p, ray.dv, k, v);
   evaluated += fetched ? 1.0 : 0.0;
-  SegmentEnd front = segmentEnd(v, p, fetched && !isnan(v));
+  SegmentEnd front = sampleEnd(v, p, fetched);
   bool done = false;
   for (k = ray.first; k < ray.end; ++k)
   {
@@ -822,25 +821,29 @@ vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout 
     int kBack = k;
     fetched = fetchValue(p, ray.dv, k, v); // k moves to the brick's end when skipped
     evaluated += fetched ? 1.0 : 0.0;
-    SegmentEnd back = segmentEnd(v, p, fetched && !isnan(v));
-    if (front.valid || back.valid)
+    SegmentEnd back = sampleEnd(v, p, fetched);
+    // One end skipped (or cropped, NaN), the other read: the skipped one from the volume
+    // texture (one read per sample at most).
+    bool rawBack = !fetched && front.valid;
+    if (rawBack || (fetched && !front.valid))
     {
-      if (!fetched)
+      SegmentEnd e = rawEnd(rawBack ? p : ray.entry + float(kBack - 1) * ray.dv, evaluated);
+      if (rawBack)
       {
-        back = rawEnd(p, evaluated);
+        back = e;
       }
-      if (!front.valid)
+      else
       {
-        front = rawEnd(ray.entry + float(kBack - 1) * ray.dv, evaluated);
+        front = e;
       }
-      if (back.valid)
+    }
+    if (back.valid)
+    {
+      vec4 c = preIntegratedColor(front, back, 1.0, viewDir);
+      if (c.a > 0.0 && under(acc, c, kBack, pickLayer))
       {
-        vec4 c = preIntegratedColor(front, back, 1.0, viewDir);
-        if (c.a > 0.0 && under(acc, c, kBack, pickLayer))
-        {
-          done = true;
-          break;
-        }
+        done = true;
+        break;
       }
     }
     front = fetched ? back : segmentEnd(0.0, ray.entry + float(k) * ray.dv, false);
@@ -851,7 +854,7 @@ vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout 
     {
       front = rawEnd(ray.entry + float(ray.n - 1) * ray.dv, evaluated);
     }
-    SegmentEnd back = rawEnd(tailPosition, evaluated);
+    SegmentEnd back = tailEnd(tailPosition, ray.dv, evaluated);
     if (front.valid && back.valid)
     {
       vec4 c = preIntegratedColor(front, back, ray.tail, viewDir);
