@@ -40,6 +40,11 @@ if (VDLS_WRAP_PYTHON)
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestReferenceRenderer.py" TIMEOUT 600)
 endif ()
 
+# The stand-alone C++ benchmark (vdls-bench-gpu) for GPU machines, and its tests.
+if (TARGET VTK::RenderingVolumeOpenGL2)
+  add_subdirectory(Benchmarks/Cxx)
+endif ()
+
 # Install the build into a scratch prefix, then build and run a downstream project that
 # does find_package(VDLS), and import the installed Python package.
 add_test(NAME vdls.TestInstall
