@@ -19,7 +19,8 @@
 //
 // stdout: a Markdown report (the OpenGL vendor, renderer and version first) with one table;
 // stderr: progress and every frame's milliseconds. Exit status 1 on a VTK error, a blank
-// picture or a bad option; 3 when a PSNR is below --min-psnr.
+// picture (but where the scene is empty by design: the minimum intensity over the whole box)
+// or a bad option; 3 when a PSNR is below --min-psnr.
 #include "vdlsBenchScenes.h"
 
 #include "vtkCallbackCommand.h"
@@ -410,7 +411,7 @@ double PSNROfMSE(double mse)
 
 struct Result
 {
-  std::string Name, Title, Volume, Blend;
+  std::string Name, Title, Volume, Blend, EmptyBecause;
   double FirstVDLS = 0, FirstVTK = 0;
   std::vector<double> MsVDLS, MsVTK;
   double FpsVDLS = 0, FpsVTK = 0, PSNR = 0;
@@ -445,6 +446,7 @@ Result RunScene(int step, int steps, const Scene& scene, const Options& o)
   r.Name = scene.Name;
   r.Title = scene.Title;
   r.Blend = scene.Blend;
+  r.EmptyBecause = scene.EmptyBecause;
   const double t0 = Now();
   vtkSmartPointer<vtkImageData> image = scene.Make();
   r.Volume = VolumeText(image);
@@ -656,6 +658,12 @@ void PrintReport(const std::vector<Result>& results, const std::vector<std::stri
   }
   for (const Result& r : results)
   {
+    if (!r.EmptyBecause.empty())
+    {
+      std::printf("Note: %s: both pictures are empty by design, as in BenchMappers.py (%s): "
+                  "VDLS covers %.1f%% of the window, VTK %.1f%%.\n",
+        r.Name.c_str(), r.EmptyBecause.c_str(), 100.0 * r.CoverageVDLS, 100.0 * r.CoverageVTK);
+    }
     if (!r.Settled)
     {
       std::printf("Note: %s: VDLS's space-leaping hull was not in use after %.1f s; its timed "
@@ -756,7 +764,7 @@ int main(int argc, char* argv[])
   int exitCode = Errors > 0 ? 1 : 0;
   for (const Result& r : results)
   {
-    if (r.CoverageVDLS < 0.01 || r.CoverageVTK < 0.01)
+    if (r.EmptyBecause.empty() && (r.CoverageVDLS < 0.01 || r.CoverageVTK < 0.01))
     {
       Log("vdls-bench-gpu: %s: blank picture (VDLS covers %.1f%% of the window, VTK %.1f%%)",
         r.Name.c_str(), 100.0 * r.CoverageVDLS, 100.0 * r.CoverageVTK);

@@ -472,6 +472,11 @@ std::vector<Scene> SceneList(bool quick, bool scale)
     s.Title = "CT phantom " + std::to_string(ctSmall) + "^3 uint8, " + blend + ", unshaded";
     s.Blend = blend;
     s.Property = [blend](double lo, double hi) { return BlendProperty(blend, lo, hi); };
+    if (blend == "minimum")
+    {
+      s.EmptyBecause = "over the whole box the air, transparent in the grey ramp, is every "
+                       "ray's minimum";
+    }
     out.push_back(s);
   }
   return out;

@@ -54,6 +54,8 @@ struct Scene
   std::function<vtkSmartPointer<vtkVolumeProperty>(double lo, double hi)> Property;
   /** Clipping planes or cropping, applied to every mapper alike (may be empty). */
   std::function<void(vtkVolumeMapper*, vtkImageData*)> Cut;
+  /** Why the picture is empty by design (BenchMappers.py's scene), or empty: it is not. */
+  std::string EmptyBecause;
 };
 
 /**
