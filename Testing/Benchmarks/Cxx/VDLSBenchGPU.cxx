@@ -20,7 +20,8 @@
 // stdout: a Markdown report (the OpenGL vendor, renderer and version first) with one table;
 // stderr: progress and every frame's milliseconds. Exit status 1 on a VTK error, a blank
 // picture (but where the scene is empty by design: the minimum intensity over the whole box)
-// or a bad option; 3 when a PSNR is below --min-psnr.
+// or a bad option; 3 when a PSNR is below --min-psnr; 4 when __GLX_VENDOR_LIBRARY_NAME asks
+// for a vendor (nvidia) but Mesa renders (glvnd fell back to the X server's vendor).
 #include "vdlsBenchScenes.h"
 
 #include "vtkCallbackCommand.h"
@@ -749,6 +750,17 @@ int main(int argc, char* argv[])
   {
     Log("vdls-bench-gpu: no OpenGL context");
     return 1;
+  }
+  // glvnd falls back to the X server's vendor (Xvfb: Mesa) when the one asked for cannot be
+  // loaded: a GPU run must not pass for llvmpipe.
+  const char* vendor = std::getenv("__GLX_VENDOR_LIBRARY_NAME");
+  if (vendor && *vendor && std::string(vendor) != "mesa" &&
+    (gl[0].find("Mesa") != std::string::npos || gl[1].find("llvmpipe") != std::string::npos))
+  {
+    Log("vdls-bench-gpu: __GLX_VENDOR_LIBRARY_NAME=%s, but the renderer is %s (%s): glvnd did "
+        "not load libGLX_%s.so.0 (is it on LD_LIBRARY_PATH or in the linker's cache?)",
+      vendor, gl[1].c_str(), gl[0].c_str(), vendor);
+    return 4;
   }
 
   std::vector<Result> results;
