@@ -12,7 +12,9 @@
 #   scripts/gpu-bench-on-device.sh [ARCHIVE.run] [OUT_DIR] [run.sh options for the GPU run]
 #
 # ARCHIVE.run defaults to build/vdls-gpu-bench.run, OUT_DIR to $OUT or ./gpu-bench-out; the
-# GPU run's options to --frames 30 --scale. Exit status: the GPU run's.
+# GPU run's options to --frames 30 --scale. Time limits: 360 s for the GPU run (its retry
+# follows only a quick exit 4), 120 s for the llvmpipe run: under 10 minutes in all. Exit
+# status: the GPU run's.
 set -uo pipefail
 run_file=$(realpath "${1:-build/vdls-gpu-bench.run}")
 out=${2:-${OUT:-gpu-bench-out}}
@@ -44,7 +46,7 @@ cat "$out/device-info.txt"
 (cd "$work" && sh "$run_file" --extract .) || exit 1
 
 echo "== GPU run: __GLX_VENDOR_LIBRARY_NAME=nvidia run.sh ${gpu_args[*]}"
-__GLX_VENDOR_LIBRARY_NAME=nvidia timeout 420 "$work/vdls-gpu-bench/run.sh" "${gpu_args[@]}" \
+__GLX_VENDOR_LIBRARY_NAME=nvidia timeout 360 "$work/vdls-gpu-bench/run.sh" "${gpu_args[@]}" \
   >"$out/gpu-bench-nvidia.md" 2>"$out/gpu-bench-nvidia.log"
 status=$?
 if [ "$status" -eq 4 ]; then
@@ -53,7 +55,7 @@ if [ "$status" -eq 4 ]; then
   if [ -n "$lib" ]; then
     echo "== GPU run again with $(dirname "$lib") on LD_LIBRARY_PATH"
     LD_LIBRARY_PATH="$(dirname "$lib")${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" \
-      __GLX_VENDOR_LIBRARY_NAME=nvidia timeout 420 "$work/vdls-gpu-bench/run.sh" \
+      __GLX_VENDOR_LIBRARY_NAME=nvidia timeout 360 "$work/vdls-gpu-bench/run.sh" \
       "${gpu_args[@]}" >"$out/gpu-bench-nvidia.md" 2>"$out/gpu-bench-nvidia.log"
     status=$?
   fi
@@ -63,7 +65,7 @@ tail -n 5 "$out/gpu-bench-nvidia.log"
 echo "== GPU run exit status $status"
 
 echo "== llvmpipe run: run.sh --quick"
-env -u __GLX_VENDOR_LIBRARY_NAME timeout 240 "$work/vdls-gpu-bench/run.sh" --quick \
+env -u __GLX_VENDOR_LIBRARY_NAME timeout 120 "$work/vdls-gpu-bench/run.sh" --quick \
   >"$out/gpu-bench-llvmpipe.md" 2>"$out/gpu-bench-llvmpipe.log"
 echo "== llvmpipe run exit status $?"
 grep -E '^- OpenGL renderer|^Geometric' "$out/gpu-bench-llvmpipe.md"
