@@ -256,22 +256,6 @@ bool vtkVDLSAccuracyTarget::Choose(const Scene& scene, double target, Choice& ch
     });
 }
 
-bool vtkVDLSAccuracyTarget::Estimate(
-  const Scene& scene, double sampleDistance, bool preIntegration, double& psnr)
-{
-  vdls::ErrorModel model;
-  if (!BuildModel(scene, model))
-  {
-    return false;
-  }
-  return WithSampler(scene,
-    [&](const auto& sampler)
-    {
-      model.Converge(sampler);
-      psnr = model.Estimate(sampler, sampleDistance, preIntegration);
-    });
-}
-
 void vtkVDLSAccuracyTarget::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

@@ -58,9 +58,6 @@ public:
   /** Chooses for `target` dB; false when the scene cannot be modelled (unknown type). */
   bool Choose(const Scene& scene, double target, Choice& choice);
 
-  /** The model's estimate for given settings (for the study and tests). */
-  bool Estimate(const Scene& scene, double sampleDistance, bool preIntegration, double& psnr);
-
 protected:
   vtkVDLSAccuracyTarget() = default;
   ~vtkVDLSAccuracyTarget() override = default;

@@ -90,22 +90,7 @@ size=$(stat -c %s "$archive")
 echo "vdls: GPU benchmark archive $archive ($(awk -v b="$size" 'BEGIN { printf "%.1f", b / 1048576 }') MiB)"
 echo "vdls: chroot of $release in $dir (mirror $mirror), log $log"
 
-mounted=()
-unmount_all() {
-  local i
-  for ((i = ${#mounted[@]} - 1; i >= 0; i--)); do
-    umount "${mounted[$i]}" 2>/dev/null || umount -l "${mounted[$i]}" || true
-  done
-  mounted=()
-}
-trap unmount_all EXIT
-mount_in() { # mount_in TARGET MOUNT-ARGS...
-  local target=$1
-  shift
-  mkdir -p "$target"
-  mount "$@" "$target"
-  mounted+=("$target")
-}
+. "$(dirname "${BASH_SOURCE[0]}")/chroot-mounts.sh"
 
 start=$(date +%s)
 if [ "$reuse" = 1 ] && [ -f "$dir/.vdls-debootstrapped" ]; then

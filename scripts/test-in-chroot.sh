@@ -64,22 +64,7 @@ if [ -n "$(git -C "$root" status --porcelain)" ]; then
   echo "vdls: note: uncommitted changes in $root are not tested (committed HEAD only)"
 fi
 
-mounted=()
-unmount_all() {
-  local i
-  for ((i = ${#mounted[@]} - 1; i >= 0; i--)); do
-    umount "${mounted[$i]}" 2>/dev/null || umount -l "${mounted[$i]}" || true
-  done
-  mounted=()
-}
-trap unmount_all EXIT
-mount_in() { # mount_in TARGET MOUNT-ARGS...
-  local target=$1
-  shift
-  mkdir -p "$target"
-  mount "$@" "$target"
-  mounted+=("$target")
-}
+. "$(dirname "${BASH_SOURCE[0]}")/chroot-mounts.sh"
 refuse_if_mounted() {
   if grep -q " $dir/" /proc/mounts; then
     echo "vdls: something is still mounted under $dir (another run?); not touching it" >&2

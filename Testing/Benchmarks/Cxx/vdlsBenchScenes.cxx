@@ -294,48 +294,43 @@ vtkSmartPointer<vtkImageData> CTHead(int nx, int ny, int nz, unsigned seed, doub
   return image;
 }
 
-vtkSmartPointer<vtkImageData> MarschnerLobb(int n, double fm, double alpha)
+// An n^3 float image of f(t[i], t[j], t[k]) over t = linspace(-1, 1, n), x fastest.
+template <typename F>
+vtkSmartPointer<vtkImageData> FloatGrid(int n, F&& f)
 {
   auto image = NewImage(n, n, n, VTK_FLOAT);
   auto* out = static_cast<float*>(image->GetScalarPointer());
   const std::vector<double> t = Linspace(-1, 1, n);
   std::size_t at = 0;
-  // VTK's (i, j, k) holds the signal at x = t[i], y = t[k], z = t[j] (np.swapaxes(a, 0, 1)).
   for (int k = 0; k < n; ++k)
   {
     for (int j = 0; j < n; ++j)
     {
       for (int i = 0; i < n; ++i, ++at)
       {
-        const double x = t[i], y = t[k], z = t[j];
-        const double rho = std::cos(2 * Pi * fm * std::cos(Pi * std::sqrt(x * x + y * y) / 2));
-        const double v = (1 - std::sin(Pi * z / 2) + alpha * (1 + rho)) / (2 * (1 + alpha));
-        out[at] = static_cast<float>(v);
+        out[at] = static_cast<float>(f(t[i], t[j], t[k]));
       }
     }
   }
   return image;
 }
 
+vtkSmartPointer<vtkImageData> MarschnerLobb(int n, double fm, double alpha)
+{
+  // VTK's (i, j, k) holds the signal at x = t[i], y = t[k], z = t[j] (np.swapaxes(a, 0, 1)).
+  return FloatGrid(n,
+    [&](double x, double z, double y)
+    {
+      const double rho = std::cos(2 * Pi * fm * std::cos(Pi * std::sqrt(x * x + y * y) / 2));
+      return (1 - std::sin(Pi * z / 2) + alpha * (1 + rho)) / (2 * (1 + alpha));
+    });
+}
+
 vtkSmartPointer<vtkImageData> Harmonic(int n)
 {
-  auto image = NewImage(n, n, n, VTK_FLOAT);
-  auto* out = static_cast<float*>(image->GetScalarPointer());
-  const std::vector<double> t = Linspace(-1, 1, n);
-  std::size_t at = 0;
-  for (int k = 0; k < n; ++k)
-  {
-    for (int j = 0; j < n; ++j)
-    {
-      for (int i = 0; i < n; ++i, ++at)
-      {
-        const double v =
-          std::sin(2 * Pi * t[i]) * std::sin(3 * Pi * t[j]) * std::cos(2 * Pi * t[k]);
-        out[at] = static_cast<float>(v);
-      }
-    }
-  }
-  return image;
+  return FloatGrid(n,
+    [](double x, double y, double z)
+    { return std::sin(2 * Pi * x) * std::sin(3 * Pi * y) * std::cos(2 * Pi * z); });
 }
 
 vtkSmartPointer<vtkImageData> Blobs(int n, int count, unsigned seed)
