@@ -74,23 +74,14 @@ log="$dir.log"
 report="$dir.report.md"
 debs="$dir.debs"
 
-# The first Debian archive URI this machine's apt uses (one-line or deb822 sources).
-mirror_of_this_machine() {
-  { cat /etc/apt/sources.list /etc/apt/sources.list.d/*.list /etc/apt/sources.list.d/*.sources \
-    2>/dev/null || true; } | sed -n -E \
-    -e 's|^deb[[:space:]]+(\[[^]]*\][[:space:]]+)?([a-z]+://[^[:space:]]+/debian/?)[[:space:]].*|\2|p' \
-    -e 's|^URIs:[[:space:]]+([a-z]+://[^[:space:]]+/debian/?)([[:space:]].*)?$|\1|p' | awk 'NR == 1'
-}
-mirror=${VDLS_DEBIAN_MIRROR:-$(mirror_of_this_machine)}
-mirror=${mirror:-http://deb.debian.org/debian}
-mirror=${mirror%/}
+# The mirror (this machine's, or $VDLS_DEBIAN_MIRROR) and mount_in (undone at exit).
+. "$(dirname "${BASH_SOURCE[0]}")/chroot-common.sh"
 
 exec > >(tee "$log") 2>&1
 size=$(stat -c %s "$archive")
 echo "vdls: GPU benchmark archive $archive ($(awk -v b="$size" 'BEGIN { printf "%.1f", b / 1048576 }') MiB)"
 echo "vdls: chroot of $release in $dir (mirror $mirror), log $log"
 
-. "$(dirname "${BASH_SOURCE[0]}")/chroot-mounts.sh"
 
 start=$(date +%s)
 if [ "$reuse" = 1 ] && [ -f "$dir/.vdls-debootstrapped" ]; then

@@ -45,16 +45,8 @@ dir=${VDLS_CHROOT_DIR:-/var/tmp/vdls-chroot-$release}
 log="$dir.log"
 debs="$dir.debs"
 
-# The first Debian archive URI this machine's apt uses (one-line or deb822 sources).
-mirror_of_this_machine() {
-  { cat /etc/apt/sources.list /etc/apt/sources.list.d/*.list /etc/apt/sources.list.d/*.sources \
-    2>/dev/null || true; } | sed -n -E \
-    -e 's|^deb[[:space:]]+(\[[^]]*\][[:space:]]+)?([a-z]+://[^[:space:]]+/debian/?)[[:space:]].*|\2|p' \
-    -e 's|^URIs:[[:space:]]+([a-z]+://[^[:space:]]+/debian/?)([[:space:]].*)?$|\1|p' | awk 'NR == 1'
-}
-mirror=${VDLS_DEBIAN_MIRROR:-$(mirror_of_this_machine)}
-mirror=${mirror:-http://deb.debian.org/debian}
-mirror=${mirror%/}
+# The mirror (this machine's, or $VDLS_DEBIAN_MIRROR) and mount_in (undone at exit).
+. "$(dirname "${BASH_SOURCE[0]}")/chroot-common.sh"
 
 exec > >(tee "$log") 2>&1
 echo "vdls: chroot test of $release in $dir (mirror $mirror), log $log"
@@ -64,7 +56,6 @@ if [ -n "$(git -C "$root" status --porcelain)" ]; then
   echo "vdls: note: uncommitted changes in $root are not tested (committed HEAD only)"
 fi
 
-. "$(dirname "${BASH_SOURCE[0]}")/chroot-mounts.sh"
 refuse_if_mounted() {
   if grep -q " $dir/" /proc/mounts; then
     echo "vdls: something is still mounted under $dir (another run?); not touching it" >&2
