@@ -6,7 +6,7 @@ segments agrees with the picture; space leaping and brick skipping (with and wit
 pre-integration), back-to-front traversal, gradients on the fly, the quadtree, early ray
 termination and the number of layers per pass leave the picture as it is (segments cross
 skipped bricks and passes); and it is ignored, with a warning, where it does not apply (two
-components)."""
+components, maximum intensity)."""
 
 import numpy as np
 import vtk
@@ -112,4 +112,15 @@ warned = [m for m in messages["WarningEvent"] if "PreIntegration" in m]
 print("two components:", warned)
 if len(warned) != 1:
     t.fail("two components: %d PreIntegration warnings" % len(warned))
+# Maximum intensity classifies samples: one warning, naming the setting.
+mapper = vdls.vtkVDLSVolumeMapper()
+mapper.SetPreIntegration(1)
+messages = t.collect_messages(mapper, "WarningEvent")
+win, ren, vol = scenes.make_scene(mapper, image, blend="maximum", size=64)
+win.Render()
+win.Render()
+warned = [m for m in messages["WarningEvent"] if "PreIntegration" in m]
+print("maximum intensity:", warned)
+if len(warned) != 1:
+    t.fail("maximum intensity: %d PreIntegration warnings" % len(warned))
 print("TestVDLSPreIntegrationRender passed")
