@@ -10,6 +10,7 @@
 #include "vdlsUnhonouredSettings.h"
 #include "vdlsVTKCompat.h"
 #include "vdlsVolumeClip.h"
+#include "vtkVDLSAccuracyTarget.h"
 #include "vtkVDLSBackgroundRegions.h"
 #include "vtkVDLSClassification.h"
 #include "vtkVDLSGradientAtlasTexture.h"
@@ -63,6 +64,7 @@
 #include <cfloat>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -198,6 +200,8 @@ struct vtkVDLSVolumeMapper::Frame
   vdls::Box Box{ { 0, 0, 0, 0, 0, 0 } };
   vdls::RayFrame Rays;
   double SampleDistance = 1.0;
+  bool PreIntegration = false; ///< this frame's: PreIntegration, or TargetError's choice
+  bool Target = false;         ///< TargetError chose the sample distance (image sample distance 1)
   double ValueScale[2] = { 1.0, 0.0 }; ///< VTK's integer normalisation, when asked
   int Width = 1;
   int Height = 1;
@@ -616,10 +620,19 @@ bool vtkVDLSVolumeMapper::UpdateTables(vtkVolume* vol, Frame& f)
     this->BlendMode == vtkVolumeMapper::ADDITIVE_BLEND;
   r.LabelMap = f.MaskMode == vtkVDLSLayerPass::MASK_LABEL;
   r.Transfer2D = f.Transfer2DMode != vtkVDLSLayerPass::TF2D_NONE;
-  r.PreIntegrated = this->PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND &&
+  r.PreIntegrated = f.PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND &&
     f.ComponentMode == vtkVDLSClassification::SINGLE && !r.Transfer2D && !r.LabelMap;
-  if (this->PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND &&
-    !r.PreIntegrated)
+  this->PreIntegrationLastRender = r.PreIntegrated;
+  if (f.PreIntegration && this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND &&
+    this->BlendMode != vtkVolumeMapper::ISOSURFACE_BLEND)
+  {
+    // (The iso-surface blend finds each surface on the segment between two samples
+    // exactly already: pre-integration is what it does.)
+    this->WarnOnce("PreIntegration",
+      "PreIntegration applies to composite blending (and the iso-surface blend, which "
+      "integrates every segment exactly already): this blend mode classifies samples.");
+  }
+  if (f.PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND && !r.PreIntegrated)
   {
     this->WarnOnce("PreIntegration",
       "PreIntegration is for one component with 1D transfer functions (no label map): "
@@ -825,6 +838,7 @@ bool vtkVDLSVolumeMapper::UpdateVisibleBoxes(vtkVolume* vol, const Frame& f, boo
   }
   this->BoxesTime = mtime;
   this->VisibleBoxesKey = key;
+  ++this->VisibleBoxesBuilds;
   return true;
 }
 
@@ -1013,6 +1027,7 @@ vtkTextureObject* vtkVDLSVolumeMapper::UpdateOccupancy(const Frame& f)
   }
   this->OccupancyBuiltFor = key;
   this->OccupancyBytes = occupancy;
+  ++this->OccupancyBuilds;
   this->OccupiedBrickFraction = occupancy.empty()
     ? 1.0
     : std::count(occupancy.begin(), occupancy.end(), 255) / static_cast<double>(occupancy.size());
@@ -1193,6 +1208,70 @@ double vtkVDLSVolumeMapper::ComputeSampleDistance(vtkImageData* input, vtkVolume
   return d;
 }
 
+void vtkVDLSVolumeMapper::ChooseForTarget(vtkRenderer* ren, vtkVolume* vol, Frame& f)
+{
+  if (f.Blend != vtkVDLSLayerPass::COMPOSITE || f.Components != 1 || f.CellData ||
+    f.Transfer2DMode != vtkVDLSLayerPass::TF2D_NONE || f.MaskMode == vtkVDLSLayerPass::MASK_LABEL)
+  {
+    this->WarnOnce("TargetError",
+      "TargetError is for composite blending of one component of point data with 1D "
+      "transfer functions (no label map): SampleDistance and PreIntegration are used.");
+    return;
+  }
+  // Distances in the smallest world spacing (VTK's automatic sample distance).
+  double spacing = VTK_DOUBLE_MAX;
+  for (int a = 0; a < 3; ++a)
+  {
+    spacing = std::min(spacing, glm::length(f.Rays.IndexToWorldLinear[a]));
+  }
+  const std::array<vtkMTimeType, 6> key{ { f.Scalars->GetMTime(), f.Property->GetMTime(),
+    f.Input->GetMTime(), vol->GetMatrix()->GetMTime(), static_cast<vtkMTimeType>(f.Blend),
+    static_cast<vtkMTimeType>(f.Viewport[2]) << 32 | static_cast<vtkMTimeType>(f.Viewport[3]) } };
+  if (key != this->TargetKey || this->TargetFor != this->TargetError)
+  {
+    if (!this->AccuracyTarget)
+    {
+      this->AccuracyTarget = vtkSmartPointer<vtkVDLSAccuracyTarget>::New();
+    }
+    vtkVDLSAccuracyTarget::Scene scene;
+    scene.Scalars = f.Scalars;
+    scene.Dims = f.Dims;
+    scene.ValueScale[0] = f.ValueScale[0];
+    scene.ValueScale[1] = f.ValueScale[1];
+    scene.Property = f.Property;
+    scene.Rays = &f.Rays;
+    scene.Box = f.Box;
+    ren->GetBackground(scene.Background);
+    scene.MeanSpacing = spacing;
+    scene.Width = f.Viewport[2];
+    scene.Height = f.Viewport[3];
+    vtkVDLSAccuracyTarget::Choice choice;
+    if (!this->AccuracyTarget->Choose(scene, this->TargetError, choice))
+    {
+      this->WarnOnce(
+        "TargetError", "TargetError: this scalar type cannot be modelled; SampleDistance is used.");
+      return;
+    }
+    if (!choice.Reached)
+    {
+      std::ostringstream text;
+      text << std::fixed << std::setprecision(1) << "TargetError " << this->TargetError
+           << " dB is beyond this scene's reach: the finest setting is estimated at "
+           << choice.EstimatedPSNR << " dB.";
+      this->WarnOnce("TargetError", text.str());
+    }
+    this->TargetKey = key;
+    this->TargetFor = this->TargetError;
+    this->TargetDistance = choice.SampleDistance / spacing;
+    this->TargetPreIntegration = choice.PreIntegration;
+    this->TargetEstimate = choice.EstimatedPSNR;
+  }
+  f.SampleDistance = this->TargetDistance * spacing;
+  f.PreIntegration = this->TargetPreIntegration;
+  f.Target = true;
+  this->EstimatedErrorLastRender = this->TargetEstimate;
+}
+
 bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
 {
   if (!ren || !vol)
@@ -1275,8 +1354,16 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   {
     return false;
   }
+  f.PreIntegration = this->PreIntegration;
+  this->EstimatedErrorLastRender = 0.0;
+  if (this->TargetError > 0.0)
+  {
+    this->ChooseForTarget(ren, vol, f);
+  }
   // Interaction: the renderer's time budget for the volume decides how coarse this frame is.
-  const double isd = this->ImageSampleDistance > 0.0f ? this->ImageSampleDistance : 1.0;
+  const double isd = f.Target          ? 1.0
+    : this->ImageSampleDistance > 0.0f ? this->ImageSampleDistance
+                                       : 1.0;
   f.FullImageSampleDistance = isd;
   vdls::Reduction& reduction = f.Reduction;
   reduction.ImageSampleDistance = isd;
@@ -1380,11 +1467,24 @@ bool vtkVDLSVolumeMapper::SetUpHull(vtkVolume* vol, Frame& f)
   {
     return true; // the regions are being computed in the background
   }
-  if (this->VisibleBoxes.empty())
+  // Interpolation can make a sample between voxels of invisible regions visible (an opacity
+  // peak between two values): the visible bricks that no box holds whole join the hull.
+  if (!this->UpdateOccupancy(f))
+  {
+    return true; // without the bricks the boxes are no bound: no hull
+  }
+  const std::array<int, 2> built{ { this->VisibleBoxesBuilds, this->OccupancyBuilds } };
+  if (built != this->HullBricksFor)
+  {
+    this->HullBricks = this->Bricks[0]->Uncovered(this->OccupancyBytes, f.Dims, this->VisibleBoxes);
+    this->HullBricksFor = built;
+  }
+  f.Hull.assign(this->VisibleBoxes.begin(), this->VisibleBoxes.end());
+  f.Hull.insert(f.Hull.end(), this->HullBricks.begin(), this->HullBricks.end());
+  if (f.Hull.empty())
   {
     return false; // the transfer function leaves nothing visible
   }
-  f.Hull.assign(this->VisibleBoxes.begin(), this->VisibleBoxes.end());
   // The near plane inside a box: rays start there.
   for (const auto& b : f.Hull)
   {
@@ -1548,6 +1648,8 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
       s.MaxIndex[a] = static_cast<float>(f.Dims[a] - 1);
     }
   }
+  const bool preIntegrated =
+    blend == vtkVDLSLayerPass::COMPOSITE && table->GetPreIntegrated() != nullptr;
   // (One component: the atlas holds one value and gradient per voxel.)
   if (this->PrecomputedGradients && blend == vtkVDLSLayerPass::COMPOSITE &&
     (s.Shade || s.GradientOpacity || f.Transfer2DMode == vtkVDLSLayerPass::TF2D_GRADIENT) &&
@@ -1563,12 +1665,12 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
       visible.assign(
         static_cast<size_t>((d[0] + b - 1) / b) * ((d[1] + b - 1) / b) * ((d[2] + b - 1) / b), 255);
     }
-    // Within the memory budget: the plain texture's bytes and the extra allowed, less the
-    // brick textures held beside the atlas.
+    // Within the memory budget: the plain texture's bytes (unless pre-integration keeps it
+    // beside the atlas) and the extra allowed, less the brick textures held beside it.
     const double voxels = static_cast<double>(d[0]) * d[1] * d[2];
-    const double budget = voxels *
-        (vtkVDLSVolumeTexture::BytesPerValue(f.Scalars->GetDataType()) +
-          this->MaximumExtraVolumeBytesPerVoxel) -
+    const double plain =
+      preIntegrated ? 0.0 : vtkVDLSVolumeTexture::BytesPerValue(f.Scalars->GetDataType());
+    const double budget = voxels * (plain + this->MaximumExtraVolumeBytesPerVoxel) -
       (this->Occupancy ? static_cast<double>(visible.size()) : 0.0);
     std::string error;
     bool overBudget = false;
@@ -1597,14 +1699,18 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
     }
   }
   this->GradientAtlasUsedLastRender = s.Atlas != nullptr;
-  // Each volume texture only while the passes read it.
-  if (s.Atlas)
+  // Each volume texture only while the passes read it (pre-integration reads the segment
+  // ends in skipped bricks from the volume texture).
+  if (!s.Atlas)
+  {
+    this->GradientAtlas->ReleaseGraphicsResources(f.Context);
+  }
+  if (s.Atlas && !preIntegrated)
   {
     this->Volume->ReleaseTexture();
   }
   else
   {
-    this->GradientAtlas->ReleaseGraphicsResources(f.Context);
     std::string error;
     if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error, true, f.CellData))
     {
@@ -1621,7 +1727,7 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   s.LabelRows = static_cast<float>(table->GetNumberOfLabelRows());
   s.MaskBlend = static_cast<float>(std::min(1.0f, std::max(0.0f, this->MaskBlendFactor)));
   s.Transfer2DTable = table->GetTransfer2D();
-  s.PreIntegrated = blend == vtkVDLSLayerPass::COMPOSITE ? table->GetPreIntegrated() : nullptr;
+  s.PreIntegrated = preIntegrated ? table->GetPreIntegrated() : nullptr;
   if (s.PreIntegrated)
   {
     // The 1D table's coordinate (the normalised value) -> the segment table's texel centres.
@@ -2166,6 +2272,9 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "GradientAtlasUsedLastRender: " << this->GradientAtlasUsedLastRender << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
+  os << indent << "TargetError: " << this->TargetError << "\n";
+  os << indent << "EstimatedErrorLastRender: " << this->EstimatedErrorLastRender << "\n";
+  os << indent << "PreIntegrationLastRender: " << this->PreIntegrationLastRender << "\n";
   os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
   os << indent << "EarlyRayTerminationThreshold: " << this->EarlyRayTerminationThreshold << "\n";
   os << indent << "TerminationCheckInterval: " << this->TerminationCheckInterval << "\n";

@@ -250,6 +250,7 @@ struct Ray
   int n;
   int first;
   int end;
+  float tail; // from the last sample to the ray's end, in steps (vdlsRaySetupFS)
 };
 
 #if VDLS_GRADIENTS && VDLS_COMPONENTS > 1
@@ -681,16 +682,12 @@ vec4 segmentColor(vec4 s, vec3 gIndex, vec3 p, vec3 viewDir)
   return c;
 }
 
-// One end of a segment: its value and position, and (gradients) what gives its gradient.
+// One end of a segment: its value and position, and (gradients) its gradient.
 struct SegmentEnd
 {
   float v;
   vec3 p;
-  bool valid; // read: not skipped, not NaN
-#if VDLS_ATLAS
-  vec4 page; // its atlas page and texel (gradientAt() reads them)
-  vec4 texel;
-#endif
+  bool valid; // read: not cropped, masked out or NaN
 #if VDLS_GRADIENTS
   vec3 g;
   bool haveGradient;
@@ -703,10 +700,6 @@ SegmentEnd segmentEnd(float v, vec3 p, bool valid)
   e.v = v;
   e.p = p;
   e.valid = valid;
-#if VDLS_ATLAS
-  e.page = g_page;
-  e.texel = g_texel;
-#endif
 #if VDLS_GRADIENTS
   e.g = vec3(0.0);
   e.haveGradient = false;
@@ -714,35 +707,43 @@ SegmentEnd segmentEnd(float v, vec3 p, bool valid)
   return e;
 }
 
-#if VDLS_GRADIENTS
-// The gradient at a segment end (computed once per end).
-vec3 endGradient(inout SegmentEnd e)
+// The end at p read straight from the volume texture, without a gradient: the end of a
+// segment whose other end is a sample but which itself was skipped (an empty brick or atlas
+// page), so that the segment is integrated as without skipping.
+// Cropped, masked out and NaN ends stay invalid.
+SegmentEnd rawEnd(vec3 p, inout float evaluated)
 {
-  if (!e.haveGradient)
+  if (cropped(p))
   {
-#if VDLS_ATLAS
-    vec4 page = g_page;
-    vec4 texel = g_texel;
-    g_page = e.page;
-    g_texel = e.texel;
-    e.g = gradientAt(e.p);
-    g_page = page;
-    g_texel = texel;
-#else
-    e.g = gradientAt(e.p);
-#endif
+    return segmentEnd(0.0, p, false);
+  }
+  float v = sampleValue(p);
+  evaluated += 1.0;
+  return segmentEnd(v, p, !isnan(v));
+}
+
+// A sample read as one (not raw), as a segment end: its gradient computed now, once.
+SegmentEnd sampleEnd(float v, vec3 p, bool fetched)
+{
+  SegmentEnd e = segmentEnd(v, p, fetched && !isnan(v));
+#if VDLS_GRADIENTS
+  if (e.valid)
+  {
+    e.g = gradientAt(p);
     e.haveGradient = true;
   }
-  return e.g;
-}
 #endif
+  return e;
+}
 
-// The colour (not premultiplied) of the segment from `front` to `back` (a valid sample).
-// Where the front sample was not read (cropped, masked out, NaN, in an empty brick or atlas
-// page, or in front of the ray's first sample) the segment is the point sample at the back,
-// as without pre-integration. Gradient opacity and shading take the mean of the gradients at
-// the two ends (the segment's middle), at the middle's position.
-vec4 preIntegratedColor(inout SegmentEnd front, inout SegmentEnd back, vec3 viewDir)
+// The colour (not premultiplied) of the segment from `front` to `back` (a valid end),
+// `fraction` of a sample distance long (1, or less for the ray's tail: VTK's opacity
+// correction of the table's entry). Where the front could not be read (cropped, masked out,
+// NaN) the segment is the point sample at the back, as without pre-integration. Gradient
+// opacity and shading take the mean of the gradients at the two ends (the segment's middle),
+// at the middle's position.
+vec4 preIntegratedColor(inout SegmentEnd front, inout SegmentEnd back, float fraction,
+  vec3 viewDir)
 {
   vec4 s = segmentTable(front.valid ? front.v : back.v, back.v);
   if (s.a <= 0.0)
@@ -750,77 +751,152 @@ vec4 preIntegratedColor(inout SegmentEnd front, inout SegmentEnd back, vec3 view
     return vec4(0.0);
   }
 #if VDLS_GRADIENTS
-  vec3 g = endGradient(back);
+  // The mean of the ends' gradients (each computed when the end was read) at the middle;
+  // an end read from the volume texture (in a skipped brick) has none, and the other end's
+  // alone shades.
+  vec3 g = vec3(0.0);
   vec3 p = back.p;
-  if (front.valid)
+  float ends = 0.0;
+  if (back.haveGradient)
   {
-    g = 0.5 * (g + endGradient(front));
-    p = 0.5 * (p + front.p);
+    g = back.g;
+    ends = 1.0;
   }
-  return segmentColor(s, g, p, viewDir);
+  if (front.valid && front.haveGradient)
+  {
+    g += front.g;
+    p = ends > 0.0 ? 0.5 * (p + front.p) : front.p;
+    ends += 1.0;
+  }
+  vec4 c = segmentColor(s, g / max(ends, 1.0), p, viewDir);
 #else
-  return segmentColor(s, vec3(0.0), back.p, viewDir);
+  vec4 c = segmentColor(s, vec3(0.0), back.p, viewDir);
 #endif
+  if (fraction < 1.0)
+  {
+    c.a = c.a < 1.0 ? 1.0 - pow(1.0 - c.a, fraction) : 1.0;
+  }
+  return c;
 }
 
-// Composite with pre-integration: the segment of sample k spans from sample k - 1 to k. A
-// segment's front sample in the previous pass is read again (one sample more per pass).
-// Back to front, sample k waits for sample k - 1.
+// The ray's end (its tail's back end): read as a sample, with its gradient; from the volume
+// texture where its brick is skipped.
+SegmentEnd tailEnd(vec3 p, vec3 dv, inout float evaluated)
+{
+  int k = 0;
+  float v;
+  bool fetched = fetchValue(p, dv, k, v);
+  evaluated += fetched ? 1.0 : 0.0;
+  return fetched ? sampleEnd(v, p, fetched) : rawEnd(p, evaluated);
+}
+
+// Composite with pre-integration: the segment of sample k spans from sample k - 1 to k (the
+// first sample's from the entry, sample -1); the ray's tail, from its last sample to where it
+// ends, is one more, shorter segment. A segment's front sample in the previous pass is read
+// again (one sample more per pass). A segment with one end in a skipped stretch reads that
+// end from the volume texture; segments with both ends there are transparent (every value
+// between them is). Back to front, sample k waits for sample k - 1.
 vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout float pickLayer)
 {
   vec4 acc = vec4(0.0);
+  bool tail = ray.end == ray.n && ray.tail > 0.0;
+  vec3 tailPosition = ray.entry + (float(ray.n - 1) + ray.tail) * ray.dv;
 #if VDLS_BACK_TO_FRONT
-  SegmentEnd back = segmentEnd(0.0, vec3(0.0), false);
+  // back: the sample after this front, when its segment belongs to this pass.
+  SegmentEnd back =
+    tail ? tailEnd(tailPosition, ray.dv, evaluated) : segmentEnd(0.0, vec3(0.0), false);
+  bool haveBack = tail;
+  float fraction = tail ? ray.tail : 1.0;
   for (int k = ray.end - 1; k >= ray.first - 1; --k)
   {
     vec3 p = ray.entry + float(k) * ray.dv;
     float v = 0.0;
-    bool fetched = k >= 0 && fetchValue(p, ray.dv, k, v);
+    bool fetched = fetchValue(p, ray.dv, k, v); // k moves to the brick's start when skipped
     evaluated += fetched ? 1.0 : 0.0;
-    SegmentEnd front = segmentEnd(v, p, fetched && !isnan(v));
-    if (back.valid)
+    SegmentEnd front = sampleEnd(v, p, fetched);
+    if (haveBack)
     {
-      vec4 c = preIntegratedColor(front, back, viewDir);
-      if (c.a > 0.0)
+      bool rawFront = !fetched && back.valid;
+      if (rawFront || (fetched && !back.valid))
       {
-        acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
+        SegmentEnd e = rawEnd(rawFront ? p : back.p, evaluated);
+        if (rawFront)
+        {
+          front = e;
+        }
+        else
+        {
+          back = e;
+        }
+      }
+      if (back.valid)
+      {
+        vec4 c = preIntegratedColor(front, back, fraction, viewDir);
+        if (c.a > 0.0)
+        {
+          acc = vec4(c.rgb * c.a, c.a) + (1.0 - c.a) * acc;
+        }
       }
     }
-    back = front;
-    back.valid = front.valid && k >= ray.first;
+    fraction = 1.0;
+    back = fetched ? front : segmentEnd(0.0, ray.entry + float(k) * ray.dv, false);
+    haveBack = k >= ray.first;
   }
 #else
-  SegmentEnd front = segmentEnd(0.0, vec3(0.0), false);
-  if (ray.first > 0)
+  vec3 p = ray.entry + float(ray.first - 1) * ray.dv;
+  float v;
+  int k = ray.first - 1;
+  bool fetched = fetchValue(p, ray.dv, k, v);
+  evaluated += fetched ? 1.0 : 0.0;
+  SegmentEnd front = sampleEnd(v, p, fetched);
+  bool done = false;
+  for (k = ray.first; k < ray.end; ++k)
   {
-    int k = ray.first - 1;
-    vec3 p = ray.entry + float(k) * ray.dv;
-    float v;
-    bool fetched = fetchValue(p, ray.dv, k, v);
+    p = ray.entry + float(k) * ray.dv;
+    int kBack = k;
+    fetched = fetchValue(p, ray.dv, k, v); // k moves to the brick's end when skipped
     evaluated += fetched ? 1.0 : 0.0;
-    front = segmentEnd(v, p, fetched && !isnan(v));
+    SegmentEnd back = sampleEnd(v, p, fetched);
+    // One end skipped (or cropped, NaN), the other read: the skipped one from the volume
+    // texture (one read per sample at most).
+    bool rawBack = !fetched && front.valid;
+    if (rawBack || (fetched && !front.valid))
+    {
+      SegmentEnd e = rawEnd(rawBack ? p : ray.entry + float(kBack - 1) * ray.dv, evaluated);
+      if (rawBack)
+      {
+        back = e;
+      }
+      else
+      {
+        front = e;
+      }
+    }
+    if (back.valid)
+    {
+      vec4 c = preIntegratedColor(front, back, 1.0, viewDir);
+      if (c.a > 0.0 && under(acc, c, kBack, pickLayer))
+      {
+        done = true;
+        break;
+      }
+    }
+    front = fetched ? back : segmentEnd(0.0, ray.entry + float(k) * ray.dv, false);
   }
-  for (int k = ray.first; k < ray.end; ++k)
+  if (tail && !done)
   {
-    vec3 p = ray.entry + float(k) * ray.dv;
-    float v;
-    bool fetched = fetchValue(p, ray.dv, k, v);
-    evaluated += fetched ? 1.0 : 0.0;
-    SegmentEnd back = segmentEnd(v, p, fetched && !isnan(v));
-    if (!back.valid)
+    if (!front.valid)
     {
-      front = back;
-      continue;
+      front = rawEnd(ray.entry + float(ray.n - 1) * ray.dv, evaluated);
     }
-    vec4 c = preIntegratedColor(front, back, viewDir);
-    front = back;
-    if (c.a <= 0.0)
+    SegmentEnd back = tailEnd(tailPosition, ray.dv, evaluated);
+    if (front.valid && back.valid)
     {
-      continue;
-    }
-    if (under(acc, c, k, pickLayer))
-    {
-      break;
+      vec4 c = preIntegratedColor(front, back, ray.tail, viewDir);
+      if (c.a > 0.0)
+      {
+        under(acc, c, ray.n - 1, pickLayer);
+      }
     }
   }
 #endif
@@ -1119,7 +1195,9 @@ void main()
   {
     discard;
   }
-  ray.entry = texelFetch(u_entry, px, 0).xyz;
+  vec4 entry = texelFetch(u_entry, px, 0);
+  ray.entry = entry.xyz;
+  ray.tail = entry.w;
   ray.dv = dv.xyz;
   ray.first = u_firstLayer;
   ray.end = min(ray.n, u_firstLayer + u_layerCount);

@@ -95,6 +95,14 @@ for name, array, vtk_bytes in (("uint8", blobs.astype(np.uint8), 1),
         name, "used" if m.GetGradientAtlasUsedLastRender() else "not used", per_voxel))
     if not m.GetGradientAtlasUsedLastRender() or per_voxel > vtk_bytes + 1:
         t.fail("sparse %s: the compact atlas should fit the bound and be used" % name)
+    # Pre-integration keeps the plain texture beside the atlas: the bound holds for both.
+    _, pm, *rest = render(phantoms.to_image(array), PreIntegration=True)
+    keep.append(rest)
+    pre = pm.GetVolumeTextureBytes() / float(array.size)
+    print("sparse %s, pre-integrated: atlas %s, %.2f B/voxel" % (
+        name, "used" if pm.GetGradientAtlasUsedLastRender() else "not used", pre))
+    if pre > vtk_bytes + 1:
+        t.fail("sparse %s, pre-integrated: %.2f B/voxel, above the bound" % (name, pre))
 
 # A transfer-function edit on 16-bit data: the compact atlas refreshed in place (or rebuilt)
 # draws what a fresh mapper draws.
