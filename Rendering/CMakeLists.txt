@@ -29,6 +29,7 @@ set(pure_classes
   vdlsRayFrame
   vdlsReduction
   vdlsScreenQuadtree
+  vdlsTimeSeries
   vdlsVolumeClip)
 
 set(shader_files

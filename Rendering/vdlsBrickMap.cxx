@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vdlsBrickMap.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace vdls
@@ -80,6 +81,89 @@ std::vector<std::array<double, 6>> BrickMap::Uncovered(const std::vector<unsigne
     }
   }
   return out;
+}
+
+std::vector<std::array<double, 6>> BrickMap::Hull(
+  const std::vector<unsigned char>& occupancy, const int dims[3], int maxBoxes) const
+{
+  const std::array<int, 3>& n = this->Bricks;
+  std::vector<std::array<double, 6>> out;
+  if (occupancy.size() != static_cast<size_t>(n[0]) * n[1] * n[2])
+  {
+    return out;
+  }
+  const int most = std::max(n[0], std::max(n[1], n[2]));
+  for (int g = 1;; g *= 2)
+  {
+    // Cells of g^3 bricks, visible where one of their bricks is.
+    const int c[3] = { (n[0] + g - 1) / g, (n[1] + g - 1) / g, (n[2] + g - 1) / g };
+    std::vector<unsigned char> cells(static_cast<size_t>(c[0]) * c[1] * c[2], 0);
+    for (int k = 0; k < n[2]; ++k)
+    {
+      for (int j = 0; j < n[1]; ++j)
+      {
+        const size_t row = (static_cast<size_t>(k) * n[1] + j) * n[0];
+        const size_t cellRow = (static_cast<size_t>(k / g) * c[1] + j / g) * c[0];
+        for (int i = 0; i < n[0]; ++i)
+        {
+          cells[cellRow + i / g] |= occupancy[row + i];
+        }
+      }
+    }
+    // Runs along x; a run continues the box of the row below when its x extent is the same.
+    const double edge = static_cast<double>(g) * this->BrickSize;
+    auto lo = [&](int i) { return i * edge; };
+    auto hi = [&](int a, int i) { return std::min((i + 1) * edge, dims[a] - 1.0); };
+    out.clear();
+    bool over = false;
+    for (int k = 0; k < c[2] && !over; ++k)
+    {
+      std::vector<std::array<int, 3>> open, next; // i0, i1, box of the row below
+      for (int j = 0; j < c[1] && !over; ++j)
+      {
+        next.clear();
+        const size_t row = (static_cast<size_t>(k) * c[1] + j) * c[0];
+        for (int i = 0; i < c[0]; ++i)
+        {
+          if (!cells[row + i])
+          {
+            continue;
+          }
+          int end = i;
+          while (end + 1 < c[0] && cells[row + end + 1])
+          {
+            ++end;
+          }
+          int box = -1;
+          for (const auto& o : open)
+          {
+            if (o[0] == i && o[1] == end)
+            {
+              box = o[2];
+              break;
+            }
+          }
+          if (box >= 0)
+          {
+            out[box][3] = hi(1, j);
+          }
+          else
+          {
+            box = static_cast<int>(out.size());
+            out.push_back({ lo(i), hi(0, end), lo(j), hi(1, j), lo(k), hi(2, k) });
+          }
+          next.push_back({ { i, end, box } });
+          i = end;
+        }
+        open.swap(next);
+        over = g<most&& static_cast<int>(out.size())> maxBoxes;
+      }
+    }
+    if (!over)
+    {
+      return out;
+    }
+  }
 }
 
 } // namespace vdls

@@ -110,6 +110,15 @@ const vdls::HomoRegionSet* vtkVDLSBackgroundRegions::Get(vtkImageData* input, bo
   return this->Get(input, false);
 }
 
+void vtkVDLSBackgroundRegions::Abort()
+{
+  if (this->Running)
+  {
+    this->Running->Filter->SetAbortExecute(1);
+    this->Running->For = Key(); // an aborted pass is incomplete: never taken for any data
+  }
+}
+
 void vtkVDLSBackgroundRegions::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

@@ -44,6 +44,13 @@ public:
    */
   const vdls::HomoRegionSet* Get(vtkImageData* input, bool background);
 
+  /**
+   * Stops the pass that is running, if any (it ends soon after; the next Get() collects it
+   * and starts anew): for frames that leave the regions out, so that the worker does not
+   * take a core from them for regions of data that is gone.
+   */
+  void Abort();
+
   /** The last pass failed (bad input, out of memory). */
   bool GetFailed() const { return this->Failed; }
 

@@ -7,6 +7,7 @@
 #include "vdlsRayFrame.h"
 #include "vdlsReduction.h"
 #include "vdlsScreenQuadtree.h"
+#include "vdlsTimeSeries.h"
 #include "vdlsUnhonouredSettings.h"
 #include "vdlsVTKCompat.h"
 #include "vdlsVolumeClip.h"
@@ -225,6 +226,8 @@ struct vtkVDLSVolumeMapper::Frame
   int PeelStage = 0;                           ///< vtkVDLSPeelPass::Stage, inside depth peeling
   vtkOpenGLRenderPass* PeelingPass = nullptr;  ///< the dual depth peeling pass
   vtkVDLSImageTarget* ResolveTarget = nullptr; ///< resolve here instead of the framebuffer
+  bool PlaybackLight = false; ///< a playback's step, not still yet: no homo-region pass
+  bool Playback = false;      ///< a playback's step (light, or still): the bricks' hull
 };
 
 
@@ -236,6 +239,7 @@ vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
   , ImageTarget(vtkSmartPointer<vtkVDLSImageTarget>::New())
   , Peel(vtkSmartPointer<vtkVDLSPeelPass>::New())
   , Timing(new vdls::ReductionModel)
+  , TimeSeries(new vdls::TimeSeriesPolicy)
   , Classification(vtkSmartPointer<vtkVDLSClassification>::New())
   , Regions(vtkSmartPointer<vtkVDLSBackgroundRegions>::New())
   , MaskVolume(vtkSmartPointer<vtkVDLSVolumeTexture>::New())
@@ -1391,7 +1395,19 @@ bool vtkVDLSVolumeMapper::SetUpFrame(vtkRenderer* ren, vtkVolume* vol, Frame& f)
   {
     f.ValueScale[0] = IntegerScale(f.Scalars->GetDataType());
   }
+  this->UpdateTimeSeries(ren, f);
   return true;
+}
+
+void vtkVDLSVolumeMapper::UpdateTimeSeries(vtkRenderer* ren, Frame& f)
+{
+  // (A selection pass and the later stages of depth peeling draw the same frame again.)
+  const bool counts = !ren->GetSelector() && f.PeelStage <= vtkVDLSPeelPass::INITIALIZING_DEPTH;
+  this->TimeSeries->SetSettleFrames(this->TimeSeriesSettleFrames);
+  const bool light = this->TimeSeries->Frame({ f.Scalars, f.Scalars->GetMTime() }, counts);
+  f.PlaybackLight = this->TimeSeriesAdaptive && light;
+  f.Playback = this->TimeSeriesAdaptive && this->TimeSeries->GetPlayback();
+  this->TimeSeriesPlaybackLastRender = f.PlaybackLight;
 }
 
 bool vtkVDLSVolumeMapper::SetUpClipping(Frame& f)
@@ -1456,11 +1472,15 @@ bool vtkVDLSVolumeMapper::SetUpHull(vtkVolume* vol, Frame& f)
     return true;
   }
   bool ready = false;
-  if (!this->UpdateVisibleBoxes(vol, f, ready))
+  if (f.PlaybackLight)
+  {
+    this->Regions->Abort(); // regions of a step would come too late to pay back
+  }
+  else if (!this->UpdateVisibleBoxes(vol, f, ready))
   {
     return false;
   }
-  if (!ready)
+  if (!ready && !f.Playback)
   {
     return true; // the regions are being computed in the background
   }
@@ -1470,14 +1490,30 @@ bool vtkVDLSVolumeMapper::SetUpHull(vtkVolume* vol, Frame& f)
   {
     return true; // without the bricks the boxes are no bound: no hull
   }
-  const std::array<int, 2> built{ { this->VisibleBoxesBuilds, this->OccupancyBuilds } };
-  if (built != this->HullBricksFor)
+  if (!ready)
   {
-    this->HullBricks = this->Bricks[0]->Uncovered(this->OccupancyBytes, f.Dims, this->VisibleBoxes);
-    this->HullBricksFor = built;
+    // A playback's step without its regions: the hull of the visible bricks.
+    const std::array<int, 2> built{ { this->OccupancyBuilds, this->SpaceLeapingBoxBudget } };
+    if (built != this->BrickHullFor)
+    {
+      this->BrickHull =
+        this->Bricks[0]->Hull(this->OccupancyBytes, f.Dims, this->SpaceLeapingBoxBudget);
+      this->BrickHullFor = built;
+    }
+    f.Hull.assign(this->BrickHull.begin(), this->BrickHull.end());
   }
-  f.Hull.assign(this->VisibleBoxes.begin(), this->VisibleBoxes.end());
-  f.Hull.insert(f.Hull.end(), this->HullBricks.begin(), this->HullBricks.end());
+  else
+  {
+    const std::array<int, 2> built{ { this->VisibleBoxesBuilds, this->OccupancyBuilds } };
+    if (built != this->HullBricksFor)
+    {
+      this->HullBricks =
+        this->Bricks[0]->Uncovered(this->OccupancyBytes, f.Dims, this->VisibleBoxes);
+      this->HullBricksFor = built;
+    }
+    f.Hull.assign(this->VisibleBoxes.begin(), this->VisibleBoxes.end());
+    f.Hull.insert(f.Hull.end(), this->HullBricks.begin(), this->HullBricks.end());
+  }
   if (f.Hull.empty())
   {
     return false; // the transfer function leaves nothing visible
@@ -2251,6 +2287,9 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SpaceLeaping: " << this->SpaceLeaping << "\n";
   os << indent << "SpaceLeapingBoxBudget: " << this->SpaceLeapingBoxBudget << "\n";
   os << indent << "BackgroundSpaceLeaping: " << this->BackgroundSpaceLeaping << "\n";
+  os << indent << "TimeSeriesAdaptive: " << this->TimeSeriesAdaptive << "\n";
+  os << indent << "TimeSeriesSettleFrames: " << this->TimeSeriesSettleFrames << "\n";
+  os << indent << "TimeSeriesPlaybackLastRender: " << this->TimeSeriesPlaybackLastRender << "\n";
   os << indent << "BrickSkipping: " << this->BrickSkipping << "\n";
   os << indent << "BrickSize: " << this->BrickSize << "\n";
   os << indent << "PrecomputedGradients: " << this->PrecomputedGradients << "\n";

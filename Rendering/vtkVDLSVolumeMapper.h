@@ -63,6 +63,7 @@ namespace vdls
 {
 struct BrickMap;
 class ReductionModel;
+class TimeSeriesPolicy;
 }
 class vtkImageData;
 class vtkOpenGLRenderWindow;
@@ -225,10 +226,36 @@ public:
   vtkSetMacro(BackgroundSpaceLeaping, bool);
   vtkGetMacro(BackgroundSpaceLeaping, bool);
   vtkBooleanMacro(BackgroundSpaceLeaping, bool);
-  /** Boxes of the last render's proxy (0 without space leaping). */
+  /**
+   * Boxes of the last render's proxy (0 without space leaping): the homo-region boxes, or
+   * in a time series' playback the boxes of the visible bricks (TimeSeriesAdaptive).
+   */
   vtkGetMacro(NumberOfProxyBoxesLastRender, int);
   /** Number of homo-region passes over the voxels so far. */
   vtkGetMacro(NumberOfRegionScans, int);
+  ///@}
+
+  ///@{
+  /**
+   * Time series (default on): a playback, data that changes every frame or two (a new scalar
+   * array, or the array modified, while the one before was drawn fewer than
+   * TimeSeriesSettleFrames frames, default 3; see vdlsTimeSeries.h), is drawn without the
+   * preprocessing that cannot pay back before the next step: the frames of such a step leave
+   * out the homo-region pass of space leaping (a running pass is stopped) and clip rays to
+   * the hull of the visible min-max bricks instead. Once a step stays for
+   * TimeSeriesSettleFrames frames, every acceleration comes back (the regions computed in
+   * the background, the bricks' hull used until they are ready). The min-max bricks and the
+   * gradient atlas are built for every step: they pay back within the frame (README, "Time
+   * series"). Exact: the picture is the one every acceleration gives. A single edit of still
+   * data is drawn with every acceleration from its first frame. 1 frame, or off: every frame
+   * as new data. TimeSeriesPlaybackLastRender: the last render was such a frame of a playback.
+   */
+  vtkSetMacro(TimeSeriesAdaptive, bool);
+  vtkGetMacro(TimeSeriesAdaptive, bool);
+  vtkBooleanMacro(TimeSeriesAdaptive, bool);
+  vtkSetClampMacro(TimeSeriesSettleFrames, int, 1, 1000);
+  vtkGetMacro(TimeSeriesSettleFrames, int);
+  vtkGetMacro(TimeSeriesPlaybackLastRender, bool);
   ///@}
 
   ///@{
@@ -477,6 +504,9 @@ protected:
    */
   vtkTextureObject* UpdateOccupancy(const Frame& f);
 
+  /** Whether this frame is one of a playback (TimeSeriesAdaptive), into `f`. */
+  void UpdateTimeSeries(vtkRenderer* ren, Frame& f);
+
   /** The min-max bricks of the current data (per component); false after an error. */
   bool UpdateBricks(const Frame& f);
 
@@ -528,6 +558,9 @@ protected:
   int SpaceLeapingBoxBudget = 512;
   int NumberOfProxyBoxesLastRender = 0;
   int NumberOfRegionScans = 0;
+  bool TimeSeriesAdaptive = true;
+  int TimeSeriesSettleFrames = 3;
+  bool TimeSeriesPlaybackLastRender = false;
   bool BrickSkipping = true;
   bool PrecomputedGradients = true;
   bool CompactGradients = true;
@@ -605,6 +638,9 @@ private:
   std::vector<std::array<double, 6>> HullBricks;
   std::array<int, 2> HullBricksFor{ { -1, -1 } };
   int OccupancyBuilds = 0;
+  std::unique_ptr<vdls::TimeSeriesPolicy> TimeSeries;
+  std::vector<std::array<double, 6>> BrickHull;  ///< a playback's hull, of the occupancy build
+  std::array<int, 2> BrickHullFor{ { -1, -1 } }; ///< occupancy build, box budget
   std::vector<std::unique_ptr<vdls::BrickMap>> Bricks; ///< per component
   vtkDataArray* BricksArray = nullptr;
   vtkMTimeType BricksTime = 0;

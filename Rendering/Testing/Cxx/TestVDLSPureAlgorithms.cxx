@@ -7,6 +7,7 @@
 #include "vdlsRayFrame.h"
 #include "vdlsReduction.h"
 #include "vdlsScreenQuadtree.h"
+#include "vdlsTimeSeries.h"
 #include "vdlsVolumeClip.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -14,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -406,6 +408,267 @@ int TestUncoveredBricks()
   return 0;
 }
 
+// The min-max bricks against the definition, brick by brick (every voxel of [i b, (i + 1) b]
+// on each axis, non-finite values left out), for integers and floats with NaN and infinities,
+// one component of interleaved tuples, and dimensions that are not multiples of the brick.
+template <typename T>
+int CheckBricks(const std::vector<T>& data, const int dims[3], int b, int stride, int c)
+{
+  vdls::BrickMap bricks;
+  bricks.Compute(data.data() + c, dims, b, stride);
+  for (int bk = 0; bk < bricks.Bricks[2]; ++bk)
+  {
+    for (int bj = 0; bj < bricks.Bricks[1]; ++bj)
+    {
+      for (int bi = 0; bi < bricks.Bricks[0]; ++bi)
+      {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (int k = bk * b; k <= std::min((bk + 1) * b, dims[2] - 1); ++k)
+        {
+          for (int j = bj * b; j <= std::min((bj + 1) * b, dims[1] - 1); ++j)
+          {
+            for (int i = bi * b; i <= std::min((bi + 1) * b, dims[0] - 1); ++i)
+            {
+              const double v = static_cast<double>(
+                data[((static_cast<size_t>(k) * dims[1] + j) * dims[0] + i) * stride + c]);
+              if (std::isfinite(v))
+              {
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+              }
+            }
+          }
+        }
+        const size_t n = (static_cast<size_t>(bk) * bricks.Bricks[1] + bj) * bricks.Bricks[0] + bi;
+        if (bricks.Min[n] != lo || bricks.Max[n] != hi)
+        {
+          std::cerr << "brick " << bi << " " << bj << " " << bk << ": " << bricks.Min[n] << " "
+                    << bricks.Max[n] << " instead of " << lo << " " << hi << "\n";
+          return Fail("bricks: min-max against the definition");
+        }
+      }
+    }
+  }
+  return 0;
+}
+
+int TestBricks()
+{
+  std::mt19937 random(7);
+  const int dims[3] = { 21, 10, 17 };
+  const size_t n = static_cast<size_t>(dims[0]) * dims[1] * dims[2];
+  std::vector<short> shorts(2 * n);
+  for (short& v : shorts)
+  {
+    v = static_cast<short>(static_cast<int>(random() % 2001) - 1000);
+  }
+  std::vector<float> floats(n);
+  for (float& v : floats)
+  {
+    v = static_cast<float>(random() % 1000) * 0.01f;
+  }
+  // A brick with no finite voxel at all, and scattered NaN and infinities.
+  for (int k = 0; k <= 4; ++k)
+  {
+    for (int j = 0; j <= 4; ++j)
+    {
+      for (int i = 0; i <= 4; ++i)
+      {
+        floats[(static_cast<size_t>(k) * dims[1] + j) * dims[0] + i] =
+          std::numeric_limits<float>::quiet_NaN();
+      }
+    }
+  }
+  for (size_t v = 0; v < n; v += 37)
+  {
+    floats[v] =
+      v % 2 ? std::numeric_limits<float>::infinity() : std::numeric_limits<float>::quiet_NaN();
+  }
+  std::vector<unsigned char> bytes(n);
+  for (unsigned char& v : bytes)
+  {
+    v = static_cast<unsigned char>(random() % 256);
+  }
+  for (int b : { 4, 8 })
+  {
+    if (CheckBricks(shorts, dims, b, 2, 1) || CheckBricks(floats, dims, b, 1, 0) ||
+      CheckBricks(bytes, dims, b, 1, 0))
+    {
+      return 1;
+    }
+  }
+  vdls::BrickMap bricks;
+  bricks.Compute(floats.data(), dims, 4);
+  if (!(bricks.Min[0] > bricks.Max[0]))
+  {
+    return Fail("bricks: a brick without a finite voxel is not empty");
+  }
+  return 0;
+}
+
+// The bricks' hull: every visible brick inside a box, nothing but visible bricks' cells
+// covered, within the budget by coarser cells when the fine ones make too many boxes.
+int TestBrickHull()
+{
+  const int dims[3] = { 40, 33, 24 }; // bricks of 4: 10 x 9 x 6
+  std::vector<float> data(static_cast<size_t>(dims[0]) * dims[1] * dims[2], 0.0f);
+  // A ball of 1 in a field of 0.
+  for (int k = 0; k < dims[2]; ++k)
+  {
+    for (int j = 0; j < dims[1]; ++j)
+    {
+      for (int i = 0; i < dims[0]; ++i)
+      {
+        const double x = i - 20.0, y = j - 15.0, z = k - 11.0;
+        data[(static_cast<size_t>(k) * dims[1] + j) * dims[0] + i] =
+          x * x + y * y + z * z < 81.0 ? 1.0f : 0.0f;
+      }
+    }
+  }
+  vdls::BrickMap bricks;
+  bricks.Compute(data.data(), dims, 4);
+  const auto occupancy = bricks.Occupancy([](double, double hi) { return hi > 0.5; });
+  auto inside = [](const std::array<double, 6>& box, const double p[3])
+  {
+    return box[0] <= p[0] && p[0] <= box[1] && box[2] <= p[1] && p[1] <= box[3] && box[4] <= p[2] &&
+      p[2] <= box[5];
+  };
+  for (int budget : { 1000, 20, 1 })
+  {
+    const auto hull = bricks.Hull(occupancy, dims, budget);
+    if (hull.empty() || (budget > 1 && static_cast<int>(hull.size()) > budget))
+    {
+      return Fail("brick hull: no boxes, or over the budget");
+    }
+    // Every visible brick's span (its corners and centre) lies in one box.
+    for (int bk = 0; bk < bricks.Bricks[2]; ++bk)
+    {
+      for (int bj = 0; bj < bricks.Bricks[1]; ++bj)
+      {
+        for (int bi = 0; bi < bricks.Bricks[0]; ++bi)
+        {
+          const size_t b =
+            (static_cast<size_t>(bk) * bricks.Bricks[1] + bj) * bricks.Bricks[0] + bi;
+          if (!occupancy[b])
+          {
+            continue;
+          }
+          const double lo[3] = { 4.0 * bi, 4.0 * bj, 4.0 * bk };
+          const double hi[3] = { std::min(4.0 * bi + 4, dims[0] - 1.0),
+            std::min(4.0 * bj + 4, dims[1] - 1.0), std::min(4.0 * bk + 4, dims[2] - 1.0) };
+          for (int corner = 0; corner < 8; ++corner)
+          {
+            const double p[3] = { corner & 1 ? hi[0] : lo[0], corner & 2 ? hi[1] : lo[1],
+              corner & 4 ? hi[2] : lo[2] };
+            bool in = false;
+            for (const auto& box : hull)
+            {
+              in = in || inside(box, p);
+            }
+            if (!in)
+            {
+              return Fail("brick hull: a visible brick outside every box");
+            }
+          }
+        }
+      }
+    }
+    // The finest hull leaves the empty corners out: a point in an empty corner brick is in
+    // no box.
+    const double corner[3] = { 1.0, 1.0, 1.0 };
+    for (const auto& box : hull)
+    {
+      if (budget == 1000 && inside(box, corner))
+      {
+        return Fail("brick hull: an empty corner covered by the finest hull");
+      }
+    }
+    if (budget == 1 && hull.size() != 1)
+    {
+      return Fail("brick hull: budget 1 is one box");
+    }
+  }
+  if (!bricks.Hull(std::vector<unsigned char>(occupancy.size(), 0), dims, 10).empty())
+  {
+    return Fail("brick hull: boxes where nothing is visible");
+  }
+  return 0;
+}
+
+// The time-series policy: still data drawn in full, a playback light until a step settles,
+// the next edit after a still step in full again; extra passes of a frame not counted.
+int TestTimeSeriesPolicy()
+{
+  vdls::TimeSeriesPolicy policy;
+  policy.SetSettleFrames(3);
+  std::uint64_t time = 10;
+  auto version = [&](std::uint64_t t) { return vdls::TimeSeriesPolicy::Version{ &policy, t }; };
+  // The first data, several frames: full.
+  for (int f = 0; f < 5; ++f)
+  {
+    if (policy.Frame(version(time)))
+    {
+      return Fail("time series: the first data drawn light");
+    }
+  }
+  // One edit after still data: full from its first frame.
+  if (policy.Frame(version(++time)) || policy.GetPlayback())
+  {
+    return Fail("time series: a single edit taken for a playback");
+  }
+  // A step every frame (the edit above was the first): light.
+  int light = 0;
+  for (int step = 0; step < 10; ++step)
+  {
+    light += policy.Frame(version(++time)) ? 1 : 0;
+  }
+  if (light != 10 || !policy.GetPlayback() || policy.GetNumberOfLightFrames() != 10)
+  {
+    return Fail("time series: a step every frame is not drawn light");
+  }
+  // A selection pass of the same frame: light, not counted.
+  if (!policy.Frame(version(time), false) || policy.GetFramesOfVersion() != 1)
+  {
+    return Fail("time series: a further pass counted as a frame");
+  }
+  // Two frames a step: still light.
+  for (int step = 0; step < 4; ++step)
+  {
+    ++time;
+    if (!policy.Frame(version(time)) || !policy.Frame(version(time)))
+    {
+      return Fail("time series: two frames a step not drawn light");
+    }
+  }
+  // The data stays: the third frame is full, and so are the next ones.
+  if (policy.Frame(version(time)) || policy.Frame(version(time)))
+  {
+    return Fail("time series: still data not drawn in full after SettleFrames frames");
+  }
+  // The next step after a settled one: full from its first frame.
+  if (policy.Frame(version(++time)))
+  {
+    return Fail("time series: the step after still data drawn light");
+  }
+  // Another array with the same time is another version.
+  policy.Frame(vdls::TimeSeriesPolicy::Version{ &light, time });
+  if (policy.GetNumberOfVersions() != 1 + 1 + 10 + 4 + 1 + 1)
+  {
+    return Fail("time series: versions miscounted");
+  }
+  // Settle frames 1: never light.
+  policy.SetSettleFrames(1);
+  policy.Reset();
+  for (int step = 0; step < 5; ++step)
+  {
+    if (policy.Frame(version(++time)))
+    {
+      return Fail("time series: SettleFrames 1 drew a frame light");
+    }
+  }
+  return 0;
+}
+
 // The error model on analytic volumes: a constant is integrated exactly with pre-integration
 // (its tail included) and not by point samples (which leave the tail out); a ramp through an
 // opacity spike converges with the sample distance, pre-integration ahead; Largest() keeps
@@ -484,7 +747,8 @@ int TestVDLSPureAlgorithms(int, char*[])
   {
     return 1;
   }
-  if (TestVolumeClip() || TestReduction() || TestUncoveredBricks())
+  if (TestVolumeClip() || TestReduction() || TestUncoveredBricks() || TestBricks() ||
+    TestBrickHull() || TestTimeSeriesPolicy())
   {
     return 1;
   }
