@@ -33,3 +33,5 @@ vdls_add_python_test(VDLSRendering.TestVDLSPreIntegrationRender
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSPreIntegrationRender.py" TIMEOUT 300)
 vdls_add_python_test(VDLSRendering.TestVDLSAccuracyTarget
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSAccuracyTarget.py" TIMEOUT 300)
+vdls_add_python_test(VDLSRendering.TestVDLSTimeSeries
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSTimeSeries.py")
