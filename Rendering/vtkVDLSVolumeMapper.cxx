@@ -227,7 +227,7 @@ struct vtkVDLSVolumeMapper::Frame
   vtkOpenGLRenderPass* PeelingPass = nullptr;  ///< the dual depth peeling pass
   vtkVDLSImageTarget* ResolveTarget = nullptr; ///< resolve here instead of the framebuffer
   bool PlaybackLight = false; ///< a playback's step, not still yet: no homo-region pass
-  bool Playback = false;      ///< a playback's step (light, or still): the bricks' hull
+  int HullKind = 0;           ///< HULL_NONE, HULL_BRICKS or HULL_REGIONS
 };
 
 
@@ -1119,6 +1119,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->NumberOfPassesLastRender = 0;
   this->NumberOfLayersLastRender = 0;
   this->NumberOfProxyBoxesLastRender = 0;
+  this->HullLastRender = HULL_NONE;
   this->NumberOfRayFragmentsLastRender = 0;
   this->NumberOfQuadtreeNodesLastRender = 0;
   this->TimeToDraw = 0;
@@ -1406,7 +1407,6 @@ void vtkVDLSVolumeMapper::UpdateTimeSeries(vtkRenderer* ren, Frame& f)
   this->TimeSeries->SetSettleFrames(this->TimeSeriesSettleFrames);
   const bool light = this->TimeSeries->Frame({ f.Scalars, f.Scalars->GetMTime() }, counts);
   f.PlaybackLight = this->TimeSeriesAdaptive && light;
-  f.Playback = this->TimeSeriesAdaptive && this->TimeSeries->GetPlayback();
   this->TimeSeriesPlaybackLastRender = f.PlaybackLight;
 }
 
@@ -1480,10 +1480,6 @@ bool vtkVDLSVolumeMapper::SetUpHull(vtkVolume* vol, Frame& f)
   {
     return false;
   }
-  if (!ready && !f.Playback)
-  {
-    return true; // the regions are being computed in the background
-  }
   // Interpolation can make a sample between voxels of invisible regions visible (an opacity
   // peak between two values): the visible bricks that no box holds whole join the hull.
   if (!this->UpdateOccupancy(f))
@@ -1492,7 +1488,8 @@ bool vtkVDLSVolumeMapper::SetUpHull(vtkVolume* vol, Frame& f)
   }
   if (!ready)
   {
-    // A playback's step without its regions: the hull of the visible bricks.
+    // Regions being computed in the background, or left out for a playback's step: the hull
+    // of the visible bricks.
     const std::array<int, 2> built{ { this->OccupancyBuilds, this->SpaceLeapingBoxBudget } };
     if (built != this->BrickHullFor)
     {
@@ -1501,6 +1498,7 @@ bool vtkVDLSVolumeMapper::SetUpHull(vtkVolume* vol, Frame& f)
       this->BrickHullFor = built;
     }
     f.Hull.assign(this->BrickHull.begin(), this->BrickHull.end());
+    f.HullKind = HULL_BRICKS;
   }
   else
   {
@@ -1513,6 +1511,7 @@ bool vtkVDLSVolumeMapper::SetUpHull(vtkVolume* vol, Frame& f)
     }
     f.Hull.assign(this->VisibleBoxes.begin(), this->VisibleBoxes.end());
     f.Hull.insert(f.Hull.end(), this->HullBricks.begin(), this->HullBricks.end());
+    f.HullKind = HULL_REGIONS;
   }
   if (f.Hull.empty())
   {
@@ -1534,6 +1533,7 @@ bool vtkVDLSVolumeMapper::SetUpRays(vtkRenderer* ren, Frame& f)
 {
   this->RaySetup->SetHullBoxes(f.Hull, f.EyeInside);
   this->NumberOfProxyBoxesLastRender = static_cast<int>(f.Hull.size());
+  this->HullLastRender = f.Hull.empty() ? HULL_NONE : f.HullKind;
   // (Inside depth peeling the intervals of the peeling pass bound the rays instead.)
   vtkTextureObject* depth =
     f.PeelStage == vtkVDLSPeelPass::NONE ? this->CaptureDepth(ren, f.Context, f.Viewport) : nullptr;
@@ -2310,6 +2310,7 @@ void vtkVDLSVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfPassesLastRender: " << this->NumberOfPassesLastRender << "\n";
   os << indent << "NumberOfLayersLastRender: " << this->NumberOfLayersLastRender << "\n";
   os << indent << "NumberOfProxyBoxesLastRender: " << this->NumberOfProxyBoxesLastRender << "\n";
+  os << indent << "HullLastRender: " << this->HullLastRender << "\n";
   os << indent << "NumberOfRayFragmentsLastRender: " << this->NumberOfRayFragmentsLastRender
      << "\n";
   os << indent << "NumberOfQuadtreeNodesLastRender: " << this->NumberOfQuadtreeNodesLastRender

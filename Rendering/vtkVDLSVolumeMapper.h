@@ -219,18 +219,23 @@ public:
   vtkGetMacro(SpaceLeapingBoxBudget, int);
   /**
    * Whether the homo-region pass runs on a worker thread (default on): the first frames of
-   * new data are drawn without the hull (exactly, only slower) until the regions are ready,
-   * so that the first picture does not wait for them. Off: the pass runs in the first
-   * render of the data.
+   * new data clip rays to the hull of the visible min-max bricks (exactly, only looser)
+   * until the regions are ready, so that the first picture does not wait for them. Off: the
+   * pass runs in the first render of the data.
    */
   vtkSetMacro(BackgroundSpaceLeaping, bool);
   vtkGetMacro(BackgroundSpaceLeaping, bool);
   vtkBooleanMacro(BackgroundSpaceLeaping, bool);
-  /**
-   * Boxes of the last render's proxy (0 without space leaping): the homo-region boxes, or
-   * in a time series' playback the boxes of the visible bricks (TimeSeriesAdaptive).
-   */
+  /** Boxes of the last render's proxy (0 without space leaping). */
   vtkGetMacro(NumberOfProxyBoxesLastRender, int);
+  enum HullKinds
+  {
+    HULL_NONE = 0,   ///< no hull: rays span the volume's box
+    HULL_BRICKS = 1, ///< the visible min-max bricks (before or without the regions)
+    HULL_REGIONS = 2 ///< the visible homo-region boxes (and the bricks they leave out)
+  };
+  /** Which hull the last render clipped rays to (HullKinds). */
+  vtkGetMacro(HullLastRender, int);
   /** Number of homo-region passes over the voxels so far. */
   vtkGetMacro(NumberOfRegionScans, int);
   ///@}
@@ -242,7 +247,7 @@ public:
    * TimeSeriesSettleFrames frames, default 3; see vdlsTimeSeries.h), is drawn without the
    * preprocessing that cannot pay back before the next step: the frames of such a step leave
    * out the homo-region pass of space leaping (a running pass is stopped) and clip rays to
-   * the hull of the visible min-max bricks instead. Once a step stays for
+   * the hull of the visible min-max bricks instead (HullLastRender). Once a step stays for
    * TimeSeriesSettleFrames frames, every acceleration comes back (the regions computed in
    * the background, the bricks' hull used until they are ready). The min-max bricks and the
    * gradient atlas are built for every step: they pay back within the frame (README, "Time
@@ -557,6 +562,7 @@ protected:
   bool BackgroundSpaceLeaping = true;
   int SpaceLeapingBoxBudget = 512;
   int NumberOfProxyBoxesLastRender = 0;
+  int HullLastRender = HULL_NONE;
   int NumberOfRegionScans = 0;
   bool TimeSeriesAdaptive = true;
   int TimeSeriesSettleFrames = 3;

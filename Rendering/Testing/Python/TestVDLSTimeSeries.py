@@ -3,7 +3,8 @@
 without the homo-region pass, rays clipped to the hull of the visible bricks, and every frame
 is the picture that every acceleration gives (a mapper with TimeSeriesAdaptive off, within the
 acceleration tolerance); once a step stays TimeSeriesSettleFrames frames the region pass and
-its hull come back; a single edit of still data is drawn with every acceleration at once."""
+its hull come back; a single edit of still data is drawn with every acceleration at once; with
+the regions in the background, the bricks' hull stands in until they are ready."""
 
 import time
 
@@ -17,6 +18,7 @@ from vdls import phantoms, scenes
 
 TOLERANCE_DB = 50.0  # as TestVDLSAccelerations: accelerations are exact up to rounding
 N = 64
+BRICKS, REGIONS = vdls.vtkVDLSVolumeMapper.HULL_BRICKS, vdls.vtkVDLSVolumeMapper.HULL_REGIONS
 check = t.Checks()
 
 
@@ -86,7 +88,7 @@ for s, scalars in enumerate(STEPS):
     else:
         check(light_mapper.GetTimeSeriesPlaybackLastRender(),
               "step %d of a playback is drawn light" % s)
-        check(light_mapper.GetNumberOfProxyBoxesLastRender() > 0 and
+        check(light_mapper.GetHullLastRender() == BRICKS and
               light_mapper.GetNumberOfLayersLastRender() <
               open_mapper.GetNumberOfLayersLastRender(),
               "step %d: rays clipped to the bricks' hull (%d layers, %d without a hull)" % (
@@ -111,7 +113,8 @@ q = t.psnr(a, b)
 check(not light_mapper.GetTimeSeriesPlaybackLastRender() and
       light_mapper.GetNumberOfRegionScans() == 2,
       "settled after 3 frames: the region pass runs (%d scans)" % light_mapper.GetNumberOfRegionScans())
-check(light_mapper.GetNumberOfProxyBoxesLastRender() == full_mapper.GetNumberOfProxyBoxesLastRender(),
+check(light_mapper.GetHullLastRender() == REGIONS and
+      light_mapper.GetNumberOfProxyBoxesLastRender() == full_mapper.GetNumberOfProxyBoxesLastRender(),
       "settled: the regions' hull, as with every acceleration (%d boxes, %d)" % (
           light_mapper.GetNumberOfProxyBoxesLastRender(),
           full_mapper.GetNumberOfProxyBoxesLastRender()))
@@ -143,20 +146,21 @@ for s, scalars in enumerate(STEPS):
     show(ref_image, scalars)
     q = t.psnr(frame(bg_win), frame(ref_win))
     check(q >= TOLERANCE_DB, "background, step %d: %.1f dB from every acceleration" % (s, q))
+    check(bg_mapper.GetHullLastRender() == BRICKS,
+          "background, step %d: the bricks' hull (the first data's before its regions)" % s)
 scans = bg_mapper.GetNumberOfRegionScans()
 check(scans <= 1, "background: no region pass started during the playback (%d)" % scans)
 start = time.time()
 while time.time() - start < 60:
     a = frame(bg_win)
-    if (not bg_mapper.GetTimeSeriesPlaybackLastRender() and
-            bg_mapper.GetNumberOfProxyBoxesLastRender() == ref_mapper.GetNumberOfProxyBoxesLastRender()):
+    if not bg_mapper.GetTimeSeriesPlaybackLastRender() and bg_mapper.GetHullLastRender() == REGIONS:
         break
     time.sleep(0.05)
 q = t.psnr(a, t.capture(ref_win, render=False))
 print("background: regions' hull after %.2f s, %d scans" % (time.time() - start,
                                                             bg_mapper.GetNumberOfRegionScans()))
-check(bg_mapper.GetNumberOfRegionScans() == scans + 1 and
-      bg_mapper.GetNumberOfProxyBoxesLastRender() == ref_mapper.GetNumberOfProxyBoxesLastRender(),
+check(bg_mapper.GetNumberOfRegionScans() == scans + 1 and bg_mapper.GetHullLastRender() == REGIONS
+      and bg_mapper.GetNumberOfProxyBoxesLastRender() == ref_mapper.GetNumberOfProxyBoxesLastRender(),
       "background: the regions' hull back after the data settled (%d boxes, %d)" % (
           bg_mapper.GetNumberOfProxyBoxesLastRender(),
           ref_mapper.GetNumberOfProxyBoxesLastRender()))

@@ -483,15 +483,16 @@ Result RunScene(int step, int steps, const Scene& scene, const Options& o)
   Log("[%d/%d] %s: first frame VDLS %.3f s, VTK %.3f s", step, steps, scene.Name.c_str(),
     vdls.First, vtk.First);
 
-  // VDLS's hull (composite with space leaping): drawn untimed until it is in use.
+  // VDLS's homo-region hull (composite with space leaping; the bricks' hull stands in until
+  // the regions are ready): drawn untimed until it is in use.
   if (scene.Blend == "composite" && vdlsMapper->GetSpaceLeaping() && o.SettleSeconds > 0)
   {
     const double s0 = Now();
-    r.Settled = vdlsMapper->GetNumberOfProxyBoxesLastRender() > 0;
+    r.Settled = vdlsMapper->GetHullLastRender() == vtkVDLSVolumeMapper::HULL_REGIONS;
     while (!r.Settled && Now() - s0 < o.SettleSeconds)
     {
       vdls.Render(camera);
-      r.Settled = vdlsMapper->GetNumberOfProxyBoxesLastRender() > 0;
+      r.Settled = vdlsMapper->GetHullLastRender() == vtkVDLSVolumeMapper::HULL_REGIONS;
     }
     r.SettleSeconds = Now() - s0;
     if (r.SettleSeconds > 0.05 || !r.Settled)
