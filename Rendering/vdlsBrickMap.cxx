@@ -161,6 +161,19 @@ std::vector<std::array<double, 6>> BrickMap::Hull(
     }
     if (!over)
     {
+      // A flat extent (an axis of one voxel, or a last brick of one layer) gets half a voxel
+      // either side, as the volume's own box: a box must have faces to draw.
+      for (auto& box : out)
+      {
+        for (int a = 0; a < 3; ++a)
+        {
+          if (box[2 * a + 1] <= box[2 * a])
+          {
+            box[2 * a] -= 0.5;
+            box[2 * a + 1] = box[2 * a] + 1.0;
+          }
+        }
+      }
       return out;
     }
   }

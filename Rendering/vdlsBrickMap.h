@@ -64,7 +64,7 @@ struct BrickMap
    * extent in consecutive rows joined along y. Space leaping's hull without the homo-regions
    * (a time step's frames before or without their pass): a sample outside every visible
    * brick lies in an empty one, so clipping rays to these boxes is exact. Empty when nothing
-   * is visible.
+   * is visible. A flat extent gets half a voxel either side (as vdls::PaddedIndexBox).
    */
   std::vector<std::array<double, 6>> Hull(
     const std::vector<unsigned char>& occupancy, const int dims[3], int maxBoxes) const;

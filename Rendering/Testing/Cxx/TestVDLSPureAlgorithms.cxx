@@ -592,6 +592,18 @@ int TestBrickHull()
   {
     return Fail("brick hull: boxes where nothing is visible");
   }
+  // A line of voxels: flat axes get half a voxel either side, so that the box has faces.
+  const int line[3] = { 1, 1, 20 };
+  const std::vector<float> ones(20, 1.0f);
+  bricks.Compute(ones.data(), line, 8);
+  const auto lineHull =
+    bricks.Hull(bricks.Occupancy([](double, double hi) { return hi > 0.5; }), line, 10);
+  if (lineHull.size() != 3 ||
+    lineHull[0] != std::array<double, 6>{ { -0.5, 0.5, -0.5, 0.5, 0, 8 } } ||
+    lineHull[2] != std::array<double, 6>{ { -0.5, 0.5, -0.5, 0.5, 16, 19 } })
+  {
+    return Fail("brick hull: a line of voxels");
+  }
   return 0;
 }
 
