@@ -38,6 +38,9 @@ STEPS = [step_scalars(s) for s in range(6)]
 
 def scene(**settings):
     mapper = vdls.vtkVDLSVolumeMapper()
+    # The gradient atlas whatever its memory (64^3 is too small for the default bound):
+    # the playback is checked to rebuild it at every step.
+    mapper.SetMaximumExtraVolumeBytesPerVoxel(1e30)
     for key, value in settings.items():
         getattr(mapper, "Set" + key)(value)
     image = phantoms.ct_head((N, N, N))
