@@ -22,7 +22,9 @@ its defaults. Every step's array is in memory before the clock starts (loading i
 Mappers: ``vdls`` (defaults: TimeSeriesAdaptive on), ``vdls-fixed`` (TimeSeriesAdaptive off:
 every step drawn as new data, its homo-regions computed in the background and dropped at the
 next step) and ``vtk-gpu`` (vtkGPUVolumeRayCastMapper). VDLS workers also report their
-region passes and the frames drawn light. One process per run, run one after the other;
+region passes and the frames drawn light. ``--baseline DIR`` adds ``vdls-base``: VDLS with its
+defaults from another build's Python package (DIR: its ``lib/python3/dist-packages``), e.g.
+the commit before a change. One process per run, run one after the other;
 ``--repeat`` rounds (default 2) of every mapper in turn, and the table shows each mapper's round
 with the highest playback fps (this machine is shared: other work slows single runs by up to
 2x), every round in the JSON file.
@@ -56,8 +58,9 @@ sys.path.append(HERE)
 
 from BenchScale import cached_volume, load_volume, log  # noqa: E402  (the same phantom)
 
-MAPPERS = ("vdls", "vdls-fixed", "vtk-gpu")
-LABELS = {"vdls": "VDLS", "vdls-fixed": "VDLS, TimeSeriesAdaptive off", "vtk-gpu": "vtkGPU"}
+MAPPERS = ("vdls", "vdls-fixed", "vdls-base", "vtk-gpu")
+LABELS = {"vdls": "VDLS", "vdls-fixed": "VDLS, TimeSeriesAdaptive off",
+          "vdls-base": "VDLS, --baseline build", "vtk-gpu": "vtkGPU"}
 SIZE = 512
 
 
@@ -91,9 +94,11 @@ def worker(args):
     window.Render()
     if kind.startswith("vdls"):
         mapper = vdls.vtkVDLSVolumeMapper()
-        mapper.SetTimeSeriesAdaptive(kind == "vdls")
+        if kind == "vdls-fixed":
+            mapper.SetTimeSeriesAdaptive(False)
     else:
         mapper = vtk.vtkGPUVolumeRayCastMapper()
+    adaptive = kind.startswith("vdls") and hasattr(mapper, "GetTimeSeriesPlaybackLastRender")
     volume = vtk.vtkVolume()
     volume.SetProperty(prop)
 
@@ -123,14 +128,15 @@ def worker(args):
         image.GetPointData().SetScalars(arrays[s])
         image.Modified()
         times.append(frame())
-        if kind.startswith("vdls"):
+        if adaptive:
             light += mapper.GetTimeSeriesPlaybackLastRender()
         log(f"  {kind} {n}^3 {tname} step {s}: {times[-1]:.3f} s")
     result["step_times_s"] = times
     result["playback_fps"] = len(times) / sum(times)
     result["step_frame_s"] = statistics.median(times)
-    if kind.startswith("vdls"):
+    if adaptive:
         result["light_frames"] = light
+    if kind.startswith("vdls"):
         result["region_scans_playback"] = mapper.GetNumberOfRegionScans()
     still = [frame() for _ in range(args.still)]
     result["still_times_s"] = still
@@ -154,10 +160,13 @@ def run_worker(kind, n, tname, args):
     cmd = [sys.executable, os.path.abspath(__file__), "--worker", f"{kind},{n},{tname}",
            "--json-out", out, "--cache", args.cache, "--steps", str(args.steps),
            "--still", str(args.still)]
+    env = dict(os.environ)
+    if kind == "vdls-base":
+        env["PYTHONPATH"] = os.pathsep.join([args.baseline, os.path.join(HERE, "..", "Python")])
     log(f"{LABELS[kind]} {n}^3 {tname}: {args.steps} steps ...")
     t0 = time.perf_counter()
     try:
-        proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, timeout=args.timeout)
+        proc = subprocess.run(cmd, stdout=subprocess.DEVNULL, timeout=args.timeout, env=env)
         status = "ok" if proc.returncode == 0 else f"failed (exit {proc.returncode})"
     except subprocess.TimeoutExpired:
         status = f"timeout ({args.timeout:.0f} s)"
@@ -209,6 +218,15 @@ def make_report(results, args, wall, renderer):
                     f"{vd['first_frame_s'] / vt['first_frame_s']:.2f}x | "
                     f"{vd['steady_frame_s'] / vt['steady_frame_s']:.2f}x | "
                     f"{vd['single_step_s'] / vt['single_step_s']:.2f}x | | |")
+            vb = by.get(("vdls-base", n, t))
+            if vd and vb and vd["status"] == vb["status"] == "ok":
+                lines.append(
+                    f"| {n}^3 {t} | **ratio VDLS / baseline build** | "
+                    f"**{vd['playback_fps'] / vb['playback_fps']:.2f}x** | "
+                    f"{vd['step_frame_s'] / vb['step_frame_s']:.2f}x | "
+                    f"{vd['first_frame_s'] / vb['first_frame_s']:.2f}x | "
+                    f"{vd['steady_frame_s'] / vb['steady_frame_s']:.2f}x | "
+                    f"{vd['single_step_s'] / vb['single_step_s']:.2f}x | | |")
     lines.append("")
     lines.append("Playback fps: steps 1 .. %d, one frame each (step 0 is the first frame). "
                  "Steady frame: the median of the last 3 of %d frames of the last step after the "
@@ -225,7 +243,9 @@ def main():
     parser.add_argument("--steps", type=int, default=20)
     parser.add_argument("--still", type=int, default=6, help="frames after the playback")
     parser.add_argument("--types", default="uint8,int16")
-    parser.add_argument("--mappers", default=",".join(MAPPERS))
+    parser.add_argument("--mappers", default="vdls,vdls-fixed,vtk-gpu")
+    parser.add_argument("--baseline", help="another build's lib/python3/dist-packages: adds "
+                        "vdls-base, VDLS with its defaults from that build")
     parser.add_argument("--repeat", type=int, default=2, help="rounds (the best is shown)")
     parser.add_argument("--quick", action="store_true", help="128^3, 10 steps")
     parser.add_argument("--timeout", type=float, default=600.0, help="seconds per worker")
@@ -241,6 +261,9 @@ def main():
     args.steps = max(2, args.steps)
     types = [t for t in args.types.split(",") if t]
     mappers = [m for m in args.mappers.split(",") if m]
+    if args.baseline and "vdls-base" not in mappers:
+        mappers.insert(mappers.index("vtk-gpu") if "vtk-gpu" in mappers else len(mappers),
+                       "vdls-base")
     for t in types:
         for s in range(args.steps):
             cached_volume(args.cache, args.size, np.uint8 if t == "uint8" else np.int16, s)
