@@ -11,6 +11,7 @@ set(private_classes
   vtkVDLSBackgroundRegions
   vtkVDLSClassification
   vtkVDLSObjectFactory
+  vtkVDLSPartitionedVolume
   vtkVDLSPeelPass
   vtkVDLSPeelingFallback
   vtkVDLSGradientAtlasTexture
@@ -25,6 +26,7 @@ set(pure_classes
   vdlsBrickMap
   vdlsErrorModel
   vdlsGradientAtlas
+  vdlsPartitions
   vdlsPreIntegration
   vdlsRayFrame
   vdlsReduction

@@ -113,6 +113,7 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
     << "#define VDLS_PREINTEGRATE "
     << (s.PreIntegrated && s.BlendMode == vtkVDLSLayerPass::COMPOSITE && s.Components == 1 ? 1 : 0)
     << "\n"
+    << "#define VDLS_PARTITIONS " << (s.Partitioned ? 1 : 0) << "\n"
     << "#define VDLS_POSITIONAL " << (s.Positional ? 1 : 0) << "\n"
     << "#define VDLS_LIGHT_KINDS " << LightKinds(s.LightKinds) << "\n"
     << "#define VDLS_SPECULAR " << (s.Specular ? 1 : 0) << "\n"
@@ -314,6 +315,12 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     p->SetUniform2f("u_preIntegratedMap", s.PreIntegratedMap);
   }
   p->SetUniform3f("u_invDims", s.InvDims);
+  if (s.Partitioned)
+  {
+    p->SetUniform3f("u_partitionOrigin", s.PartitionOrigin);
+    p->SetUniform3f("u_partitionLo", s.PartitionLo);
+    p->SetUniform3f("u_partitionHi", s.PartitionHi);
+  }
   p->SetUniform2f("u_valueToTable", s.ValueToTable);
   p->SetUniform2f("u_valueToData", s.ValueToData);
   p->SetUniform2f("u_gradientRange", s.GradientRange);
@@ -431,6 +438,17 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     p->SetUniformi("u_opacitySoFar", this->OpacitySoFar->GetTextureUnit());
     p->SetUniformf("u_terminationAlpha", s.TerminationAlpha);
   }
+}
+
+void vtkVDLSLayerPass::SetPartition(vtkTextureObject* volume, const float invDims[3],
+  const float origin[3], const float lo[3], const float hi[3])
+{
+  Settings& s = this->Current;
+  s.Volume = volume;
+  std::copy(invDims, invDims + 3, s.InvDims);
+  std::copy(origin, origin + 3, s.PartitionOrigin);
+  std::copy(lo, lo + 3, s.PartitionLo);
+  std::copy(hi, hi + 3, s.PartitionHi);
 }
 
 void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int numberOfRects,

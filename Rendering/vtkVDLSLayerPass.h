@@ -190,6 +190,15 @@ public:
      */
     bool DepthImage = false;
     bool ClampDepthToBackface = false;
+    /**
+     * A partitioned volume (vdlsPartitions.h): Volume holds the texels from PartitionOrigin
+     * on (InvDims: one over its texels per axis), and a pass draws only the samples at index
+     * positions in [PartitionLo, PartitionHi) (SetPartition()).
+     */
+    bool Partitioned = false;
+    float PartitionOrigin[3] = { 0, 0, 0 };
+    float PartitionLo[3] = { -1e30f, -1e30f, -1e30f };
+    float PartitionHi[3] = { 1e30f, 1e30f, 1e30f };
     float IndexToClip[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
   };
 
@@ -201,6 +210,14 @@ public:
 
   /** Clears the accumulation target to the blend mode's neutral value. */
   void Clear();
+
+  /**
+   * The partition that the next DrawLayers draws (Settings::Partitioned): its texture, one
+   * over its texels per axis, the index of its first texel and the index positions [lo, hi)
+   * whose samples it owns.
+   */
+  void SetPartition(vtkTextureObject* volume, const float invDims[3], const float origin[3],
+    const float lo[3], const float hi[3]);
 
   /**
    * Draws layers [first, first + count) for the rays of `rects` (pixel rectangles of the

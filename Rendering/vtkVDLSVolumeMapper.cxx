@@ -18,6 +18,7 @@
 #include "vtkVDLSImageTarget.h"
 #include "vtkVDLSLayerPass.h"
 #include "vtkVDLSObjectFactory.h"
+#include "vtkVDLSPartitionedVolume.h"
 #include "vtkVDLSPeelPass.h"
 #include "vtkVDLSPeelingFallback.h"
 #include "vtkVDLSRaySetupPass.h"
@@ -233,6 +234,7 @@ struct vtkVDLSVolumeMapper::Frame
 
 vtkVDLSVolumeMapper::vtkVDLSVolumeMapper()
   : Volume(vtkSmartPointer<vtkVDLSVolumeTexture>::New())
+  , Partitions(vtkSmartPointer<vtkVDLSPartitionedVolume>::New())
   , RaySetup(vtkSmartPointer<vtkVDLSRaySetupPass>::New())
   , Layers(vtkSmartPointer<vtkVDLSLayerPass>::New())
   , PeelingFallback(vtkSmartPointer<vtkVDLSPeelingFallback>::New())
@@ -277,7 +279,7 @@ bool vtkVDLSVolumeMapper::GetGPUVolumeRayCastMapperOverridden()
 
 int vtkVDLSVolumeMapper::GetNumberOfVolumeUploads() const
 {
-  return this->Volume->GetNumberOfUploads();
+  return this->Volume->GetNumberOfUploads() + this->Partitions->GetNumberOfUploads();
 }
 
 int vtkVDLSVolumeMapper::GetNumberOfGradientAtlasBuilds() const
@@ -302,6 +304,7 @@ double vtkVDLSVolumeMapper::GetVolumeTextureBytes() const
     }
   }
   return static_cast<double>(this->Volume->GetTextureBytes()) +
+    static_cast<double>(this->Partitions->GetTextureBytes()) +
     static_cast<double>(this->GradientAtlas->GetTextureBytes()) + bricks +
     static_cast<double>(this->MaskVolume->GetTextureBytes()) +
     static_cast<double>(this->YAxisVolume->GetTextureBytes());
@@ -319,7 +322,8 @@ double vtkVDLSVolumeMapper::GetTextureBytes() const
   {
     tables += 4.0 * this->Depth->GetWidth() * this->Depth->GetHeight(); // the depth copy
   }
-  return static_cast<double>(this->Volume->GetTextureBytes()) + tables +
+  return static_cast<double>(this->Volume->GetTextureBytes()) +
+    static_cast<double>(this->Partitions->GetTextureBytes()) + tables +
     static_cast<double>(this->GradientAtlas->GetTextureBytes()) +
     static_cast<double>(this->RaySetup->GetTargetBytes() + this->Layers->GetTargetBytes());
 }
@@ -1125,6 +1129,7 @@ void vtkVDLSVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->HullLastRender = HULL_NONE;
   this->NumberOfRayFragmentsLastRender = 0;
   this->NumberOfQuadtreeNodesLastRender = 0;
+  this->NumberOfPartitionsLastRender = 0;
   this->TimeToDraw = 0;
 
   // VTK's order of a GPU render: input and settings, sample distance and tables, the cuts
@@ -1744,17 +1749,12 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   if (s.Atlas && !preIntegrated)
   {
     this->Volume->ReleaseTexture();
+    this->Partitions->ReleaseGraphicsResources(f.Context);
   }
-  else
+  else if (!this->SetUpVolumeTexture(f))
   {
-    std::string error;
-    if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error, true, f.CellData))
-    {
-      vdlsErrorOnce("Cannot render: " << error << ".");
-      return false;
-    }
+    return false;
   }
-  s.Volume = this->Volume->GetTexture();
   s.ColorTable = table->GetColorTable();
   s.GradientOpacityTable = table->GetGradientOpacityTable();
   s.LabelTable = f.MaskMode == vtkVDLSLayerPass::MASK_LABEL ? table->GetLabelTable() : nullptr;
@@ -1811,6 +1811,67 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
       s.ValueToTable[1] = s.ToTableBias[0];
     }
   }
+  return true;
+}
+
+bool vtkVDLSVolumeMapper::SetUpVolumeTexture(Frame& f)
+{
+  vtkVDLSLayerPass::Settings& s = f.Settings;
+  int dims[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    dims[a] = f.CellData ? std::max(f.Dims[a] - 1, 1) : f.Dims[a];
+  }
+  const int contextSize = vtkTextureObject::GetMaximumTextureSize3D(f.Context);
+  int maxSize = contextSize > 0 ? contextSize : VTK_INT_MAX;
+  if (this->MaximumTextureSize > 0)
+  {
+    maxSize = std::min(maxSize, this->MaximumTextureSize);
+  }
+  const double budget = this->MaximumVolumeTextureBytes > 0.0
+    ? this->MaximumVolumeTextureBytes
+    : this->MaxMemoryFraction * vtkVDLSPartitionedVolume::ContextTextureMemory();
+  const int bytes = vtkVDLSVolumeTexture::BytesPerValue(f.Scalars->GetDataType()) * f.Components;
+  // Borders: interpolation and central differences (2 texels) and the neighbouring sample a
+  // segment reads across a boundary (a step in texels: the sample distance through the
+  // inverse of index -> world, bounded by its Frobenius norm).
+  const glm::dmat3 toIndex = glm::inverse(glm::dmat3(f.IndexToWorld));
+  double norm = 0.0;
+  for (int c = 0; c < 3; ++c)
+  {
+    norm += glm::dot(toIndex[c], toIndex[c]);
+  }
+  const double step = f.SampleDistance * std::sqrt(norm);
+  const int border = 3 + static_cast<int>(std::ceil(std::min(step, 1e6)));
+  std::string error;
+  const int n = this->Partitions->Plan(dims, bytes, maxSize, budget, border, error);
+  this->NumberOfPartitionsLastRender = n;
+  if (n == 0)
+  {
+    vdlsErrorOnce("Cannot render: " << error << ".");
+    return false;
+  }
+  if (n == 1)
+  {
+    this->Partitions->ReleaseGraphicsResources(f.Context);
+    if (!this->Volume->Update(f.Context, f.Input, f.Scalars, error, true, f.CellData))
+    {
+      vdlsErrorOnce("Cannot render: " << error << ".");
+      return false;
+    }
+    s.Volume = this->Volume->GetTexture();
+    return true;
+  }
+  // Partitions: each pass's texture is set partition by partition (DrawLayerPasses).
+  this->Volume->ReleaseTexture();
+  if (f.YAxisScalars)
+  {
+    vdlsErrorOnce("Cannot render: Transfer2DYAxisArray with a volume drawn by partitions ("
+      << n << ", over the texture size or memory budget) is not supported.");
+    return false;
+  }
+  s.Partitioned = true;
+  s.Volume = nullptr;
   return true;
 }
 
@@ -2169,47 +2230,101 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
   std::vector<float> alpha;
   double scheduled = 0.0; // samples the drawn layers hold: the estimate without counting
   const int passes = (total + lpp - 1) / lpp;
-  for (int p = 0; p < passes; ++p)
+  // A volume drawn by partitions: every pass of each partition in turn, front to back (back
+  // to front when compositing so), each ray's samples thus in order.
+  std::vector<int> order{ -1 };
+  if (s.Partitioned)
   {
-    const int pass = s.BackToFront && f.Blend == vtkVDLSLayerPass::COMPOSITE ? passes - 1 - p : p;
-    const int first = pass * lpp;
-    if (s.EarlyRayTermination && p > 0 && p % this->TerminationCheckInterval == 0)
+    const glm::dmat4 viewToIndex = glm::inverse(f.IndexToWorld) * glm::inverse(f.WorldToView);
+    const glm::dvec4 eye = viewToIndex * glm::dvec4(0.0, 0.0, 0.0, 1.0);
+    const glm::dvec4 dir = viewToIndex * glm::dvec4(0.0, 0.0, -1.0, 0.0);
+    const double e[3] = { eye.x / eye.w, eye.y / eye.w, eye.z / eye.w };
+    const double d[3] = { dir.x, dir.y, dir.z };
+    const bool parallel = f.ViewToClip[2][3] == 0.0;
+    order = vdls::VisibilityOrder(this->Partitions->GetPartitions(), e, d, parallel);
+    if (s.BackToFront && f.Blend == vtkVDLSLayerPass::COMPOSITE)
     {
-      // The rays' opacity so far: the shader stops rays at the threshold, and rays past it
-      // leave the quadtree.
-      this->Layers->ReadAlpha(rect.data(), alpha);
-      this->Layers->SetOpacitySoFar(rect.data(), alpha);
-      bool changed = false;
-      for (size_t i = 0; i < live.size(); ++i)
+      std::reverse(order.begin(), order.end());
+    }
+    if (s.PickMode >= vtkVDLSLayerPass::PICK_CELL_LOW || s.DepthImage)
+    {
+      this->WarnOnce("Partitions",
+        "Picking cells and RenderToImage's depth image of a volume drawn by partitions: each "
+        "partition records its own first visible sample, and the last one drawn wins.");
+    }
+  }
+  const int filter = f.Property->GetInterpolationType() == VTK_LINEAR_INTERPOLATION
+    ? vtkTextureObject::Linear
+    : vtkTextureObject::Nearest;
+  for (int part : order)
+  {
+    if (part >= 0)
+    {
+      std::string error;
+      vtkTextureObject* t =
+        this->Partitions->Activate(part, f.Context, f.Input, f.Scalars, f.CellData, error);
+      if (!t)
       {
-        if (live[i] > first && alpha[i] >= this->EarlyRayTerminationThreshold)
+        vdlsErrorOnce("Cannot render partition " << part << ": " << error << ".");
+        return;
+      }
+      t->SetMinificationFilter(filter);
+      t->SetMagnificationFilter(filter);
+      const vdls::Partition& pt = this->Partitions->GetPartition(part);
+      const std::array<int, 3> size = pt.TextureDims();
+      float inv[3], origin[3], lo[3], hi[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        inv[a] = 1.0f / static_cast<float>(size[a]);
+        origin[a] = static_cast<float>(pt.TexLo[a]);
+        lo[a] = static_cast<float>(std::max(pt.Lo[a], -1e30));
+        hi[a] = static_cast<float>(std::min(pt.Hi[a], 1e30));
+      }
+      this->Layers->SetPartition(t, inv, origin, lo, hi);
+    }
+    for (int p = 0; p < passes; ++p)
+    {
+      const int pass = s.BackToFront && f.Blend == vtkVDLSLayerPass::COMPOSITE ? passes - 1 - p : p;
+      const int first = pass * lpp;
+      if (s.EarlyRayTermination && p > 0 && p % this->TerminationCheckInterval == 0)
+      {
+        // The rays' opacity so far: the shader stops rays at the threshold, and rays past it
+        // leave the quadtree.
+        this->Layers->ReadAlpha(rect.data(), alpha);
+        this->Layers->SetOpacitySoFar(rect.data(), alpha);
+        bool changed = false;
+        for (size_t i = 0; i < live.size(); ++i)
         {
-          live[i] = 0.0f;
-          changed = true;
+          if (live[i] > first && alpha[i] >= this->EarlyRayTerminationThreshold)
+          {
+            live[i] = 0.0f;
+            changed = true;
+          }
+        }
+        if (changed)
+        {
+          nodes = buildNodes();
         }
       }
-      if (changed)
+      const std::vector<int> rects = vdls::ActiveRects(nodes, first);
+      if (rects.empty())
       {
-        nodes = buildNodes();
+        break;
       }
+      for (size_t r = 0; r < rects.size(); r += 4)
+      {
+        this->NumberOfRayFragmentsLastRender +=
+          static_cast<double>(rects[r + 2] - rects[r]) * (rects[r + 3] - rects[r + 1]);
+      }
+      for (float c : live)
+      {
+        scheduled += part == order.front() ? std::min<double>(lpp, std::max<double>(0.0, c - first))
+                                           : 0.0; // counted once
+      }
+      this->Layers->DrawLayers(first, lpp, rects.data(), static_cast<int>(rects.size() / 4),
+        this->RaySetup->GetEntryTexture(), this->RaySetup->GetDeltaTexture());
+      ++this->NumberOfPassesLastRender;
     }
-    const std::vector<int> rects = vdls::ActiveRects(nodes, first);
-    if (rects.empty())
-    {
-      break;
-    }
-    for (size_t r = 0; r < rects.size(); r += 4)
-    {
-      this->NumberOfRayFragmentsLastRender +=
-        static_cast<double>(rects[r + 2] - rects[r]) * (rects[r + 3] - rects[r + 1]);
-    }
-    for (float c : live)
-    {
-      scheduled += std::min<double>(lpp, std::max<double>(0.0, c - first));
-    }
-    this->Layers->DrawLayers(first, lpp, rects.data(), static_cast<int>(rects.size() / 4),
-      this->RaySetup->GetEntryTexture(), this->RaySetup->GetDeltaTexture());
-    ++this->NumberOfPassesLastRender;
   }
   // Exact when the context can count per ray (OpenGL 4.0); else the samples scheduled,
   // an upper bound when rays stop inside their segments.
@@ -2264,6 +2379,7 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
 void vtkVDLSVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 {
   this->Volume->ReleaseGraphicsResources(window);
+  this->Partitions->ReleaseGraphicsResources(window);
   this->GradientAtlas->ReleaseGraphicsResources(window);
   this->RaySetup->ReleaseGraphicsResources(window);
   this->Layers->ReleaseGraphicsResources(window);

@@ -75,6 +75,7 @@ class vtkVDLSLayerPass;
 class vtkVDLSGradientAtlasTexture;
 class vtkVDLSImageTarget;
 class vtkVDLSPeelPass;
+class vtkVDLSPartitionedVolume;
 class vtkVDLSPeelingFallback;
 class vtkVDLSRaySetupPass;
 class vtkVDLSTransferFunctionTable;
@@ -313,6 +314,27 @@ public:
    */
   vtkSetClampMacro(MaximumExtraVolumeBytesPerVoxel, double, 0.0, VTK_FLOAT_MAX);
   vtkGetMacro(MaximumExtraVolumeBytesPerVoxel, double);
+  ///@}
+
+  ///@{
+  /**
+   * Volumes too big for one texture are drawn by partitions (boxes of the volume, each its
+   * own texture with a border of a few texels, drawn one after the other in visibility
+   * order; the same picture as one texture). MaximumTextureSize: the most texels per axis
+   * of a volume texture; 0 (default) is the context's GL_MAX_3D_TEXTURE_SIZE, a smaller
+   * value partitions earlier (a larger one is capped at the context's).
+   * MaximumVolumeTextureBytes: the budget of the volume texture; over it the partitions
+   * share one texture, uploaded partition by partition in every frame (streaming: slower,
+   * but within the budget). 0 (default) takes MaxMemoryFraction of the video memory the
+   * context reports (NVIDIA's and AMD's drivers), no budget where it reports none (Mesa).
+   * GetNumberOfPartitionsLastRender(): 1 when the volume fit one texture (0 when no volume
+   * texture was drawn from, as with the gradient atlas alone).
+   */
+  vtkSetClampMacro(MaximumTextureSize, int, 0, VTK_INT_MAX);
+  vtkGetMacro(MaximumTextureSize, int);
+  vtkSetClampMacro(MaximumVolumeTextureBytes, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(MaximumVolumeTextureBytes, double);
+  vtkGetMacro(NumberOfPartitionsLastRender, int);
   ///@}
 
   ///@{
@@ -563,6 +585,7 @@ protected:
   bool SetUpHull(vtkVolume* vol, Frame& f);
   bool SetUpRays(vtkRenderer* ren, Frame& f);
   bool SetUpAccelerations(Frame& f);
+  bool SetUpVolumeTexture(Frame& f);
   void SetUpShading(vtkRenderer* ren, Frame& f);
   void ForwardShaderEvent(vtkObject* caller, unsigned long event, void* program);
   void DrawPeelStage(vtkRenderer* ren, vtkVolume* vol, Frame& f);
@@ -595,6 +618,9 @@ protected:
   bool CompactGradients = true;
   bool GradientAtlasUsedLastRender = false;
   double MaximumExtraVolumeBytesPerVoxel = 1.0;
+  int MaximumTextureSize = 0;
+  double MaximumVolumeTextureBytes = 0.0;
+  int NumberOfPartitionsLastRender = 0;
   bool PreIntegration = false;
   double TargetError = 0.0;
   double EstimatedErrorLastRender = 0.0;
@@ -637,6 +663,7 @@ private:
   };
 
   vtkSmartPointer<vtkVDLSVolumeTexture> Volume;
+  vtkSmartPointer<vtkVDLSPartitionedVolume> Partitions; ///< a volume too big for one texture
   vtkSmartPointer<vtkVDLSRaySetupPass> RaySetup;
   vtkSmartPointer<vtkVDLSLayerPass> Layers;
   vtkSmartPointer<vtkVDLSPeelingFallback> PeelingFallback;

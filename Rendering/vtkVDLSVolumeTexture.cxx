@@ -9,6 +9,7 @@
 #include "vtk_glew.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -86,28 +87,49 @@ void Normalise(
   }
 }
 
-// Creates the texture and fills it a slab of slices at a time (about 16 MB each):
-// convert(begin, end, out) writes the values [begin, end) of the volume as T.
+// Creates the texture of the texels box [lo, hi) of a volume of `dims` texels and fills it a
+// slab of slices at a time (about 16 MB each): convert(begin, end, out) writes the values
+// [begin, end) of the volume as T (a row of the box at a time, or a slab when rows are whole).
 template <typename T, typename F>
-bool UploadSlabs(vtkTextureObject* t, const int dims[3], int comps, int vtkType, GLenum format,
-  GLenum glType, F convert)
+bool UploadSlabs(vtkTextureObject* t, const int dims[3], const int box[6], int comps, int vtkType,
+  GLenum format, GLenum glType, F convert)
 {
-  if (!t->Create3DFromRaw(dims[0], dims[1], dims[2], comps, vtkType, nullptr))
+  const int size[3] = { box[3] - box[0], box[4] - box[1], box[5] - box[2] };
+  if (!t->Create3DFromRaw(size[0], size[1], size[2], comps, vtkType, nullptr))
   {
     return false;
   }
-  const size_t slice = static_cast<size_t>(dims[0]) * dims[1] * comps;
+  const size_t row = static_cast<size_t>(size[0]) * comps;
+  const size_t slice = row * size[1];
+  const bool wholeRows = size[0] == dims[0] && size[1] == dims[1];
   const int per = static_cast<int>(
-    std::max<size_t>(1, std::min<size_t>(dims[2], (size_t(16) << 20) / (slice * sizeof(T)))));
+    std::max<size_t>(1, std::min<size_t>(size[2], (size_t(16) << 20) / (slice * sizeof(T)))));
   std::vector<T> buffer(slice * per);
   t->Bind();
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  for (int k0 = 0; k0 < dims[2]; k0 += per)
+  const size_t dimRow = static_cast<size_t>(dims[0]) * comps;
+  const size_t dimSlice = dimRow * dims[1];
+  for (int k0 = 0; k0 < size[2]; k0 += per)
   {
-    const int k1 = std::min(dims[2], k0 + per);
-    convert(slice * k0, slice * k1, buffer.data());
+    const int k1 = std::min(size[2], k0 + per);
+    if (wholeRows)
+    {
+      convert(dimSlice * (box[2] + k0), dimSlice * (box[2] + k1), buffer.data());
+    }
+    else
+    {
+      for (int k = k0; k < k1; ++k)
+      {
+        for (int j = 0; j < size[1]; ++j)
+        {
+          const size_t b =
+            dimSlice * (box[2] + k) + dimRow * (box[1] + j) + static_cast<size_t>(box[0]) * comps;
+          convert(b, b + row, buffer.data() + slice * (k - k0) + row * j);
+        }
+      }
+    }
     glTexSubImage3D(
-      GL_TEXTURE_3D, 0, 0, 0, k0, dims[0], dims[1], k1 - k0, format, glType, buffer.data());
+      GL_TEXTURE_3D, 0, 0, 0, k0, size[0], size[1], k1 - k0, format, glType, buffer.data());
   }
   t->Deactivate();
   return true;
@@ -121,14 +143,8 @@ const GLenum Floats[4] = { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F };
 }
 
 bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* image,
-  vtkDataArray* scalars, std::string& error, bool upload, bool cells)
+  vtkDataArray* scalars, std::string& error, bool upload, bool cells, const int* box)
 {
-  if ((this->Texture || !upload) && this->UploadedArray == scalars &&
-    this->UploadedArrayMTime == scalars->GetMTime() && this->UploadedContext == context &&
-    this->UploadedCells == cells)
-  {
-    return true;
-  }
   int dims[3];
   image->GetDimensions(dims);
   if (cells)
@@ -138,6 +154,28 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
       d = std::max(d - 1, 1); // one texel per cell
     }
   }
+  const std::array<int, 6> whole = { { 0, 0, 0, dims[0], dims[1], dims[2] } };
+  std::array<int, 6> b = whole;
+  if (box)
+  {
+    std::copy(box, box + 6, b.begin());
+  }
+  if ((this->Texture || !upload) && this->UploadedArray == scalars &&
+    this->UploadedArrayMTime == scalars->GetMTime() && this->UploadedContext == context &&
+    this->UploadedCells == cells && (this->UploadedBox == b || !upload))
+  {
+    return true;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    if (b[a] < 0 || b[a] >= b[a + 3] || b[a + 3] > dims[a])
+    {
+      error = "the texture's box lies outside the volume";
+      return false;
+    }
+  }
+  const bool partial = b != whole;
+  const int size[3] = { b[3] - b[0], b[4] - b[1], b[5] - b[2] };
   const int comps = scalars->GetNumberOfComponents();
   if (comps < 1 || comps > 4)
   {
@@ -145,10 +183,10 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
     return false;
   }
   const int maxSize = vtkTextureObject::GetMaximumTextureSize3D(context);
-  if (maxSize > 0 && (dims[0] > maxSize || dims[1] > maxSize || dims[2] > maxSize))
+  if (upload && maxSize > 0 && (size[0] > maxSize || size[1] > maxSize || size[2] > maxSize))
   {
-    error = "the volume (" + std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" +
-      std::to_string(dims[2]) + ") exceeds this context's 3D texture size limit of " +
+    error = "the volume (" + std::to_string(size[0]) + "x" + std::to_string(size[1]) + "x" +
+      std::to_string(size[2]) + ") exceeds this context's 3D texture size limit of " +
       std::to_string(maxSize) + " texels per axis";
     return false;
   }
@@ -158,7 +196,7 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
   }
   this->Texture->SetContext(context);
   const size_t n = static_cast<size_t>(dims[0]) * dims[1] * dims[2];
-  const size_t values = n * comps;
+  const size_t values = static_cast<size_t>(size[0]) * size[1] * size[2] * comps;
   const int type = scalars->GetDataType();
   void* raw = scalars->GetVoidPointer(0);
   bool ok = false;
@@ -184,17 +222,19 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
       this->Texture->SetInternalFormat(Bytes[comps - 1]);
       this->Texture->SetDataType(GL_UNSIGNED_BYTE);
       const signed char* s = static_cast<const signed char*>(raw);
+      const unsigned char shift = isSigned ? 128 : 0;
       ok = !upload ||
-        (isSigned ? UploadSlabs<unsigned char>(t, dims, comps, VTK_UNSIGNED_CHAR, format,
-                      GL_UNSIGNED_BYTE,
-                      [s](size_t b, size_t e, unsigned char* out)
-                      {
-                        for (size_t i = b; i < e; ++i)
-                        {
-                          out[i - b] = static_cast<unsigned char>(s[i] + 128);
-                        }
-                      })
-                  : t->Create3DFromRaw(dims[0], dims[1], dims[2], comps, VTK_UNSIGNED_CHAR, raw));
+        (isSigned || partial
+            ? UploadSlabs<unsigned char>(t, dims, b.data(), comps, VTK_UNSIGNED_CHAR, format,
+                GL_UNSIGNED_BYTE,
+                [s, shift](size_t b0, size_t e, unsigned char* out)
+                {
+                  for (size_t i = b0; i < e; ++i)
+                  {
+                    out[i - b0] = static_cast<unsigned char>(s[i] + shift);
+                  }
+                })
+            : t->Create3DFromRaw(dims[0], dims[1], dims[2], comps, VTK_UNSIGNED_CHAR, raw));
       valueToData[0] = 255.0;
       valueToData[1] = isSigned ? -128.0 : 0.0;
       this->TextureBytes = values;
@@ -206,15 +246,16 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
       this->Texture->SetInternalFormat(Shorts[comps - 1]);
       this->Texture->SetDataType(GL_UNSIGNED_SHORT);
       const short* s = static_cast<const short*>(raw);
+      const unsigned short shift = type == VTK_SHORT ? 32768 : 0;
       ok = !upload ||
-        (type == VTK_SHORT
-            ? UploadSlabs<unsigned short>(t, dims, comps, VTK_UNSIGNED_SHORT, format,
+        (type == VTK_SHORT || partial
+            ? UploadSlabs<unsigned short>(t, dims, b.data(), comps, VTK_UNSIGNED_SHORT, format,
                 GL_UNSIGNED_SHORT,
-                [s](size_t b, size_t e, unsigned short* out)
+                [s, shift](size_t b0, size_t e, unsigned short* out)
                 {
-                  for (size_t i = b; i < e; ++i)
+                  for (size_t i = b0; i < e; ++i)
                   {
-                    out[i - b] = static_cast<unsigned short>(s[i] + 32768);
+                    out[i - b0] = static_cast<unsigned short>(s[i] + shift);
                   }
                 })
             : t->Create3DFromRaw(dims[0], dims[1], dims[2], comps, VTK_UNSIGNED_SHORT, raw));
@@ -243,12 +284,13 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
       this->Texture->SetDataType(GL_FLOAT);
       const auto* range = this->DataRange;
       ok = !upload ||
-        UploadSlabs<float>(t, dims, comps, VTK_FLOAT, format, GL_FLOAT,
-          [&](size_t b, size_t e, float* out)
+        UploadSlabs<float>(t, dims, b.data(), comps, VTK_FLOAT, format, GL_FLOAT,
+          [&](size_t b0, size_t e, float* out)
           {
             switch (type)
             {
-              vtkTemplateMacro(Normalise(static_cast<const VTK_TT*>(raw), b, e, comps, range, out));
+              vtkTemplateMacro(
+                Normalise(static_cast<const VTK_TT*>(raw), b0, e, comps, range, out));
             }
           });
       this->TextureBytes = 4 * values;
@@ -279,6 +321,7 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
   this->UploadedArrayMTime = scalars->GetMTime();
   this->UploadedContext = context;
   this->UploadedCells = cells;
+  this->UploadedBox = b;
   if (upload)
   {
     ++this->NumberOfUploads;

@@ -14,7 +14,8 @@
  * Data that must be converted (signed to unsigned, other types to float) goes up a slab of
  * slices at a time, so that the host never holds a converted copy of the whole volume.
  *
- * It does not resample: a volume beyond the context's 3D texture size is an error.
+ * It does not resample: a box beyond the context's 3D texture size is an error (the mapper
+ * partitions such volumes, vdlsPartitions.h).
  */
 #ifndef vtkVDLSVolumeTexture_h
 #define vtkVDLSVolumeTexture_h
@@ -23,6 +24,7 @@
 #include "vtkSmartPointer.h" // For the texture
 #include "vtkTimeStamp.h"    // For upload time
 
+#include <array>  // For the box
 #include <cmath>  // For isfinite
 #include <limits> // For NaN
 #include <string> // For the error text
@@ -44,11 +46,13 @@ public:
    * Uploads `scalars` (1 to 4 components: point data of `image`, or with `cells` its cell data,
    * one texel per cell) unless the same array, unmodified, is already resident in this
    * context. With `upload` false only the value mapping and the range are brought up to
-   * date (for passes that read the volume from elsewhere, such as the gradient atlas). On
+   * date (for passes that read the volume from elsewhere, such as the gradient atlas). With
+   * `box` (texels [box[0..2], box[3..5]) of the volume) only that box goes up: a partition
+   * of a volume too big for one texture; the value mapping stays the whole volume's. On
    * failure returns false and sets `error`.
    */
   bool Update(vtkOpenGLRenderWindow* context, vtkImageData* image, vtkDataArray* scalars,
-    std::string& error, bool upload = true, bool cells = false);
+    std::string& error, bool upload = true, bool cells = false, const int* box = nullptr);
 
   /** Frees the texture, keeping the value mapping and range. */
   void ReleaseTexture();
@@ -104,6 +108,7 @@ private:
   vtkMTimeType UploadedArrayMTime = 0;
   vtkOpenGLRenderWindow* UploadedContext = nullptr;
   bool UploadedCells = false;
+  std::array<int, 6> UploadedBox = { { 0, 0, 0, 0, 0, 0 } };
   double ValueToData[4][2] = { { 1.0, 0.0 }, { 1.0, 0.0 }, { 1.0, 0.0 }, { 1.0, 0.0 } };
   double DataRange[4][2] = { { 0.0, 1.0 }, { 0.0, 1.0 }, { 0.0, 1.0 }, { 0.0, 1.0 } };
   int NumberOfComponents = 1;

@@ -58,6 +58,25 @@ def ct_head(shape=(128, 128, 128), spacing=(1.0, 1.0, 1.0), **kw):
     return to_image(ct_head_array(shape, **kw), spacing=spacing)
 
 
+def helix_array(nx=2200, n=40, dtype=np.uint8):
+    """A long volume, n x n in section and nx voxels along x: a bright helix (4 turns) around
+    a dimmer banded core, indexed [k, j, i]; 2200 x 40 x 40 is over a 2048 3D texture limit."""
+    x = np.arange(nx)[None, None, :]
+    y = np.arange(n)[None, :, None]
+    z = np.arange(n)[:, None, None]
+    c, r = 0.5 * n, 0.275 * n
+    cy = c + r * np.cos(2 * np.pi * x / (nx / 4.0))
+    cz = c + r * np.sin(2 * np.pi * x / (nx / 4.0))
+    v = 230 * np.exp(-((y - cy) ** 2 + (z - cz) ** 2) / (0.0113 * n * n)) + \
+        60 * np.exp(-((y - c) ** 2 + (z - c) ** 2) / (0.019 * n * n)) * (0.5 + 0.5 * np.cos(x / 14.3))
+    return np.clip(v, 0, 255).astype(dtype)
+
+
+def helix(nx=2200, n=40, spacing=(0.1, 1.0, 1.0)):
+    """vtkImageData of :func:`helix_array` (by default 0.1 x 1 x 1 spacing: 220 x 40 x 40)."""
+    return to_image(helix_array(nx, n), spacing=spacing)
+
+
 def marschner_lobb_array(n=41, fm=6.0, alpha=0.25, dtype=np.float32):
     """The Marschner-Lobb test signal on [-1, 1]^3, values in [0, 1]."""
     t = np.linspace(-1, 1, n)

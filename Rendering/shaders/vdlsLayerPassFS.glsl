@@ -197,9 +197,18 @@ uniform float u_terminationAlpha;
 float g_opacitySoFar = 0.0;
 #endif
 
+#if VDLS_PARTITIONS
+uniform vec3 u_partitionOrigin; // index of the partition texture's first texel
+uniform vec3 u_partitionLo;     // the samples it owns: index positions in [lo, hi)
+uniform vec3 u_partitionHi;
+#endif
+
 // The volume texture coordinate of index-space point p.
 vec3 volumeCoordinate(vec3 p)
 {
+#if VDLS_PARTITIONS
+  p -= u_partitionOrigin;
+#endif
 #if VDLS_CELL_DATA
   // Cell data: cell i spans index [i, i + 1], its texel centre at i + 0.5 (VTK's mapping).
   return p * u_invDims;
@@ -252,6 +261,32 @@ struct Ray
   int end;
   float tail; // from the last sample to the ray's end, in steps (vdlsRaySetupFS)
 };
+
+#if VDLS_PARTITIONS
+// The layers of the segment whose samples this partition owns. Each boundary's layer is
+// computed alike by the partitions on its two sides (the same expression of the same
+// values), so each sample is drawn by exactly one partition.
+void clipToPartition(inout Ray ray)
+{
+  float first = float(ray.first), end = float(ray.end);
+  for (int a = 0; a < 3; ++a)
+  {
+    float e = ray.entry[a], d = ray.dv[a];
+    if (d == 0.0)
+    {
+      end = e >= u_partitionLo[a] && e < u_partitionHi[a] ? end : first;
+      continue;
+    }
+    // The first layer past each boundary plane, clamped before the conversion to int.
+    float kLo = clamp(ceil((u_partitionLo[a] - e) / d), -1.0, float(ray.n) + 1.0);
+    float kHi = clamp(ceil((u_partitionHi[a] - e) / d), -1.0, float(ray.n) + 1.0);
+    first = max(first, d > 0.0 ? kLo : kHi);
+    end = min(end, d > 0.0 ? kHi : kLo);
+  }
+  ray.first = int(first);
+  ray.end = max(int(end), ray.first);
+}
+#endif
 
 #if VDLS_GRADIENTS && VDLS_COMPONENTS > 1
 // Every component's gradient (texture units per index step) by central differences:
@@ -1201,6 +1236,13 @@ void main()
   ray.dv = dv.xyz;
   ray.first = u_firstLayer;
   ray.end = min(ray.n, u_firstLayer + u_layerCount);
+#if VDLS_PARTITIONS
+  clipToPartition(ray);
+  if (ray.first >= ray.end)
+  {
+    discard; // no sample of this pass in this partition
+  }
+#endif
   float evaluated = 0.0; // samples fetched by this fragment
   float pickLayer = -1.0;
 #if VDLS_SHADE

@@ -11,7 +11,7 @@ vtk_test_cxx_executable(VDLSRenderingCxxTests tests
 # its own sources.
 set(_vdls_pure_sources)
 foreach (_vdls_pure IN ITEMS vdlsBrickMap vdlsErrorModel vdlsGradientAtlas vdlsRayFrame vdlsReduction
-    vdlsScreenQuadtree vdlsVolumeClip vdlsPreIntegration vdlsTimeSeries)
+    vdlsScreenQuadtree vdlsVolumeClip vdlsPreIntegration vdlsTimeSeries vdlsPartitions)
   list(APPEND _vdls_pure_sources "${CMAKE_CURRENT_SOURCE_DIR}/../../${_vdls_pure}.cxx")
 endforeach ()
 target_sources(VDLSRenderingCxxTests PRIVATE ${_vdls_pure_sources})

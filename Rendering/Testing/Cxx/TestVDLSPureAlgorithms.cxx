@@ -4,6 +4,7 @@
 #include "vdlsBrickMap.h"
 #include "vdlsErrorModel.h"
 #include "vdlsGradientAtlas.h"
+#include "vdlsPartitions.h"
 #include "vdlsRayFrame.h"
 #include "vdlsReduction.h"
 #include "vdlsScreenQuadtree.h"
@@ -25,6 +26,158 @@ int Fail(const char* what)
 {
   std::cerr << "FAILED: " << what << "\n";
   return 1;
+}
+
+// Partitions: textures within the limit and the budget, every sample owned once with every
+// texel it reads in its owner's texture, and an order in which every ray meets them.
+int TestPartitions()
+{
+  const int border = 4;
+  // Fits: one partition, the whole volume, no border.
+  const int small[3] = { 64, 40, 3 };
+  std::vector<vdls::Partition> plan = vdls::PlanPartitions(small, 2048, 0.0, border);
+  if (plan.size() != 1 || plan[0].TexLo != std::array<int, 3>{ { 0, 0, 0 } } ||
+    plan[0].TexHi != std::array<int, 3>{ { 64, 40, 3 } } || std::isfinite(plan[0].Lo[0]))
+  {
+    return Fail("a volume that fits is not one partition");
+  }
+  // Too narrow for the border: no plan.
+  if (!vdls::PlanPartitions(small, 9, 0.0, border).empty())
+  {
+    return Fail("a limit under the borders gave a plan");
+  }
+  struct Case
+  {
+    std::array<int, 3> Dims;
+    int MaxSize;
+    double MaxTexels;
+    size_t Expected; // 0: not checked
+  };
+  const Case cases[] = { { { { 2200, 40, 40 } }, 2048, 0.0, 2 },
+    { { { 64, 64, 64 } }, 24, 0.0, 125 }, { { { 64, 64, 64 } }, 2048, 20000.0, 0 },
+    { { { 37, 5, 90 } }, 16, 0.0, 0 }, { { { 300, 200, 9 } }, 2048, 60000.0, 0 } };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const Case& c : cases)
+  {
+    const int* d = c.Dims.data();
+    plan = vdls::PlanPartitions(d, c.MaxSize, c.MaxTexels, border);
+    if (plan.empty() || (c.Expected && plan.size() != c.Expected))
+    {
+      std::cerr << plan.size() << " partitions of " << d[0] << "x" << d[1] << "x" << d[2] << "\n";
+      return Fail("wrong number of partitions");
+    }
+    for (const vdls::Partition& p : plan)
+    {
+      for (int a = 0; a < 3; ++a)
+      {
+        if (p.TextureDims()[a] > c.MaxSize || p.TexLo[a] < 0 || p.TexHi[a] > d[a])
+        {
+          return Fail("a partition's texture is over the limit or outside the volume");
+        }
+      }
+      if (c.MaxTexels > 0.0 && p.Texels() > c.MaxTexels)
+      {
+        return Fail("a partition's texture is over the budget");
+      }
+    }
+    // Samples anywhere in (and just outside) the volume: one owner, whose texture holds the
+    // texels of the sample's interpolation and gradient and of a neighbour up to
+    // border - 3 texels away.
+    for (int s = 0; s < 2000; ++s)
+    {
+      std::array<double, 3> x;
+      for (int a = 0; a < 3; ++a)
+      {
+        x[a] = -0.5 + unit(rng) * d[a];
+      }
+      if (s < 16)
+      {
+        x[s % 3] = std::floor(x[s % 3]); // on texel centres, where boundaries lie
+      }
+      int owners = 0;
+      for (const vdls::Partition& p : plan)
+      {
+        bool inside = true;
+        for (int a = 0; a < 3; ++a)
+        {
+          inside = inside && x[a] >= p.Lo[a] && x[a] < p.Hi[a];
+        }
+        if (!inside)
+        {
+          continue;
+        }
+        ++owners;
+        for (int a = 0; a < 3; ++a)
+        {
+          const int lo = std::max(0, static_cast<int>(std::floor(x[a])) - (border - 2));
+          const int hi = std::min(d[a] - 1, static_cast<int>(std::floor(x[a])) + border - 1);
+          if (lo < p.TexLo[a] || hi >= p.TexHi[a])
+          {
+            return Fail("a sample reads a texel outside its partition's texture");
+          }
+        }
+      }
+      if (owners != 1)
+      {
+        return Fail("a sample has no owner or two");
+      }
+    }
+    // Visibility: along random rays (perspective from eyes inside and outside, parallel),
+    // the partitions met come in the order's sequence.
+    for (int parallel = 0; parallel < 2; ++parallel)
+    {
+      for (int r = 0; r < 200; ++r)
+      {
+        double eye[3], dir[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          eye[a] = (unit(rng) * 3.0 - 1.0) * d[a];
+          dir[a] = unit(rng) * 2.0 - 1.0;
+        }
+        if (r % 5 == 0)
+        {
+          dir[r % 3] = 0.0; // along a boundary plane
+        }
+        const std::vector<int> order = vdls::VisibilityOrder(plan, eye, dir, parallel != 0);
+        std::vector<int> rank(plan.size());
+        for (size_t i = 0; i < order.size(); ++i)
+        {
+          rank[order[i]] = static_cast<int>(i);
+        }
+        // Perspective: a ray from the eye; parallel: a ray along dir through a random point.
+        double origin[3], rayDir[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          rayDir[a] = parallel ? dir[a] : unit(rng) * 2.0 - 1.0;
+          origin[a] = parallel ? unit(rng) * d[a] - 4.0 * d[a] * dir[a] : eye[a];
+        }
+        int last = -1;
+        for (int step = 0; step < 4000; ++step)
+        {
+          double x[3];
+          for (int a = 0; a < 3; ++a)
+          {
+            x[a] = origin[a] + step * 0.01 * rayDir[a] * (d[0] + d[1] + d[2]) / 16.0;
+          }
+          for (size_t i = 0; i < plan.size(); ++i)
+          {
+            const vdls::Partition& p = plan[i];
+            if (x[0] >= p.Lo[0] && x[0] < p.Hi[0] && x[1] >= p.Lo[1] && x[1] < p.Hi[1] &&
+              x[2] >= p.Lo[2] && x[2] < p.Hi[2])
+            {
+              if (rank[i] < last)
+              {
+                return Fail("a ray meets the partitions out of visibility order");
+              }
+              last = rank[i];
+            }
+          }
+        }
+      }
+    }
+  }
+  return 0;
 }
 
 // Every pixel with samples lies in exactly one node whose LMSP is at least its count.
@@ -760,7 +913,7 @@ int TestVDLSPureAlgorithms(int, char*[])
     return 1;
   }
   if (TestVolumeClip() || TestReduction() || TestUncoveredBricks() || TestBricks() ||
-    TestBrickHull() || TestTimeSeriesPolicy())
+    TestBrickHull() || TestTimeSeriesPolicy() || TestPartitions())
   {
     return 1;
   }

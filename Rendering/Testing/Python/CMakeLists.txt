@@ -37,3 +37,5 @@ vdls_add_python_test(VDLSRendering.TestVDLSAccuracyTarget
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSAccuracyTarget.py" TIMEOUT 300)
 vdls_add_python_test(VDLSRendering.TestVDLSTimeSeries
   "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSTimeSeries.py")
+vdls_add_python_test(VDLSRendering.TestVDLSPartitions
+  "${CMAKE_CURRENT_SOURCE_DIR}/TestVDLSPartitions.py" TIMEOUT 300)

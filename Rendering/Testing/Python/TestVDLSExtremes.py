@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """vtkVDLSVolumeMapper at the extremes: scale, far origins, anisotropy, slabs, tiny sample
 distances, non-finite scalars, degenerate transfer functions, windows and cameras, rays
-along faces and through corners, and volumes beyond the 3D texture limit. Each check prints
+along faces and through corners, and volumes beyond the 3D texture limit (partitions). Each check prints
 what it measured; the thresholds are measurements on this machine (Mesa llvmpipe, VTK 9.2)
 with the margin stated beside them.
 
@@ -524,8 +524,9 @@ for projection in ("perspective", "parallel"):
           "pixel %s vs %s" % (projection, p, img[32, 32], ref[32, 32].round(1)))
 
 # --- Beyond the 3D texture limit -------------------------------------------------------
-# 1 x 1 x (limit + 1) 8-bit voxels: a clear error naming the limit, nothing drawn, no
-# samples. 1 x 1 x limit renders (the control: the refusal is about the limit).
+# 1 x 1 x (limit + 1) and (limit + 1) x 1 x 1 8-bit voxels: drawn by 2 partitions, no
+# error (their pictures against references: TestVDLSPartitions); 1 x 1 x limit is one
+# texture.
 print("3D texture limit")
 win, ren, vol, mapper = scene(head, size=48)
 win.Render()
@@ -539,25 +540,18 @@ def on_error(obj, event, message):
 
 
 mapper.AddObserver("ErrorEvent", on_error)
-for dims, refuse in (((1, 1, limit + 1), True), ((limit + 1, 1, 1), True),
-                     ((1, 1, limit), False)):
+for dims, parts in (((1, 1, limit + 1), 2), ((limit + 1, 1, 1), 2), ((1, 1, limit), 1)):
     del errors[:]
     arr = np.full(dims[::-1], 200, dtype=np.uint8)
     mapper.SetInputData(phantoms.to_image(arr))
     ren.ResetCamera()
     img = shot(win)
     bg = background_of(win, vol)
-    text = " ".join(errors)
     samples = mapper.GetNumberOfSamplesLastRender()
-    if refuse:
-        check("texture size limit" in text and str(limit) in text and np.array_equal(img, bg)
-              and samples == 0,
-              "%dx%dx%d (limit %d): error %r, nothing drawn: %s, samples %d"
-              % (dims + (limit, text.strip().splitlines()[-1] if text else "",
-                         np.array_equal(img, bg), samples)))
-    else:
-        check(not errors and samples > 0,
-              "%dx%dx%d renders: %d errors, %d samples" % (dims + (len(errors), samples)))
+    got = mapper.GetNumberOfPartitionsLastRender()
+    check(not errors and samples > 0 and got == parts and not np.array_equal(img, bg),
+          "%dx%dx%d (limit %d): %d partitions (%d), %d errors, %d samples, drawn: %s"
+          % (dims + (limit, got, parts, len(errors), samples, not np.array_equal(img, bg))))
 
 print("%.1f s" % (time.time() - START))
 if failures:
