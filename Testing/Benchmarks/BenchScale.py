@@ -190,6 +190,8 @@ def worker(args):
     from BenchMappers import timed_render
 
     kind, n, tname = args.worker.split(",")
+    if n == "long":
+        return long_worker(kind, args)
     n = int(n)
     dtype = np.uint8 if tname == "uint8" else np.int16
     voxels = n ** 3
@@ -301,6 +303,85 @@ def worker(args):
     return 0
 
 
+LONG_DIMS = (2200, 40, 40)  # over llvmpipe's 3D texture size (2048) along x
+LONG_VOXELS = LONG_DIMS[0] * LONG_DIMS[1] * LONG_DIMS[2]
+
+
+def long_worker(kind, args):
+    """The long volume (phantoms.helix, 2200 x 40 x 40 uint8, shaded composite) with one
+    mapper: first frame, fps, partitions, errors; its picture at the first camera saved for
+    the parent's comparisons, and for VDLS the float64 reference at VDLS's samples."""
+    import vtk
+    import vdls
+    import vdls_reference as R
+    from vdls import phantoms, pictures, scenes
+    from BenchMappers import timed_render
+
+    result = dict(mapper=kind, size="long", type="uint8", voxels=LONG_VOXELS)
+
+    def emit():
+        with open(args.json_out, "w") as f:
+            json.dump(result, f)
+
+    image = phantoms.helix(*LONG_DIMS[:2])
+    renderer = vtk.vtkRenderer()
+    renderer.SetBackground(0.1, 0.1, 0.15)
+    window = vtk.vtkRenderWindow()
+    window.SetOffScreenRendering(1)
+    window.SetSize(SIZE, SIZE)
+    window.SetMultiSamples(0)
+    window.AddRenderer(renderer)
+    window.Render()
+    mapper = make_mapper(kind, vtk, vdls)
+    errors = []
+    mapper.AddObserver("ErrorEvent", lambda o, e: errors.append(e))
+    volume = vtk.vtkVolume()
+    volume.SetProperty(scenes.make_property(image, "composite", shade=True))
+    t0 = time.perf_counter()
+    mapper.SetInputData(image)
+    volume.SetMapper(mapper)
+    renderer.AddVolume(volume)
+    renderer.ResetCamera()
+    cam = renderer.GetActiveCamera()
+    cam.Azimuth(35)
+    cam.Elevation(25)
+    cam.OrthogonalizeViewUp()
+    renderer.ResetCameraClippingRange()
+    window.Render()
+    window.WaitForCompletion()
+    result["first_frame_s"] = time.perf_counter() - t0
+    picture = np.asarray(pictures.grab(window, render=False), dtype=np.float64)
+    background = np.array([0.1, 0.1, 0.15]) * 255.0
+    drawn = float(np.abs(picture - background).max()) > 8.0
+    result["drawn"] = drawn
+    result["errors"] = len(errors)
+    if hasattr(mapper, "GetNumberOfPartitionsLastRender"):
+        result["partitions"] = mapper.GetNumberOfPartitionsLastRender()
+        result["gradient_atlas_used"] = bool(mapper.GetGradientAtlasUsedLastRender())
+    np.save(os.path.join(args.cache, f"long_{kind}.npy"), picture)
+    emit()
+    if kind == "vdls":
+        reference = R.render(renderer, volume, placement="mapper")
+        np.save(os.path.join(args.cache, "long_reference.npy"), reference)
+        result["psnr_reference"] = float(R.psnr(picture, reference))
+        emit()
+    if not drawn:
+        return 0
+    base = vtk.vtkCamera()
+    base.DeepCopy(cam)
+    times = []
+    for f in range(1, args.frames + 1):
+        c = vtk.vtkCamera()
+        c.DeepCopy(base)
+        c.Azimuth(360.0 * f / (args.frames + 1))
+        c.OrthogonalizeViewUp()
+        times.append(timed_render(window, renderer, c))
+    result["fps"] = len(times) / sum(times)
+    emit()
+    window.Finalize()
+    return 0
+
+
 # --------------------------------------------------------------------------------------------
 # Parent: one worker per run, timeout and memory watchdog
 
@@ -330,7 +411,8 @@ def mem_available():
 
 
 def run_worker(kind, n, tname, args, step, steps):
-    tag = f"[{step}/{steps}] {LABELS[kind]} {n}^3 {tname}"
+    long = n == "long"
+    tag = f"[{step}/{steps}] {LABELS[kind]} " + ("2200x40x40" if long else f"{n}^3") + f" {tname}"
     out = os.path.join(args.cache, f"scale_result_{kind}_{n}_{tname}.json")
     if os.path.exists(out):
         os.remove(out)
@@ -341,7 +423,7 @@ def run_worker(kind, n, tname, args, step, steps):
         cmd.append("--first-only")
     if args.no_homo:
         cmd.append("--no-homo")
-    timeout = args.timeout_large if n >= 1024 else args.timeout
+    timeout = args.timeout_large if not long and n >= 1024 else args.timeout
     log(f"{tag}: running (timeout {timeout:.0f} s) ...")
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
@@ -364,10 +446,13 @@ def run_worker(kind, n, tname, args, step, steps):
     if status == "ok" and proc.returncode != 0:
         if proc.returncode == -signal.SIGKILL or "MemoryError" in err or "bad_alloc" in err:
             status = "out of memory"
+        elif proc.returncode == -signal.SIGABRT:
+            status = "aborted (SIGABRT)"
+            log(err[-2000:])
         else:
             status = f"failed (exit {proc.returncode})"
             log(err[-2000:])
-    result = dict(mapper=kind, size=n, type=tname, voxels=n ** 3)
+    result = dict(mapper=kind, size=n, type=tname, voxels=LONG_VOXELS if long else n ** 3)
     if os.path.exists(out):
         with open(out) as f:
             result.update(json.load(f))
@@ -446,6 +531,16 @@ def fit_exponent(points):
     x = np.log([p[0] for p in pts])
     y = np.log([p[1] for p in pts])
     return float(np.polyfit(x, y, 1)[0])
+
+
+def long_partitions(r):
+    """The long volume's partitions column: VDLS's count, or the gradient atlas (which holds
+    the visible bricks and replaces the volume texture)."""
+    if "partitions" not in r:
+        return "-"
+    if r["partitions"] == 0 and r.get("gradient_atlas_used"):
+        return "none: gradient atlas"
+    return str(r["partitions"])
 
 
 def make_report(results, args, wall, renderer):
@@ -549,6 +644,21 @@ def make_report(results, args, wall, renderer):
                              f"| {fmt(value_of(v, 'peak_rss_gb'))} | {fmt(fa)} "
                              f"| {fmt(value_of(a, 'texture_b_per_voxel'))} "
                              f"| {fmt(value_of(a, 'peak_rss_gb'))} | {cost} |")
+    long_results = getattr(args, "long_results", [])
+    if long_results:
+        lines += ["", "A volume over the 3D texture size: 2200 x 40 x 40 uint8 (phantoms.helix, "
+                  "spacing 0.1 x 1 x 1; llvmpipe's limit is 2048 texels per axis), shaded "
+                  "composite, the same window and camera. PSNR against the float64 reference "
+                  "at VDLS's samples, and against VDLS's picture:", "",
+                  "| mapper | status | drawn | partitions | first frame s | fps | errors "
+                  "| PSNR vs reference | PSNR vs VDLS |",
+                  "|---|---|---|---:|---:|---:|---:|---:|---:|"]
+        for r in long_results:
+            lines.append(
+                f"| {LABELS[r['mapper']]} | {r['status']} | {'yes' if r.get('drawn') else 'no'} "
+                f"| {long_partitions(r)} | {fmt(r.get('first_frame_s'))} "
+                f"| {fmt(r.get('fps'))} | {r.get('errors', '-')} "
+                f"| {fmt(r.get('psnr_reference'), 4)} | {fmt(r.get('psnr_vdls'), 4)} |")
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as f:
@@ -637,6 +747,8 @@ def main():
     parser.add_argument("--timeout-large", type=float, default=900.0)
     parser.add_argument("--max-rss", type=float, default=None, help="GB per worker")
     parser.add_argument("--no-homo", action="store_true", help="skip the homo-region timing")
+    parser.add_argument("--no-long", action="store_true",
+                        help="skip the 2200x40x40 volume (over a 2048 texture limit)")
     parser.add_argument("--report-only", action="store_true",
                         help="rewrite the table, CSV and plot from the existing scale.json")
     parser.add_argument("--update", action="store_true",
@@ -662,6 +774,7 @@ def main():
     if args.report_only:
         with open(os.path.join(args.output_dir, f"scale{'_quick' if args.quick else ''}.json")) as f:
             data = json.load(f)
+        args.long_results = data.get("long", [])
         sys.stdout.write(write_outputs(data["results"], args, data.get("wall_s", 0.0),
                                        data.get("renderer", "?"), final=True))
         return 0
@@ -701,15 +814,39 @@ def main():
             redo = set(plan)
             kept = [r for r in json.load(f)["results"]
                     if (r["mapper"], r["size"], r["type"]) not in redo]
-    for i, (m, n, t) in enumerate(plan, 1):
-        results.append(run_worker(m, n, t, args, i, len(plan)))
+    # (VDLS with PrecomputedGradients off too: without the gradient atlas it draws from the
+    # volume texture, by partitions.)
+    long_plan = [] if args.no_long or args.quick else \
+        [m for m in mappers if m in MAPPERS] + (["vdls-nograd"] if "vdls" in mappers else [])
+    args.long_results = []
+    if args.update and os.path.exists(previous) and not long_plan:
+        with open(previous) as f:
+            args.long_results = json.load(f).get("long", [])
+    steps = len(plan) + len(long_plan)
+    # The long volume first (a few minutes): its pictures compared with the reference and VDLS.
+    for i, m in enumerate(long_plan, 1):
+        args.long_results.append(run_worker(m, "long", "uint8", args, i, steps))
+    pictures_of = {}
+    for name in long_plan + ["reference"]:
+        path = os.path.join(args.cache, f"long_{name}.npy")
+        if os.path.exists(path):
+            pictures_of[name] = np.load(path)
+    from vdls.pictures import psnr
+    for r in args.long_results:
+        p = pictures_of.get(r["mapper"])
+        if p is not None and "reference" in pictures_of and r["mapper"] != "vdls":
+            r["psnr_reference"] = float(psnr(p, pictures_of["reference"]))
+        if p is not None and "vdls" in pictures_of and r["mapper"] != "vdls":
+            r["psnr_vdls"] = float(psnr(p, pictures_of["vdls"]))
+    for i, (m, n, t) in enumerate(plan, len(long_plan) + 1):
+        results.append(run_worker(m, n, t, args, i, steps))
         # The files after every run: a long run stopped early still leaves its results.
         order = {k: j for j, k in enumerate(
             (m2, n2, t2) for n2 in sorted({r["size"] for r in results + kept})
             for t2 in ("uint8", "int16") for m2 in MAPPERS + VARIANTS + TRADEOFF)}
         merged = sorted(results + kept, key=lambda r: order[(r["mapper"], r["size"], r["type"])])
         report = write_outputs(merged, args, time.perf_counter() - t_start, renderer,
-                               final=i == len(plan))
+                               final=i == steps)
     sys.stdout.write(report)
     return 0
 
@@ -722,7 +859,8 @@ def write_outputs(results, args, wall, renderer, final):
         f.write(report)
     with open(os.path.join(args.output_dir, f"scale{suffix}.json"), "w") as f:
         json.dump(dict(results=results, exponents=exponents, renderer=renderer,
-                       window=SIZE, wall_s=wall), f, indent=1)
+                       window=SIZE, wall_s=wall, long=getattr(args, "long_results", [])), f,
+                  indent=1)
     keys = ["mapper", "size", "type", "voxels", "status", "first_frame_s", "fps", "fps_frames",
             "tf_edit_s", "time_step_s", "peak_rss_bytes", "rss_before_bytes",
             "volume_texture_bytes", "texture_bytes", "homo_serial_s", "homo_threaded_s",
