@@ -3,7 +3,8 @@
 """Benchmark: how VDLS and VTK's volume mappers scale with the volume (64^3 .. 1024^3).
 
 A benchmark command, not a test. For every size and scalar type (8-bit: uint8; 16-bit: int16
-with CT-like values) and every mapper, one worker process (this script with ``--worker``)
+with CT-like values; also ``--types uint16`` (12-bit counts) and ``float32`` (densities))
+and every mapper, one worker process (this script with ``--worker``)
 measures, as a new user would see it (each mapper with its defaults, a 512x512 offscreen
 window, shaded composite, the CT transfer functions of ``vdls.scenes``):
 
@@ -80,6 +81,8 @@ LABELS = {"vdls": "VDLS", "vtk-gpu": "vtkGPU", "vtk-fixed": "vtkFixedPoint",
           "vdls-noleap": "VDLS, SpaceLeaping off", "vdls-nograd": "VDLS, PrecomputedGradients off",
           "vdls-atlas": "VDLS, atlas unbounded"}
 SIZE = 512
+# Scalar types (--types): 8-bit, 16-bit CT (Hounsfield), 12-bit counts, float densities.
+TYPES = {"uint8": np.uint8, "int16": np.int16, "uint16": np.uint16, "float32": np.float32}
 GB = 1024.0 ** 3
 
 
@@ -122,9 +125,15 @@ def phantom_array(n, dtype, step=0, seed=1, chunk=16):
         v = np.clip(v, 0, 255)
         if np.dtype(dtype) == np.uint8:
             out[k0:k0 + chunk] = v.astype(np.uint8)
+        elif np.dtype(dtype) == np.float32:
+            # Float: densities in g/cm^3-like units, a smooth (unquantised) field.
+            out[k0:k0 + chunk] = (v / 255.0 * 1.9).astype(np.float32)
         else:
             hu = np.floor(v) * 8.0 - 1024.0 + rng.normal(0.0, 6.0, shape).astype(np.float32)
-            out[k0:k0 + chunk] = np.clip(hu, -1024, 3071).astype(np.int16)
+            if np.dtype(dtype) == np.uint16:  # 12-bit scanner counts, 0..4095
+                out[k0:k0 + chunk] = np.clip(hu + 1024.0, 0, 4095).astype(np.uint16)
+            else:
+                out[k0:k0 + chunk] = np.clip(hu, -1024, 3071).astype(np.int16)
     return out
 
 
@@ -193,7 +202,7 @@ def worker(args):
     if n == "long":
         return long_worker(kind, args)
     n = int(n)
-    dtype = np.uint8 if tname == "uint8" else np.int16
+    dtype = TYPES[tname]
     voxels = n ** 3
     result = dict(mapper=kind, size=n, type=tname, voxels=voxels)
 
@@ -485,7 +494,7 @@ def texture_per_voxel(r):
         v = r.get("volume_texture_bytes")
         return (v / n, r.get("texture_bytes", 0) / n) if v is not None else (None, None)
     if r["mapper"] == "vtk-gpu":
-        return (1.0 if r["type"] == "uint8" else 2.0), None
+        return float(np.dtype(TYPES[r["type"]]).itemsize), None
     return 0.0, None
 
 
@@ -546,7 +555,7 @@ def long_partitions(r):
 def make_report(results, args, wall, renderer):
     by = {(r["mapper"], r["size"], r["type"]): r for r in results}
     sizes = sorted({r["size"] for r in results})
-    types = [t for t in ("uint8", "int16") if any(r["type"] == t for r in results)]
+    types = [t for t in TYPES if any(r["type"] == t for r in results)]
     mappers = [m for m in MAPPERS if any(r["mapper"] == m for r in results)]
     lines = ["## Scale: VDLS beside vtkGPUVolumeRayCastMapper and vtkFixedPointVolumeRayCastMapper",
              "",
@@ -698,7 +707,7 @@ def make_plot(results, path):
               "vtk-fixed": ("tab:green", "^")}
     for ax, (key, label, better) in zip(axes.ravel(), keys):
         for m in MAPPERS:
-            for t, ls in (("uint8", "-"), ("int16", "--")):
+            for t, ls in (("uint8", "-"), ("int16", "--"), ("uint16", "-."), ("float32", ":")):
                 pts = sorted((r["voxels"], value_of(r, key)) for r in results
                              if r["mapper"] == m and r["type"] == t)
                 pts = [(v, y) for v, y in pts if y is not None and y > 0]
@@ -769,6 +778,9 @@ def main():
         args.frames = 3
     sizes = [int(s) for s in args.sizes.split(",") if s]
     types = [t for t in args.types.split(",") if t]
+    unknown = [t for t in types if t not in TYPES]
+    if unknown:
+        parser.error(f"unknown --types {','.join(unknown)}: {', '.join(TYPES)}")
     large = [t for t in args.large_types.split(",") if t]
     mappers = [m for m in args.mappers.split(",") if m]
     if args.report_only:
@@ -797,7 +809,7 @@ def main():
         for t in types:
             if n >= 1024 and t not in large:
                 continue
-            dtype = np.uint8 if t == "uint8" else np.int16
+            dtype = TYPES[t]
             need = 2 * n ** 3 * np.dtype(dtype).itemsize / GB
             if need > 0.5 * args.max_rss:
                 log(f"{n}^3 {t}: the input alone needs {need:.1f} GB; its runs will likely "
@@ -843,7 +855,7 @@ def main():
         # The files after every run: a long run stopped early still leaves its results.
         order = {k: j for j, k in enumerate(
             (m2, n2, t2) for n2 in sorted({r["size"] for r in results + kept})
-            for t2 in ("uint8", "int16") for m2 in MAPPERS + VARIANTS + TRADEOFF)}
+            for t2 in TYPES for m2 in MAPPERS + VARIANTS + TRADEOFF)}
         merged = sorted(results + kept, key=lambda r: order[(r["mapper"], r["size"], r["type"])])
         report = write_outputs(merged, args, time.perf_counter() - t_start, renderer,
                                final=i == steps)
