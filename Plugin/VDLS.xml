@@ -169,6 +169,25 @@
           does not fit, gradients are computed on the fly (the same picture, slower).
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="MaximumTextureSize" command="SetMaximumTextureSize"
+        number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>
+          The most texels per axis of a volume texture (0: the context's
+          GL_MAX_3D_TEXTURE_SIZE); a volume longer than this on an axis is drawn by
+          partitions, the same picture.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="MaximumVolumeTextureBytes"
+        command="SetMaximumVolumeTextureBytes" number_of_elements="1" default_values="0"
+        panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>
+          The volume texture's memory budget in bytes (0: MaxMemoryFraction of the video
+          memory the context reports, none on Mesa); over it the partitions share one
+          texture, uploaded partition by partition every frame (slower, within the budget).
+        </Documentation>
+      </DoubleVectorProperty>
       <!-- ParaView's SliceFunction without its proxy-list domain: the display's SliceFunction
            (the "Volume" subproxy's) reaches this subproxy through ShareProperties, and a
            proxy property with a proxy-list domain on both sides is copied as a copy of the
@@ -209,6 +228,8 @@
             <Property name="PrecomputedGradients"/>
             <Property name="CompactGradients"/>
             <Property name="MaximumExtraVolumeBytesPerVoxel"/>
+            <Property name="MaximumTextureSize"/>
+            <Property name="MaximumVolumeTextureBytes"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                 property="Representation" value="VDLS Volume"/>

@@ -41,6 +41,7 @@ set(shader_files
   shaders/vdlsPeelRangeFS.glsl
   shaders/vdlsProxyVS.glsl
   shaders/vdlsRaySetupFS.glsl
+  shaders/vdlsRayStep.glsl
   shaders/vdlsResolveFS.glsl)
 set(shader_sources)
 set(shader_headers)

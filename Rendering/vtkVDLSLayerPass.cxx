@@ -130,6 +130,7 @@ std::string WithDefines(const char* source, const std::string& defines)
 {
   std::string s = source;
   vtkShaderProgram::Substitute(s, "//VDLS::Defines", defines);
+  vtkShaderProgram::Substitute(s, "//VDLS::RayStep", vtkVDLSRaySetupPass::RayStepSource());
   return s;
 }
 }
@@ -451,8 +452,8 @@ void vtkVDLSLayerPass::SetPartition(vtkTextureObject* volume, const float invDim
   std::copy(hi, hi + 3, s.PartitionHi);
 }
 
-void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int numberOfRects,
-  vtkTextureObject* entry, vtkTextureObject* delta)
+void vtkVDLSLayerPass::DrawLayers(
+  int first, int count, const int* rects, int numberOfRects, vtkVDLSRaySetupPass* rays)
 {
   vtkOpenGLState* state = this->Context->GetState();
   this->Context->GetShaderCache()->ReadyShaderProgram(this->LayerQuad->Program);
@@ -460,10 +461,7 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
   this->SetLayerUniforms(p);
   // Users' own uniforms (as VTK's mapper: the program in the call data), after ours.
   this->InvokeEvent(vtkCommand::UpdateShaderEvent, p);
-  entry->Activate();
-  delta->Activate();
-  p->SetUniformi("u_entry", entry->GetTextureUnit());
-  p->SetUniformi("u_delta", delta->GetTextureUnit());
+  rays->SetRayUniforms(p);
   p->SetUniformi("u_firstLayer", first);
   p->SetUniformi("u_layerCount", count);
 
@@ -560,8 +558,7 @@ void vtkVDLSLayerPass::DrawLayers(int first, int count, const int* rects, int nu
   }
   state->vtkglBlendEquation(GL_FUNC_ADD);
   state->PopFramebufferBindings();
-  entry->Deactivate();
-  delta->Deactivate();
+  rays->GetEntryTexture()->Deactivate();
   if (this->Current.GradientOpacity && this->Current.GradientOpacityTable)
   {
     this->Current.GradientOpacityTable->Deactivate();
@@ -621,13 +618,9 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
   }
   if (picked)
   {
-    for (auto t : { std::make_pair("u_pickLayers", this->Counts.Get()),
-           std::make_pair("u_entry", proxy->GetEntryTexture()),
-           std::make_pair("u_delta", proxy->GetDeltaTexture()) })
-    {
-      t.second->Activate();
-      p->SetUniformi(t.first, t.second->GetTextureUnit());
-    }
+    this->Counts->Activate();
+    p->SetUniformi("u_pickLayers", this->Counts->GetTextureUnit());
+    proxy->SetRayUniforms(p);
   }
 
   vtkOpenGLState::ScopedglViewport savedViewport(state);
@@ -660,8 +653,7 @@ void vtkVDLSLayerPass::Resolve(const int viewport[4], vtkVDLSRaySetupPass* proxy
   }
   if (picked)
   {
-    for (vtkTextureObject* t :
-      { this->Counts.Get(), proxy->GetEntryTexture(), proxy->GetDeltaTexture() })
+    for (vtkTextureObject* t : { this->Counts.Get(), proxy->GetEntryTexture() })
     {
       t->Deactivate();
     }

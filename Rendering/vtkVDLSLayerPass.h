@@ -221,12 +221,12 @@ public:
 
   /**
    * Draws layers [first, first + count) for the rays of `rects` (pixel rectangles of the
-   * target, {x0, y0, x1, y1} each), reading the ray buffers `entry` and `delta`. Invokes
-   * vtkCommand::UpdateShaderEvent with the layer-pass vtkShaderProgram after setting its
-   * uniforms.
+   * target, {x0, y0, x1, y1} each), reading the rays of `rays` (its entry texture; the step
+   * recomputed from its camera). Invokes vtkCommand::UpdateShaderEvent with the layer-pass
+   * vtkShaderProgram after setting its uniforms.
    */
-  void DrawLayers(int first, int count, const int* rects, int numberOfRects,
-    vtkTextureObject* entry, vtkTextureObject* delta);
+  void DrawLayers(
+    int first, int count, const int* rects, int numberOfRects, vtkVDLSRaySetupPass* rays);
 
   /**
    * Blends the result over the currently bound framebuffer, into the viewport {x, y, w, h},

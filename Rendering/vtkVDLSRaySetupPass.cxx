@@ -18,10 +18,12 @@
 #include "vdlsHullFS.h"
 #include "vdlsProxyVS.h"
 #include "vdlsRaySetupFS.h"
+#include "vdlsRayStep.h"
 
 #include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 vtkStandardNewMacro(vtkVDLSRaySetupPass);
@@ -52,13 +54,11 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
     this->Framebuffer = vtkSmartPointer<vtkOpenGLFramebufferObject>::New();
     this->Framebuffer->SetContext(context);
     this->Entry = vdls::MakeFloatTexture(context, width, height, 4);
-    this->Delta = vdls::MakeFloatTexture(context, width, height, 4);
     this->Width = width;
     this->Height = height;
     state->PushFramebufferBindings();
     this->Framebuffer->Bind();
     this->Framebuffer->AddColorAttachment(0, this->Entry);
-    this->Framebuffer->AddColorAttachment(1, this->Delta);
     state->PopFramebufferBindings();
   }
 
@@ -67,6 +67,7 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
     (this->MultisampleDepth ? "1" : "0") + "\n#define VDLS_CLIP_PLANES " +
     std::to_string(this->ClipPlanes.size()) + "\n";
   vtkShaderProgram::Substitute(fs, "//VDLS::Defines", defines);
+  vtkShaderProgram::Substitute(fs, "//VDLS::RayStep", vdlsRayStep);
   vtkShaderProgram* program =
     context->GetShaderCache()->ReadyShaderProgram(vdlsProxyVS, fs.c_str(), "");
   if (!program)
@@ -98,25 +99,20 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
     program->SetUniformi("u_hullExit", this->HullExit->GetTextureUnit());
   }
 
-  float m[16];
-  ToFloat(frame.ClipToIndex, m);
-  program->SetUniformMatrix4x4("u_clipToIndex", m);
-  float lin[9];
+  ToFloat(frame.ClipToIndex, this->ClipToIndex);
   const double* l = glm::value_ptr(frame.IndexToWorldLinear);
   for (int i = 0; i < 9; ++i)
   {
-    lin[i] = static_cast<float>(l[i]);
+    this->IndexToWorld[i] = static_cast<float>(l[i]);
   }
-  program->SetUniformMatrix3x3("u_indexToWorld", lin);
+  this->SampleDistance = static_cast<float>(sampleDistance);
+  this->NearNdc = static_cast<float>(nearNdc);
+  this->SetRayUniforms(program, nullptr);
   const float lo[3] = { float(b[0]), float(b[2]), float(b[4]) };
   const float hi[3] = { float(b[1]), float(b[3]), float(b[5]) };
   program->SetUniform3f("u_boxLo", lo);
   program->SetUniform3f("u_boxHi", hi);
-  program->SetUniformf("u_sampleDistance", static_cast<float>(sampleDistance));
-  const float size[2] = { float(width), float(height) };
-  program->SetUniform2f("u_targetSize", size);
   program->SetUniformi("u_maxSamples", maxSamples);
-  program->SetUniformf("u_nearNdc", static_cast<float>(nearNdc));
   program->SetUniformi("u_jitter", this->Jittering ? 1 : 0);
   if (!this->ClipPlanes.empty())
   {
@@ -155,7 +151,7 @@ bool vtkVDLSRaySetupPass::Render(vtkOpenGLRenderWindow* context, const vdls::Ray
 
   state->PushFramebufferBindings();
   this->Framebuffer->Bind();
-  vdls::ActivateDrawBuffers(this->Framebuffer, 2);
+  vdls::ActivateDrawBuffers(this->Framebuffer, 1);
   vtkOpenGLState::ScopedglViewport viewport(state);
   vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
   vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
@@ -327,6 +323,26 @@ void vtkVDLSRaySetupPass::DrawProxy(vtkShaderProgram* program)
   this->Draw(this->Proxy, program, true);
 }
 
+const char* vtkVDLSRaySetupPass::RayStepSource()
+{
+  return vdlsRayStep;
+}
+
+void vtkVDLSRaySetupPass::SetRayUniforms(vtkShaderProgram* program, const char* entryUniform)
+{
+  program->SetUniformMatrix4x4("u_clipToIndex", this->ClipToIndex);
+  program->SetUniformMatrix3x3("u_indexToWorld", this->IndexToWorld);
+  program->SetUniformf("u_sampleDistance", this->SampleDistance);
+  const float size[2] = { float(this->Width), float(this->Height) };
+  program->SetUniform2f("u_targetSize", size);
+  program->SetUniformf("u_nearNdc", this->NearNdc);
+  if (entryUniform && this->Entry)
+  {
+    this->Entry->Activate();
+    program->SetUniformi(entryUniform, this->Entry->GetTextureUnit());
+  }
+}
+
 double vtkVDLSRaySetupPass::CountSamples(const int rect[4], std::vector<float>* perRay)
 {
   const int w = rect[2] - rect[0], h = rect[3] - rect[1];
@@ -336,10 +352,10 @@ double vtkVDLSRaySetupPass::CountSamples(const int rect[4], std::vector<float>* 
   }
   std::vector<float> rgba(static_cast<size_t>(w) * h * 4);
   vtkOpenGLState* state =
-    static_cast<vtkOpenGLRenderWindow*>(this->Delta->GetContext())->GetState();
+    static_cast<vtkOpenGLRenderWindow*>(this->Entry->GetContext())->GetState();
   state->PushReadFramebufferBinding();
   this->Framebuffer->Bind(GL_READ_FRAMEBUFFER);
-  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(rect[0], rect[1], w, h, GL_RGBA, GL_FLOAT, rgba.data());
   state->PopReadFramebufferBinding();
@@ -350,10 +366,11 @@ double vtkVDLSRaySetupPass::CountSamples(const int rect[4], std::vector<float>* 
   }
   for (size_t i = 0; i < static_cast<size_t>(w) * h; ++i)
   {
-    total += rgba[4 * i + 3];
+    const float n = std::floor(rgba[4 * i + 3]); // rayPack(): n + tail / 2
+    total += n;
     if (perRay)
     {
-      (*perRay)[i] = rgba[4 * i + 3];
+      (*perRay)[i] = n;
     }
   }
   return total;
@@ -361,8 +378,7 @@ double vtkVDLSRaySetupPass::CountSamples(const int rect[4], std::vector<float>* 
 
 size_t vtkVDLSRaySetupPass::GetTargetBytes() const
 {
-  return static_cast<size_t>(this->Width) * this->Height *
-    (16 * 2 + (this->HullFramebuffer ? 8 : 0));
+  return static_cast<size_t>(this->Width) * this->Height * (16 + (this->HullFramebuffer ? 8 : 0));
 }
 
 void vtkVDLSRaySetupPass::ReleaseGraphicsResources(vtkWindow* window)
@@ -370,7 +386,6 @@ void vtkVDLSRaySetupPass::ReleaseGraphicsResources(vtkWindow* window)
   if (this->Entry)
   {
     this->Entry->ReleaseGraphicsResources(window);
-    this->Delta->ReleaseGraphicsResources(window);
   }
   if (this->Framebuffer)
   {
@@ -390,7 +405,6 @@ void vtkVDLSRaySetupPass::ReleaseGraphicsResources(vtkWindow* window)
   this->HullChanged = true;
   this->Framebuffer = nullptr;
   this->Entry = nullptr;
-  this->Delta = nullptr;
   this->Width = this->Height = 0;
 }
 

@@ -84,8 +84,18 @@ public:
    */
   void SetHullBoxes(const std::vector<vdls::Box>& boxes, bool eyeInside);
 
+  /** The rays: each one's first sample (index space) and its packed count and tail. */
   vtkTextureObject* GetEntryTexture() const { return this->Entry; }
-  vtkTextureObject* GetDeltaTexture() const { return this->Delta; }
+
+  /**
+   * Sets what a program that includes vdlsRayStep.glsl (substituted for "//VDLS::RayStep",
+   * RayStepSource()) needs to recompute the rays' step, and binds the entry texture to
+   * `entryUniform`: the last Render()'s camera, sample distance and ray grid.
+   */
+  void SetRayUniforms(vtkShaderProgram* program, const char* entryUniform = "u_entry");
+
+  /** vdlsRayStep.glsl, for "//VDLS::RayStep" in the shaders that read the rays. */
+  static const char* RayStepSource();
 
   /**
    * Reads back the sample count of every ray in `rect` {x0, y0, x1, y1} and returns their sum
@@ -93,7 +103,7 @@ public:
    */
   double CountSamples(const int rect[4], std::vector<float>* perRay = nullptr);
 
-  /** Bytes of the two float targets. */
+  /** Bytes of the float targets (the rays, the hull's depths). */
   size_t GetTargetBytes() const;
 
   void ReleaseGraphicsResources(vtkWindow* window);
@@ -110,7 +120,10 @@ private:
   vtkTextureObject* Range = nullptr;
   int RangeHalf = 0;
   vtkSmartPointer<vtkTextureObject> Entry;
-  vtkSmartPointer<vtkTextureObject> Delta;
+  float ClipToIndex[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
+  float IndexToWorld[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  float SampleDistance = 1.0f;
+  float NearNdc = -1.0f;
   vdls::Box ProxyBox{ { 0, 0, 0, 0, 0, 0 } };
   vtkSmartPointer<vtkOpenGLVertexArrayObject> VAO;
   vtkSmartPointer<vtkOpenGLBufferObject> Vertices;

@@ -2321,8 +2321,8 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
         scheduled += part == order.front() ? std::min<double>(lpp, std::max<double>(0.0, c - first))
                                            : 0.0; // counted once
       }
-      this->Layers->DrawLayers(first, lpp, rects.data(), static_cast<int>(rects.size() / 4),
-        this->RaySetup->GetEntryTexture(), this->RaySetup->GetDeltaTexture());
+      this->Layers->DrawLayers(
+        first, lpp, rects.data(), static_cast<int>(rects.size() / 4), this->RaySetup);
       ++this->NumberOfPassesLastRender;
     }
   }

@@ -103,6 +103,16 @@ void vtkVDLSVolumeRepresentation::SetMaximumExtraVolumeBytesPerVoxel(double byte
   this->GetVDLSMapper()->SetMaximumExtraVolumeBytesPerVoxel(bytes);
 }
 
+void vtkVDLSVolumeRepresentation::SetMaximumTextureSize(int texels)
+{
+  this->GetVDLSMapper()->SetMaximumTextureSize(texels);
+}
+
+void vtkVDLSVolumeRepresentation::SetMaximumVolumeTextureBytes(double bytes)
+{
+  this->GetVDLSMapper()->SetMaximumVolumeTextureBytes(bytes);
+}
+
 void vtkVDLSVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

@@ -53,7 +53,8 @@ public:
   /**
    * Forwarded to vtkVDLSVolumeMapper (see there): layers per layer pass, pixels per ray,
    * front-to-back (0) or back-to-front (1) traversal, precomputed and compact gradients and
-   * the memory they may take.
+   * the memory they may take, the texture size and memory budget past which the volume is
+   * drawn by partitions.
    */
   void SetLayersPerPass(int layers);
   void SetImageSampleDistance(double distance);
@@ -61,6 +62,8 @@ public:
   void SetPrecomputedGradients(int on);
   void SetCompactGradients(int on);
   void SetMaximumExtraVolumeBytesPerVoxel(double bytes);
+  void SetMaximumTextureSize(int texels);
+  void SetMaximumVolumeTextureBytes(double bytes);
   ///@}
 
   ///@{

@@ -44,8 +44,8 @@
 // additive). The mapper then draws each ray as one segment.
 
 in vec2 texCoord;
-uniform sampler2D u_entry;
-uniform sampler2D u_delta;
+uniform sampler2D u_entry; // the rays: first sample, packed count and tail (vdlsRayStep)
+//VDLS::RayStep
 uniform sampler3D u_volume;
 uniform sampler2D u_colorTable;
 uniform sampler2D u_gradientOpacityTable;
@@ -1222,18 +1222,17 @@ void main()
     discard;
   }
 #endif
-  vec4 dv = texelFetch(u_delta, px, 0);
+  vec4 entry = texelFetch(u_entry, px, 0);
   Ray ray;
-  ray.n = int(dv.w);
+  ray.n = int(raySamples(entry.w));
   // Early outside-volume test: this ray has no sample on these layers.
   if (u_firstLayer >= ray.n)
   {
     discard;
   }
-  vec4 entry = texelFetch(u_entry, px, 0);
   ray.entry = entry.xyz;
-  ray.tail = entry.w;
-  ray.dv = dv.xyz;
+  ray.tail = rayTail(entry.w);
+  ray.dv = rayStep(gl_FragCoord.xy);
   ray.first = u_firstLayer;
   ray.end = min(ray.n, u_firstLayer + u_layerCount);
 #if VDLS_PARTITIONS

@@ -3,9 +3,11 @@
 //VDLS::Defines
 //VTK::Output::Dec
 // VDLS ray set-up, fragment stage: one fragment per ray, drawn for the back faces of the
-// proxy box. Writes the two view-dependent buffers of the paper:
-//   layer sample texture L  = (entry point in index space, tail)
-//   delta vector texture dv = (step between two samples in index space, sample count n)
+// proxy box. The paper's two view-dependent buffers in one float target:
+//   layer sample texture L  = (entry point in index space, rayPack(n, tail))
+//   delta vector texture dv = (step between two samples in index space, sample count n):
+//     the step is recomputed from the camera by the passes that read the rays (rayStep(),
+//     vdlsRayStep.glsl: the same code, so the same step), n is packed with the tail.
 // tail: the distance in steps, in [0, 1], from the ray's last sample to where it really ends
 // (the box's exit, opaque geometry, a clipping plane, the peeling interval's end); 0 where
 // the last sample is not the ray's last (the hull's exit, the sample budget). Point samples
@@ -15,12 +17,9 @@
 // geometry. Samples are a world distance u_sampleDistance apart; as in VTK's ray caster the
 // first lies one step past the entry, and a ray that enters the box has at least one.
 
-uniform mat4 u_clipToIndex;
-uniform mat3 u_indexToWorld;
+//VDLS::RayStep
 uniform vec3 u_boxLo;
 uniform vec3 u_boxHi;
-uniform float u_sampleDistance;
-uniform vec2 u_targetSize;
 #if VDLS_DEPTH_MS
 uniform sampler2DMS u_depthMS;   // the window's multisampled depth
 uniform vec4 u_depthViewport;    // the renderer's viewport in it
@@ -30,7 +29,7 @@ uniform sampler2D u_depth;
 uniform int u_useDepth;
 uniform int u_maxSamples;
 uniform int u_jitter;    // VTK's UseJittering: first sample at a random fraction of a step
-uniform float u_nearNdc; // where rays start at the latest: VTK's near plane, pushed inward
+// (u_nearNdc, vdlsRayStep: where rays start at the latest: VTK's near plane, pushed inward.)
 // Space leaping: window depths of the nearest entry into and the farthest exit from the
 // visible homo-region boxes (u_useHull), or the near plane for the entry (u_hullFromNear,
 // when the eye is inside a box). The sample lattice stays anchored at the volume's entry,
@@ -51,12 +50,6 @@ uniform sampler2D u_range;
 #if VDLS_CLIP_PLANES > 0
 uniform vec4 u_clipPlanes[VDLS_CLIP_PLANES];
 #endif
-
-vec3 unproject(vec2 ndc, float z)
-{
-  vec4 p = u_clipToIndex * vec4(ndc, z, 1.0);
-  return p.xyz / p.w;
-}
 
 void main()
 {
@@ -96,7 +89,7 @@ void main()
   }
 
   float worldLength = length(u_indexToWorld * dir);
-  vec3 step = dir * (u_sampleDistance / max(worldLength, 1e-30));
+  vec3 step = rayStep(gl_FragCoord.xy); // as the passes that read the rays compute it
   float kFirst = 1.0;
   float kLast = 0.0;
   float endSteps = 0.0; // where the ray ends, in steps from the entry
@@ -190,6 +183,5 @@ void main()
   float offset = kFirst + jitter;
   float last = kFirst + n - 1.0;
   float tail = n > 0.0 && last == kEnd ? clamp(endSteps - (last + jitter), 0.0, 1.0) : 0.0;
-  gl_FragData[0] = vec4(a + tEntry * dir + offset * step, tail);
-  gl_FragData[1] = vec4(step, n);
+  gl_FragData[0] = vec4(a + tEntry * dir + offset * step, rayPack(n, tail));
 }

@@ -17,8 +17,8 @@ uniform vec4 u_weights;      // ComponentWeight
 #endif
 #if VDLS_PICK || VDLS_DEPTH_IMAGE
 uniform sampler2D u_pickLayers; // 1 + the picked sample's layer per ray, 0: none
-uniform sampler2D u_entry;
-uniform sampler2D u_delta;
+uniform sampler2D u_entry; // the rays (vdlsRayStep)
+//VDLS::RayStep
 
 // The ray's texel under this fragment, and its picked sample in index space (false: none).
 bool pickedSample(out ivec2 texel, out vec3 p)
@@ -27,7 +27,7 @@ bool pickedSample(out ivec2 texel, out vec3 p)
   texel = clamp(ivec2((gl_FragCoord.xy - u_viewport.xy) / u_viewport.zw * vec2(size)),
     ivec2(0), size - 1);
   float layer = texelFetch(u_pickLayers, texel, 0).r - 1.0;
-  p = texelFetch(u_entry, texel, 0).xyz + max(layer, 0.0) * texelFetch(u_delta, texel, 0).xyz;
+  p = texelFetch(u_entry, texel, 0).xyz + max(layer, 0.0) * rayStep(vec2(texel) + 0.5);
   return layer >= 0.0;
 }
 #endif
@@ -90,8 +90,8 @@ float depthImage()
     {
       return 1.0;
     }
-    vec4 dv = texelFetch(u_delta, texel, 0);
-    p = texelFetch(u_entry, texel, 0).xyz + max(dv.w - 1.0, 0.0) * dv.xyz;
+    vec4 entry = texelFetch(u_entry, texel, 0);
+    p = entry.xyz + max(raySamples(entry.w) - 1.0, 0.0) * rayStep(vec2(texel) + 0.5);
   }
   vec4 clip = u_indexToClip * vec4(p, 1.0);
   return clamp(0.5 * clip.z / clip.w + 0.5, 0.0, 1.0);

@@ -38,7 +38,8 @@ VOLUME_PSNR = 34.0  # iso-surface, shaded, cropped "VDLS Volume" against "Volume
 CHANGED_PSNR = 30.0  # iso-surface against composite: must differ by more than this
 VDLS_GROUP = "VDLS Volume"
 VDLS_PROPERTIES = ["LayersPerPass", "ImageSampleDistance", "TraversalOrder",
-                   "PrecomputedGradients", "CompactGradients", "MaximumExtraVolumeBytesPerVoxel"]
+                   "PrecomputedGradients", "CompactGradients", "MaximumExtraVolumeBytesPerVoxel",
+                   "MaximumTextureSize", "MaximumVolumeTextureBytes"]
 VOLUME_GROUPS = ("Volume Rendering", "Cropping Parameters")
 # Left as ParaView has them, so shown for "VDLS Volume" though ParaView hides them for
 # "Volume": the surface lighting groups (different in 5.11 and 5.13; Ambient, Diffuse,

@@ -47,7 +47,10 @@ if p < TOLERANCE_DB:
 # The quadtree's defaults are coarse (64-pixel leaves, tuned for llvmpipe): on this small
 # image it is tested with 16-pixel leaves, on and off alike.
 fine_tree = {"QuadtreeLeafSize": 16, "QuadtreeMergeThreshold": 16}
-checks = (("SpaceLeaping", "GetNumberOfSamplesLastRender", {}),
+# Space leaping against the samples without it, brick skipping off in both: with it on the
+# bricks skip nearly every sample that the hull's boxes leave out (the evaluated counts then
+# differ by a sample or two), which says nothing about space leaping.
+checks = (("SpaceLeaping", "GetNumberOfSamplesLastRender", {"BrickSkipping": False}),
           ("BrickSkipping", "GetNumberOfSamplesLastRender", {}),
           ("EarlyRayTermination", "GetNumberOfSamplesLastRender", {}),
           ("ScreenQuadtree", "GetNumberOfRayFragmentsLastRender", fine_tree))
