@@ -64,6 +64,7 @@ std::string Constants()
     << "#define VDLS_INDEPENDENT " << vtkVDLSClassification::INDEPENDENT << "\n"
     << "#define VDLS_LA " << vtkVDLSClassification::LA << "\n"
     << "#define VDLS_RGBA " << vtkVDLSClassification::RGBA << "\n";
+  d << "#define VDLS_COARSE_STRIDE " << P::CoarseStride << "\n";
   d << "#define VDLS_PICK_ALPHA " << P::PickAlpha << "\n"
     << "#define VDLS_NO_VALUE " << P::NoValue << "\n";
   return d.str();

@@ -84,6 +84,12 @@ public:
   static constexpr float PickAlpha = 3.0f / 255.0f;
   /** The "no value" marker of the maximum and minimum targets. */
   static constexpr float NoValue = 1e30f;
+  /**
+   * Maximum and minimum intensity with the bricks' extremes: the stride, in samples, of the
+   * coarse pass that bounds a ray's extreme before its bricks are skipped (16: the fastest of
+   * 4, 8, 16 and 32 on the benchmark's CT phantom, half-voxel steps, llvmpipe).
+   */
+  static constexpr int CoarseStride = 16;
 
   /** Everything the layer shader needs besides the two ray buffers. */
   struct Settings

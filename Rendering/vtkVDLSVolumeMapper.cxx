@@ -2135,8 +2135,16 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
   const std::array<int, 4>& rect = f.Rect;
   const int total = f.Layers;
   // A selection pass records each ray's picked sample in one segment; a slice is one sample.
-  const bool oneSegment =
-    s.PickMode != vtkVDLSLayerPass::PICK_NONE || s.DepthImage || f.Blend == vtkVDLSLayerPass::SLICE;
+  // Maximum and minimum intensity with the bricks' extremes are one segment too: their
+  // coarse bound then covers the whole ray, and nothing (no early termination) needs passes.
+  const bool oneSegment = s.PickMode != vtkVDLSLayerPass::PICK_NONE || s.DepthImage ||
+    f.Blend == vtkVDLSLayerPass::SLICE || s.Extremes;
+  if (s.Extremes && this->LayersPerPass != DefaultLayersPerPass)
+  {
+    this->WarnOnce("LayersPerPass",
+      "LayersPerPass is not used by maximum and minimum intensity with BrickSkipping: each ray "
+      "is drawn as one segment.");
+  }
   const int lpp = oneSegment ? std::max(1, total) : this->LayersPerPass;
   const int rw = rect[2] - rect[0], rh = rect[3] - rect[1];
   // Per-ray sample counts still to be evaluated; early ray termination zeroes them.

@@ -148,7 +148,9 @@ public:
   /**
    * Layers evaluated per layer pass (segmented ray traversal; default 128, chosen by the
    * trade-off study and the benchmark scenes: fewer passes cost less fixed work per ray,
-   * while rays stop inside their segment at the termination threshold).
+   * while rays stop inside their segment at the termination threshold). Maximum and
+   * minimum intensity with BrickSkipping draw each ray as one segment (their coarse bound
+   * covers it) and warn when this is set.
    */
   vtkSetClampMacro(LayersPerPass, int, 1, 4096);
   vtkGetMacro(LayersPerPass, int);
@@ -573,7 +575,8 @@ protected:
   double SampleDistanceLastRender = 0;
   double ImageSampleDistanceLastRender = 1;
   std::unique_ptr<vdls::ReductionModel> Timing; ///< frame times, for the interactive reduction
-  int LayersPerPass = 128;
+  static constexpr int DefaultLayersPerPass = 128;
+  int LayersPerPass = DefaultLayersPerPass;
   int VectorMode = DISABLED;
   int VectorComponent = 0;
   int TraversalOrder = FRONT_TO_BACK;

@@ -18,7 +18,8 @@
 // VDLS_BRICKS: composite rays skip the empty min-max bricks they cross (additive ones the
 // transparent bricks: they add nothing).
 // VDLS_EXTREMES: maximum (minimum) intensity rays skip the bricks whose largest (smallest)
-// value cannot beat the ray's extreme so far, and stop at the data's extreme.
+// value cannot beat the ray's extreme so far, and stop at the data's extreme; a coarse pass
+// over the segment's samples (every VDLS_COARSE_STRIDE-th) gives that extreme a head start.
 // VDLS_ATLAS: composite rays read value and gradient of the visible bricks from one atlas
 // (vdlsGradientAtlas.h), through a page per brick; empty pages are skipped as VDLS_BRICKS.
 // VDLS_ATLAS_PACKED: its values and gradients are levels on per-brick scales (Byte8,
@@ -1000,6 +1001,34 @@ vec4 extremeSegment(Ray ray, inout float evaluated, inout float pickLayer)
   Value extreme = Value(-VDLS_NO_VALUE);
 #else
   Value extreme = Value(VDLS_NO_VALUE);
+#endif
+#if VDLS_EXTREMES && !VDLS_RECORD
+  // A coarse bound first: every VDLS_COARSE_STRIDE-th sample of the segment. Its extreme is
+  // one of the segment's samples, so the skipping below may start from it (exact: the bricks
+  // it makes hopeless cannot beat it, and it is the answer when none beats it). On llvmpipe
+  // neighbouring rays run in lockstep: a ray that starts with its extreme nearly known skips
+  // at once, and its neighbours with it (one segment per ray, the mapper draws these modes so).
+  // (Not while recording: the first sample that reaches the extreme is the one picked.)
+  for (int k = ray.first + VDLS_COARSE_STRIDE / 2; k < ray.end; k += VDLS_COARSE_STRIDE)
+  {
+    vec3 p = ray.entry + float(k) * ray.dv;
+    Value v = sampleValue(p);
+    evaluated += 1.0;
+    if (invalid(v) || cropped(p))
+    {
+      continue;
+    }
+#if VDLS_BLEND == VDLS_BLEND_MAXIMUM
+    extreme = max(extreme, v);
+    if (extreme >= u_globalExtreme)
+#else
+    extreme = min(extreme, v);
+    if (extreme <= u_globalExtreme)
+#endif
+    {
+      return vec4(extreme); // nothing can beat the data's extreme
+    }
+  }
 #endif
 #if VDLS_EXTREMES
   int nextBrick = ray.first; // the layer of the first sample past the current brick
