@@ -144,3 +144,28 @@ blank = t.to_numpy(t.capture(win))
 if mapper.GetNumberOfSamplesLastRender() != 0 or abs(blank - blank[0, 0]).max() > 0:
     t.fail("an all-transparent transfer function drew something")
 print("TestVDLSAccelerations passed")
+
+# Maximum and minimum intensity: the bricks' extremes with the coarse bound draw the picture
+# of every sample, with fewer samples, in one pass per ray; LayersPerPass warns there.
+for blend in ("maximum", "minimum"):
+    shots = {}
+    for name, settings in (("on", {}), ("off", {"BrickSkipping": False}),
+                           ("layers", {"LayersPerPass": 32})):
+        mapper = vdls.vtkVDLSVolumeMapper()
+        for key, value in settings.items():
+            getattr(mapper, "Set" + key)(value)
+        messages = t.collect_messages(mapper, "WarningEvent")
+        win, _, _ = scenes.make_scene(mapper, image, blend, size=160, shade=False)
+        shots[name] = (t.capture(win), mapper, messages["WarningEvent"])
+    (on, onm, onw), (off, om, _), (layers, lm, lw) = shots["on"], shots["off"], shots["layers"]
+    q, ql = t.psnr(on, off), t.psnr(on, layers)
+    print("%s: bricks off %.1f dB from on, samples %d vs %d; LayersPerPass 32 %.1f dB, %d pass(es)"
+          % (blend, q, onm.GetNumberOfSamplesLastRender(), om.GetNumberOfSamplesLastRender(), ql,
+             lm.GetNumberOfPassesLastRender()))
+    if q < TOLERANCE_DB or ql < TOLERANCE_DB:
+        t.fail("%s: the extremes change the image: %.1f, %.1f dB" % (blend, q, ql))
+    if onm.GetNumberOfSamplesLastRender() >= om.GetNumberOfSamplesLastRender():
+        t.fail("%s: the extremes save no samples" % blend)
+    if lm.GetNumberOfPassesLastRender() != 1 or onw or not any("LayersPerPass" in m for m in lw):
+        t.fail("%s: LayersPerPass: %d passes, warnings %s / %s" % (
+            blend, lm.GetNumberOfPassesLastRender(), onw, lw))
