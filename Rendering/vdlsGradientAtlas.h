@@ -18,7 +18,9 @@
  *   RGBA32F, 16 bytes a texel, exact.
  * - Half16 (8-bit data): byte units, which half floats hold exactly (values 0..255,
  *   gradients -127.5..127.5 in halves), RGBA16F, 8 bytes a texel, exact.
- * - Byte8 (8-bit data, compact): RGBA8, 4 bytes a texel: the value and each gradient
+ * - Byte8 (compact, 4 bytes a texel; no longer chosen by the mapper: a brick's small
+ *   gradients beside steep ones quantise to zero, dark rims where values saturate, 15 dB
+ *   lost on clipped blobs): RGBA8: the value and each gradient
  *   component as a byte on a scale of its brick's own: the value from the brick's smallest
  *   to its largest value, each gradient component over the brick's range of it with zero on
  *   a step (so that flat regions keep no normal), component = (level - z) s. The full range
@@ -208,9 +210,9 @@ struct GradientAtlas
 
   /**
    * Plan() and every layer into Main and Values, from `values` (dims[0] x dims[1] x dims[2],
-   * x fastest: the bytes of 8-bit data, or floats in texture units): when `compact` Byte8 for
-   * bytes and Short10 otherwise, else (and when a NaN forbids quantising) Half16 for bytes and
-   * Float32 otherwise. False when the visible bricks do not fit.
+   * x fastest: the bytes of 8-bit data, or floats in texture units): when `compact` Short10
+   * (as the mapper), else (and when a NaN forbids quantising) Half16 for bytes and Float32
+   * otherwise. False when the visible bricks do not fit.
    */
   template <typename T>
   bool Build(const T* values, const int dims[3], int brickSize,
@@ -341,7 +343,7 @@ bool GradientAtlas::BuildFrom(Get value, bool bytes, const int dims[3], int bric
   const std::vector<unsigned char>& occupancy, int maxSize, bool compact)
 {
   const Encoding exact = bytes ? Half16 : Float32;
-  Encoding format = compact ? (bytes ? Byte8 : Short10) : exact;
+  Encoding format = compact ? Short10 : exact;
   const float unit = bytes ? 1.0f / 255.0f : 1.0f;
   for (;;)
   {

@@ -119,7 +119,12 @@ bool vtkVDLSGradientAtlasTexture::Update(vtkOpenGLRenderWindow* context, vtkData
   }
   const bool bytes = scalars->GetDataTypeSize() == 1;
   const auto exact = bytes ? vdls::GradientAtlas::Half16 : vdls::GradientAtlas::Float32;
-  const auto quantised = bytes ? vdls::GradientAtlas::Byte8 : vdls::GradientAtlas::Short10;
+  // Compact: 16-bit values and 10-bit gradients on per-brick scales for every type. Bytes
+  // for 8-bit data (Byte8, 4 B a texel) quantise the small gradients of a brick that also
+  // holds steep ones to zero or to a few levels: dark rims where a value saturates
+  // (clipped blobs: 40.6 dB from the float64 reference, 55.3 with 10-bit gradients, the
+  // exact atlas's).
+  const auto quantised = vdls::GradientAtlas::Short10;
   int built = this->Build(context, scalars, dims, valueToData, brickSize, occupancy,
     compact ? quantised : exact, maxBytes, error);
   if (built == 2)

@@ -6,8 +6,8 @@
  *          plain volume, one filtered read per sample instead of seven.
  *
  * Two or three textures: the pages (RGBA32F, one texel per brick, two when compact: atlas
- * slot or empty, value and gradient scales) and the atlas (compact: RGBA8 for 8-bit data;
- * for other data RGB10_A2 gradients and an R16 value texture beside them; exact: RGBA16F for
+ * slot or empty, value and gradient scales) and the atlas (compact: RGB10_A2 gradients and
+ * an R16 value texture beside them, for every type; exact: RGBA16F for
  * 8-bit data, RGBA32F for the others), uploaded one layer of slots at a time (the host holds
  * one layer). Rebuilt when the data,
  * the brick size or the visible bricks change, i.e. on transfer-function edits that change

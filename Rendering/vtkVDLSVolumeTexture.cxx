@@ -135,6 +135,20 @@ bool UploadSlabs(vtkTextureObject* t, const int dims[3], const int box[6], int c
   return true;
 }
 
+// A converter for UploadSlabs: values [b, e) of `s` shifted by `shift` (signed to unsigned,
+// or 0: a copy).
+template <typename Out, typename In>
+auto Shifted(const In* s, Out shift)
+{
+  return [s, shift](size_t b, size_t e, Out* out)
+  {
+    for (size_t i = b; i < e; ++i)
+    {
+      out[i - b] = static_cast<Out>(s[i] + shift);
+    }
+  };
+}
+
 // GL formats of 1..4 components.
 const GLenum Formats[4] = { GL_RED, GL_RG, GL_RGB, GL_RGBA };
 const GLenum Bytes[4] = { GL_R8, GL_RG8, GL_RGB8, GL_RGBA8 };
@@ -226,14 +240,7 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
       ok = !upload ||
         (isSigned || partial
             ? UploadSlabs<unsigned char>(t, dims, b.data(), comps, VTK_UNSIGNED_CHAR, format,
-                GL_UNSIGNED_BYTE,
-                [s, shift](size_t b0, size_t e, unsigned char* out)
-                {
-                  for (size_t i = b0; i < e; ++i)
-                  {
-                    out[i - b0] = static_cast<unsigned char>(s[i] + shift);
-                  }
-                })
+                GL_UNSIGNED_BYTE, Shifted(s, shift))
             : t->Create3DFromRaw(dims[0], dims[1], dims[2], comps, VTK_UNSIGNED_CHAR, raw));
       valueToData[0] = 255.0;
       valueToData[1] = isSigned ? -128.0 : 0.0;
@@ -250,14 +257,7 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
       ok = !upload ||
         (type == VTK_SHORT || partial
             ? UploadSlabs<unsigned short>(t, dims, b.data(), comps, VTK_UNSIGNED_SHORT, format,
-                GL_UNSIGNED_SHORT,
-                [s, shift](size_t b0, size_t e, unsigned short* out)
-                {
-                  for (size_t i = b0; i < e; ++i)
-                  {
-                    out[i - b0] = static_cast<unsigned short>(s[i] + shift);
-                  }
-                })
+                GL_UNSIGNED_SHORT, Shifted(s, shift))
             : t->Create3DFromRaw(dims[0], dims[1], dims[2], comps, VTK_UNSIGNED_SHORT, raw));
       valueToData[0] = 65535.0;
       valueToData[1] = type == VTK_SHORT ? -32768.0 : 0.0;

@@ -191,6 +191,39 @@ def make_mapper(kind, vtk, vdls):
     raise ValueError(kind)
 
 
+def offscreen_window(vtk):
+    """A renderer in a SIZE x SIZE offscreen window (single-sampled), rendered once so that
+    its GL context exists before anything is timed."""
+    renderer = vtk.vtkRenderer()
+    renderer.SetBackground(0.1, 0.1, 0.15)
+    window = vtk.vtkRenderWindow()
+    window.SetOffScreenRendering(1)
+    window.SetSize(SIZE, SIZE)
+    window.SetMultiSamples(0)
+    window.AddRenderer(renderer)
+    window.Render()
+    return window, renderer
+
+
+def first_frame(window, renderer, mapper, volume, image, zoom=1.2):
+    """Seconds from mapper.SetInputData(image) to the first picture, at the benchmarks'
+    camera (azimuth 35, elevation 25, `zoom`); the camera is left in the renderer."""
+    t0 = time.perf_counter()
+    mapper.SetInputData(image)
+    volume.SetMapper(mapper)
+    renderer.AddVolume(volume)
+    renderer.ResetCamera()
+    cam = renderer.GetActiveCamera()
+    cam.Azimuth(35)
+    cam.Elevation(25)
+    cam.OrthogonalizeViewUp()
+    cam.Zoom(zoom)
+    renderer.ResetCameraClippingRange()
+    window.Render()
+    window.WaitForCompletion()
+    return time.perf_counter() - t0
+
+
 def worker(args):
     import vtk
     import vdls
@@ -221,14 +254,7 @@ def worker(args):
 
     # The window and its context first (not part of the first frame).
     prop = scenes.make_property(image, "composite", shade=True)
-    renderer = vtk.vtkRenderer()
-    renderer.SetBackground(0.1, 0.1, 0.15)
-    window = vtk.vtkRenderWindow()
-    window.SetOffScreenRendering(1)
-    window.SetSize(SIZE, SIZE)
-    window.SetMultiSamples(0)
-    window.AddRenderer(renderer)
-    window.Render()
+    window, renderer = offscreen_window(vtk)
     rss_before = rss_now()
     result["rss_before_bytes"] = rss_before
     result["peak_rss_source"] = "VmHWM"
@@ -236,20 +262,8 @@ def worker(args):
     mapper = make_mapper(kind, vtk, vdls)
     volume = vtk.vtkVolume()
     volume.SetProperty(prop)
-    t0 = time.perf_counter()
-    mapper.SetInputData(image)
-    volume.SetMapper(mapper)
-    renderer.AddVolume(volume)
-    renderer.ResetCamera()
+    result["first_frame_s"] = first_frame(window, renderer, mapper, volume, image)
     cam = renderer.GetActiveCamera()
-    cam.Azimuth(35)
-    cam.Elevation(25)
-    cam.OrthogonalizeViewUp()
-    cam.Zoom(1.2)
-    renderer.ResetCameraClippingRange()
-    window.Render()
-    window.WaitForCompletion()
-    result["first_frame_s"] = time.perf_counter() - t0
     base = vtk.vtkCamera()
     base.DeepCopy(cam)
     if hasattr(mapper, "GetVolumeTextureBytes"):
@@ -333,32 +347,14 @@ def long_worker(kind, args):
             json.dump(result, f)
 
     image = phantoms.helix(*LONG_DIMS[:2])
-    renderer = vtk.vtkRenderer()
-    renderer.SetBackground(0.1, 0.1, 0.15)
-    window = vtk.vtkRenderWindow()
-    window.SetOffScreenRendering(1)
-    window.SetSize(SIZE, SIZE)
-    window.SetMultiSamples(0)
-    window.AddRenderer(renderer)
-    window.Render()
+    window, renderer = offscreen_window(vtk)
     mapper = make_mapper(kind, vtk, vdls)
     errors = []
     mapper.AddObserver("ErrorEvent", lambda o, e: errors.append(e))
     volume = vtk.vtkVolume()
     volume.SetProperty(scenes.make_property(image, "composite", shade=True))
-    t0 = time.perf_counter()
-    mapper.SetInputData(image)
-    volume.SetMapper(mapper)
-    renderer.AddVolume(volume)
-    renderer.ResetCamera()
+    result["first_frame_s"] = first_frame(window, renderer, mapper, volume, image, zoom=1.0)
     cam = renderer.GetActiveCamera()
-    cam.Azimuth(35)
-    cam.Elevation(25)
-    cam.OrthogonalizeViewUp()
-    renderer.ResetCameraClippingRange()
-    window.Render()
-    window.WaitForCompletion()
-    result["first_frame_s"] = time.perf_counter() - t0
     picture = np.asarray(pictures.grab(window, render=False), dtype=np.float64)
     background = np.array([0.1, 0.1, 0.15]) * 255.0
     drawn = float(np.abs(picture - background).max()) > 8.0

@@ -56,12 +56,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.append(os.path.join(HERE, "..", "Python"))
 sys.path.append(HERE)
 
-from BenchScale import cached_volume, load_volume, log  # noqa: E402  (the same phantom)
+from BenchScale import (SIZE, cached_volume, first_frame, load_volume,  # noqa: E402
+                        log, offscreen_window)  # the same phantom, window and first frame
 
 MAPPERS = ("vdls", "vdls-fixed", "vdls-base", "vtk-gpu")
 LABELS = {"vdls": "VDLS", "vdls-fixed": "VDLS, TimeSeriesAdaptive off",
           "vdls-base": "VDLS, --baseline build", "vtk-gpu": "vtkGPU"}
-SIZE = 512
 
 
 def worker(args):
@@ -84,14 +84,7 @@ def worker(args):
     image.GetPointData().SetScalars(arrays[0])
 
     prop = scenes.make_property(image, "composite", shade=True)
-    renderer = vtk.vtkRenderer()
-    renderer.SetBackground(0.1, 0.1, 0.15)
-    window = vtk.vtkRenderWindow()
-    window.SetOffScreenRendering(1)
-    window.SetSize(SIZE, SIZE)
-    window.SetMultiSamples(0)
-    window.AddRenderer(renderer)
-    window.Render()
+    window, renderer = offscreen_window(vtk)
     if kind.startswith("vdls"):
         mapper = vdls.vtkVDLSVolumeMapper()
         if kind == "vdls-fixed":
@@ -108,20 +101,7 @@ def worker(args):
         window.WaitForCompletion()
         return time.perf_counter() - t
 
-    t0 = time.perf_counter()
-    mapper.SetInputData(image)
-    volume.SetMapper(mapper)
-    renderer.AddVolume(volume)
-    renderer.ResetCamera()
-    cam = renderer.GetActiveCamera()
-    cam.Azimuth(35)
-    cam.Elevation(25)
-    cam.OrthogonalizeViewUp()
-    cam.Zoom(1.2)
-    renderer.ResetCameraClippingRange()
-    window.Render()
-    window.WaitForCompletion()
-    result["first_frame_s"] = time.perf_counter() - t0
+    result["first_frame_s"] = first_frame(window, renderer, mapper, volume, image)
 
     times, light = [], 0
     for s in range(1, args.steps):

@@ -69,8 +69,8 @@ for name, stat, extra in checks:
 # with float filtering weights, where llvmpipe filters the 8-bit volume with 8-bit weights,
 # so the images differ by more than rounding (47-48 dB on the CT phantom): each is held
 # against the float64 reference at the same sample distance, and the exact atlas must be
-# at least as close. Compact (the default: 4 bytes a stored voxel, gradients as bytes on a
-# per-brick scale) must stay within the 1 dB quality tolerance of gradients on the fly.
+# at least as close. Compact (the default: 6 bytes a stored voxel, 16-bit values and 10-bit
+# gradients on per-brick scales) must stay within the 1 dB quality tolerance of gradients on the fly.
 _, on_m, win_on, vol_on = render(**ATLAS)
 ren_on = win_on.GetRenderers().GetFirstRenderer()
 reference = np.round(R.render(ren_on, vol_on, on_m.GetSampleDistance(), placement="mapper"))

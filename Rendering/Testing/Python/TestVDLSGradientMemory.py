@@ -2,9 +2,9 @@
 """Shaded volumes within VTK's bytes of texture per voxel + 1 for every scalar type, and the
 compact gradient atlas as accurate as gradients on the fly against the float64 reference.
 
-The compact atlas quantises value and gradient on scales of each brick's own: bytes (RGBA8)
-for 8-bit data, 16-bit values and 10-bit gradients (R16 + RGB10_A2) for 16-bit and float
-data. Held against the float64 reference at the same sample distance, as the 8-bit atlas is
+The compact atlas quantises value and gradient on scales of each brick's own: 16-bit values
+and 10-bit gradients (R16 + RGB10_A2) for every type (bytes for 8-bit data lost up to 15 dB
+where values saturate, the saturated blobs below). Held against the float64 reference at the same sample distance, as the 8-bit atlas is
 in TestVDLSAccelerations: the compact atlas within 1 dB of gradients on the fly, the exact
 one at least as close. By default the atlas is used only within
 MaximumExtraVolumeBytesPerVoxel (1) above the plain texture; otherwise gradients go on the
@@ -29,6 +29,10 @@ VOLUMES = {  # name: (array, VTK's bytes per voxel)
               .astype(np.int16), 2),
     "uint16": (np.clip(base * 200 + rng.normal(0, 40, base.shape), 0, 65535).astype(np.uint16), 2),
     "float32": ((base / 255.0 * 3.7 + 0.01 * rng.normal(0, 1, base.shape)).astype(np.float32), 4),
+    # Blobs saturated at 255 (plateaus inside steep halos): a brick's gradients from steep to
+    # tiny, which 8-bit gradients on the brick's scale drew as dark rims (40.6 dB on the
+    # benchmark's blobs, 55.3 with 10-bit gradients).
+    "uint8 saturated blobs": (phantoms.blobs_array(N, count=6, seed=4), 1),
 }
 UNLIMITED = 1e30
 
