@@ -577,13 +577,19 @@ namespace
 // entries [lo, hi] reaches (linear filtering reads one neighbour each side).
 bool AnyCounted(const std::vector<int>& prefix, const double range[2], double lo, double hi)
 {
+  // The entries that a linear lookup of a value in [lo, hi] reads: x = entry coordinate
+  // (entry centres on integers), from floor(x_lo) to ceil(x_hi), clamped to the table (a
+  // value at or beyond an end entry's centre reads that entry alone). A margin of 1/64 of an
+  // entry on each side absorbs the float rounding of the shader's table coordinate and
+  // filtering weights (8-bit on llvmpipe: a weight under 1/512 rounds to 0, never the
+  // reverse). With a whole entry of margin (as before), a brick of the lowest value alone,
+  // air in a CT, read the next entry's opacity and counted as visible.
   const int w = static_cast<int>(prefix.size()) - 1;
-  auto entry = [&](double v)
-  {
-    const double x = (v - range[0]) / (range[1] - range[0]) * w - 0.5;
-    return static_cast<int>(std::max(0.0, std::min<double>(w - 1, std::floor(x))));
-  };
-  const int e0 = std::max(0, entry(lo) - 1), e1 = std::min(w - 1, entry(hi) + 1);
+  const double margin = 1.0 / 64.0;
+  auto coordinate = [&](double v) { return (v - range[0]) / (range[1] - range[0]) * w - 0.5; };
+  const double x0 = std::floor(coordinate(lo) - margin), x1 = std::ceil(coordinate(hi) + margin);
+  const int e0 = static_cast<int>(std::max(0.0, std::min<double>(w - 1, x0)));
+  const int e1 = static_cast<int>(std::max(0.0, std::min<double>(w - 1, x1)));
   return prefix[e1 + 1] - prefix[e0] > 0;
 }
 }

@@ -87,8 +87,12 @@ std::string MakeDefines(const vtkVDLSLayerPass::Settings& s)
 {
   const bool pick = s.PickMode != vtkVDLSLayerPass::PICK_NONE;
   std::ostringstream d;
-  d << Constants() << "#define VDLS_BLEND " << s.BlendMode << "\n"
-    << "#define VDLS_BACK_TO_FRONT " << (s.BackToFront ? 1 : 0) << "\n"
+  d << Constants() << "#define VDLS_BLEND " << s.BlendMode
+    << "\n"
+    // (Back to front orders composite only: the other blends sum or take extremes, their
+    // loops and brick skips run front to back whatever the setting.)
+    << "#define VDLS_BACK_TO_FRONT "
+    << (s.BackToFront && s.BlendMode == vtkVDLSLayerPass::COMPOSITE ? 1 : 0) << "\n"
     << "#define VDLS_SHADE " << (s.Shade ? 1 : 0) << "\n"
     << "#define VDLS_GRADIENT_OPACITY " << (s.GradientOpacity ? 1 : 0) << "\n"
     << "#define VDLS_PLAIN_MEAN " << (s.PlainMean ? 1 : 0) << "\n"

@@ -1672,8 +1672,19 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
     s.Extremes = this->UpdateExtremes(f, s.GlobalExtreme);
     s.BrickSize = static_cast<float>(this->BrickSize);
   }
-  const bool additiveBricks = blend == vtkVDLSLayerPass::ADDITIVE && f.Components == 1 &&
-    !f.Clip.NeedsRegionTest && f.MaskMode == vtkVDLSLayerPass::MASK_NONE;
+  // Average (VTK's: opacity x value over the samples in AverageIPScalarRange) too, when that
+  // range holds every value, so that a transparent brick's samples each add 0 and count 1;
+  // not the plain mean, which adds the transparent samples' values.
+  // (The range is tested on the data values as the shader sees them: VTK's integer scaling.)
+  const double* dataRange = this->Volume->GetDataRange(0);
+  const std::array<double, 2> scaled = OrderedRange(std::array<double, 2>{
+    { dataRange[0] * f.ValueScale[0] + f.ValueScale[1],
+      dataRange[1] * f.ValueScale[0] +
+        f.ValueScale[1] } }.data());
+  const bool averageCounts = blend == vtkVDLSLayerPass::AVERAGE && !this->PlainMean &&
+    this->AverageIPScalarRange[0] <= scaled[0] && this->AverageIPScalarRange[1] >= scaled[1];
+  const bool additiveBricks = (blend == vtkVDLSLayerPass::ADDITIVE || averageCounts) &&
+    f.Components == 1 && !f.Clip.NeedsRegionTest && f.MaskMode == vtkVDLSLayerPass::MASK_NONE;
   if (this->BrickSkipping && (blend == vtkVDLSLayerPass::COMPOSITE || additiveBricks) &&
     !f.CellData)
   {

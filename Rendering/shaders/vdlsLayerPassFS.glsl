@@ -1140,14 +1140,21 @@ vec4 sumSegment(Ray ray, inout float evaluated, inout float pickLayer)
   {
     vec3 p = ray.entry + float(k) * ray.dv;
 #if VDLS_BRICKS
-    // Additive: a transparent brick adds nothing (its samples still count as met).
+    // Additive and average: a transparent brick adds nothing (its samples still count).
     vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
     if (brick != occupied)
     {
       if (texelFetch(u_occupancy, ivec3(brick), 0).r < 0.5)
       {
+        int skip = layersToLeave(p, ray.dv, brick);
+#if VDLS_BLEND == VDLS_BLEND_AVERAGE
+        // Average: each sample of a transparent brick adds 0 and counts 1 (the mapper skips
+        // bricks only where every value lies in AverageIPScalarRange).
+        sum.g += float(min(k + skip + 1, ray.end) - k);
+#else
         sum.g += 1.0;
-        k += layersToLeave(p, ray.dv, brick);
+#endif
+        k += skip;
         continue;
       }
       occupied = brick;

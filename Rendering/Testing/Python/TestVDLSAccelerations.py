@@ -172,3 +172,33 @@ for blend in ("maximum", "minimum"):
     if lm.GetNumberOfPassesLastRender() != 1 or onw or not any("LayersPerPass" in m for m in lw):
         t.fail("%s: LayersPerPass: %d passes, warnings %s / %s" % (
             blend, lm.GetNumberOfPassesLastRender(), onw, lw))
+
+# Additive and average: a brick whose values are all transparent is skipped, exactly (its
+# samples add nothing; average counts them, when AverageIPScalarRange holds every value);
+# back-to-front traversal draws the same picture (it orders composite only). A narrower
+# AverageIPScalarRange or the plain mean (which adds the transparent samples' values) skip
+# nothing. (The CT phantom's air is its lowest value, transparent: air bricks.)
+lo, hi = image.GetPointData().GetScalars().GetRange()
+for blend, extra, skips in (("additive", {}, True), ("average", {}, True),
+                            ("average", {"AverageIPScalarRange": (lo + 10.0, hi)}, False),
+                            ("average", {"PlainMean": True}, False)):
+    shots = {}
+    for name, settings in (("on", {}), ("off", {"BrickSkipping": False}),
+                           ("back to front", {"TraversalOrder": 1})):
+        mapper = vdls.vtkVDLSVolumeMapper()
+        for key, value in dict(extra, **settings).items():
+            getattr(mapper, "Set" + key)(*(value if isinstance(value, tuple) else (value,)))
+        win, _, _ = scenes.make_scene(mapper, image, blend, size=160, shade=False)
+        shots[name] = (t.capture(win), mapper.GetNumberOfSamplesLastRender())
+    (on, son), (off, soff), (btf, sbtf) = shots["on"], shots["off"], shots["back to front"]
+    q, qb = t.psnr(on, off), t.psnr(on, btf)
+    label = blend + (" " + ", ".join(extra) if extra else "")
+    print("%s: bricks off %.1f dB from on, samples %d vs %d; back to front %.1f dB"
+          % (label, q, son, soff, qb))
+    if q < TOLERANCE_DB or qb < TOLERANCE_DB:
+        t.fail("%s: brick skipping or the traversal order changes the image: %.1f, %.1f dB"
+               % (label, q, qb))
+    if (son < soff) != skips:
+        t.fail("%s: brick skipping should %s samples: %d vs %d"
+               % (label, "save" if skips else "not save", son, soff))
+print("additive and average brick skipping passed")
