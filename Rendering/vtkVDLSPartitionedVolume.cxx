@@ -101,9 +101,6 @@ double vtkVDLSPartitionedVolume::ContextTextureMemory()
   {
     glGetIntegerv(GL_TEXTURE_FREE_MEMORY_ATI, kb);
   }
-  while (glGetError() != GL_NO_ERROR)
-  {
-  }
   return 1024.0 * std::max(0, kb[0]);
 }
 

@@ -229,6 +229,7 @@ struct vtkVDLSVolumeMapper::Frame
   vtkVDLSImageTarget* ResolveTarget = nullptr; ///< resolve here instead of the framebuffer
   bool PlaybackLight = false; ///< a playback's step, not still yet: no homo-region pass
   int HullKind = 0;           ///< HULL_NONE, HULL_BRICKS or HULL_REGIONS
+  int VolumeFilter = 0;       ///< the volume textures' filter (the property's interpolation)
 };
 
 
@@ -1782,21 +1783,23 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
     s.PreIntegratedMap[0] = static_cast<float>((n - 1.0) / n);
     s.PreIntegratedMap[1] = static_cast<float>(0.5 / n);
   }
-  const int filter = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION
+  f.VolumeFilter = prop->GetInterpolationType() == VTK_LINEAR_INTERPOLATION
     ? vtkTextureObject::Linear
     : vtkTextureObject::Nearest;
   for (vtkTextureObject* t : { s.Volume, s.Atlas, s.AtlasValues, s.YAxis })
   {
     if (t)
     {
-      t->SetMinificationFilter(filter);
-      t->SetMagnificationFilter(filter);
+      t->SetMinificationFilter(f.VolumeFilter);
+      t->SetMagnificationFilter(f.VolumeFilter);
     }
   }
+  // One texel per point, or per cell (a cell spans one index unit).
+  int texels[3];
+  vtkVDLSVolumeTexture::TexelDims(f.Dims, f.CellData, texels);
   for (int a = 0; a < 3; ++a)
   {
-    // One texel per point, or per cell (a cell spans one index unit).
-    s.InvDims[a] = static_cast<float>(1.0 / (f.CellData ? std::max(f.Dims[a] - 1, 1) : f.Dims[a]));
+    s.InvDims[a] = static_cast<float>(1.0 / texels[a]);
   }
   // Texture value -> data value -> table coordinate (the normalised value, as VTK).
   // Per component: over the range of the row it is classified by (RGBA's colours over
@@ -1829,10 +1832,7 @@ bool vtkVDLSVolumeMapper::SetUpVolumeTexture(Frame& f)
 {
   vtkVDLSLayerPass::Settings& s = f.Settings;
   int dims[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    dims[a] = f.CellData ? std::max(f.Dims[a] - 1, 1) : f.Dims[a];
-  }
+  vtkVDLSVolumeTexture::TexelDims(f.Dims, f.CellData, dims);
   const int contextSize = vtkTextureObject::GetMaximumTextureSize3D(f.Context);
   int maxSize = contextSize > 0 ? contextSize : VTK_INT_MAX;
   if (this->MaximumTextureSize > 0)
@@ -2272,9 +2272,6 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
         "partition records its own first visible sample, and the last one drawn wins.");
     }
   }
-  const int filter = f.Property->GetInterpolationType() == VTK_LINEAR_INTERPOLATION
-    ? vtkTextureObject::Linear
-    : vtkTextureObject::Nearest;
   for (int part : order)
   {
     if (part >= 0)
@@ -2287,8 +2284,8 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
         vdlsErrorOnce("Cannot render partition " << part << ": " << error << ".");
         return;
       }
-      t->SetMinificationFilter(filter);
-      t->SetMagnificationFilter(filter);
+      t->SetMinificationFilter(f.VolumeFilter); // as the one texture's (SetUpAccelerations)
+      t->SetMagnificationFilter(f.VolumeFilter);
       const vdls::Partition& pt = this->Partitions->GetPartition(part);
       const std::array<int, 3> size = pt.TextureDims();
       float inv[3], origin[3], lo[3], hi[3];
@@ -2335,10 +2332,12 @@ void vtkVDLSVolumeMapper::DrawLayerPasses(Frame& f)
         this->NumberOfRayFragmentsLastRender +=
           static_cast<double>(rects[r + 2] - rects[r]) * (rects[r + 3] - rects[r + 1]);
       }
-      for (float c : live)
+      if (part == order.front()) // every partition's passes hold the same layers: once
       {
-        scheduled += part == order.front() ? std::min<double>(lpp, std::max<double>(0.0, c - first))
-                                           : 0.0; // counted once
+        for (float c : live)
+        {
+          scheduled += std::min<double>(lpp, std::max<double>(0.0, c - first));
+        }
       }
       this->Layers->DrawLayers(
         first, lpp, rects.data(), static_cast<int>(rects.size() / 4), this->RaySetup);

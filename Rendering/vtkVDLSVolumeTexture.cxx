@@ -159,15 +159,9 @@ const GLenum Floats[4] = { GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F };
 bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* image,
   vtkDataArray* scalars, std::string& error, bool upload, bool cells, const int* box)
 {
-  int dims[3];
-  image->GetDimensions(dims);
-  if (cells)
-  {
-    for (int& d : dims)
-    {
-      d = std::max(d - 1, 1); // one texel per cell
-    }
-  }
+  int points[3], dims[3];
+  image->GetDimensions(points);
+  TexelDims(points, cells, dims);
   const std::array<int, 6> whole = { { 0, 0, 0, dims[0], dims[1], dims[2] } };
   std::array<int, 6> b = whole;
   if (box)
@@ -189,6 +183,11 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
     }
   }
   const bool partial = b != whole;
+  // The ranges (and value mapping) of this array's version are known when only the box
+  // changed: partitions, each uploaded in turn, read the whole array once, not once each.
+  const bool rangesKnown = this->UploadedArray == scalars &&
+    this->UploadedArrayMTime == scalars->GetMTime() && this->UploadedCells == cells &&
+    this->NumberOfComponents == scalars->GetNumberOfComponents();
   const int size[3] = { b[3] - b[0], b[4] - b[1], b[5] - b[2] };
   const int comps = scalars->GetNumberOfComponents();
   if (comps < 1 || comps > 4)
@@ -266,7 +265,7 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
     }
     default:
     {
-      for (int c = 0; c < comps; ++c)
+      for (int c = 0; c < comps && !rangesKnown; ++c)
       {
         switch (type)
         {
@@ -303,7 +302,7 @@ bool vtkVDLSVolumeTexture::Update(vtkOpenGLRenderWindow* context, vtkImageData* 
     this->TextureBytes = 0;
     return false;
   }
-  if (this->TextureBytes < 4 * values)
+  if (this->TextureBytes < 4 * values && !rangesKnown)
   {
     for (int c = 0; c < comps; ++c)
     {

@@ -79,6 +79,15 @@ public:
                             : std::numeric_limits<float>::quiet_NaN();
   }
 
+  /** Texels per axis of a volume of `points` points: one per point, or per cell. */
+  static void TexelDims(const int points[3], bool cells, int texels[3])
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      texels[a] = cells && points[a] > 1 ? points[a] - 1 : points[a];
+    }
+  }
+
   /** Bytes per value of the texture for data of VTK type `type`: 1, 2 or 4. */
   static int BytesPerValue(int type)
   {

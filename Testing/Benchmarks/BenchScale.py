@@ -224,6 +224,23 @@ def first_frame(window, renderer, mapper, volume, image, zoom=1.2):
     return time.perf_counter() - t0
 
 
+def orbit_fps(vtk, window, renderer, base, frames, budget):
+    """(fps, frames drawn) over `frames` frames of an orbit around `base`, fewer (at least 2)
+    once they have taken `budget` seconds."""
+    from BenchMappers import timed_render
+    times = []
+    t_start = time.perf_counter()
+    for f in range(1, frames + 1):
+        c = vtk.vtkCamera()
+        c.DeepCopy(base)
+        c.Azimuth(360.0 * f / (frames + 1))
+        c.OrthogonalizeViewUp()
+        times.append(timed_render(window, renderer, c))
+        if len(times) >= 2 and time.perf_counter() - t_start > budget:
+            break
+    return len(times) / sum(times), len(times)
+
+
 def worker(args):
     import vtk
     import vdls
@@ -276,19 +293,8 @@ def worker(args):
         return 0
 
     # Orbit.
-    times = []
-    frames = args.frames
-    t_start = time.perf_counter()
-    for f in range(1, frames + 1):
-        c = vtk.vtkCamera()
-        c.DeepCopy(base)
-        c.Azimuth(360.0 * f / (frames + 1))
-        c.OrthogonalizeViewUp()
-        times.append(timed_render(window, renderer, c))
-        if len(times) >= 2 and time.perf_counter() - t_start > args.fps_budget:
-            break
-    result["fps"] = len(times) / sum(times)
-    result["fps_frames"] = len(times)
+    result["fps"], result["fps_frames"] = orbit_fps(
+        vtk, window, renderer, base, args.frames, args.fps_budget)
     emit()
 
     # Transfer-function edit: the soft-tissue peak of the opacity doubles.
@@ -338,7 +344,6 @@ def long_worker(kind, args):
     import vdls
     import vdls_reference as R
     from vdls import phantoms, pictures, scenes
-    from BenchMappers import timed_render
 
     result = dict(mapper=kind, size="long", type="uint8", voxels=LONG_VOXELS)
 
@@ -374,14 +379,7 @@ def long_worker(kind, args):
         return 0
     base = vtk.vtkCamera()
     base.DeepCopy(cam)
-    times = []
-    for f in range(1, args.frames + 1):
-        c = vtk.vtkCamera()
-        c.DeepCopy(base)
-        c.Azimuth(360.0 * f / (args.frames + 1))
-        c.OrthogonalizeViewUp()
-        times.append(timed_render(window, renderer, c))
-    result["fps"] = len(times) / sum(times)
+    result["fps"] = orbit_fps(vtk, window, renderer, base, args.frames, args.fps_budget)[0]
     emit()
     window.Finalize()
     return 0
