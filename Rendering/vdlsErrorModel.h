@@ -14,7 +14,7 @@
  *   past the entry, k = 1 .. floor(L / d), each a full step;
  * - pre-integration at d, as the mapper integrates: the segment from sample k - 1 (the
  *   entry for k = 1) to sample k, and the tail from the last sample to the exit, the value
- *   linear along each, shaded with the mean of the end gradients.
+ *   linear along each, shaded with the gradient at its centroid (vdlsPreIntegration.h).
  *
  * The pixel is the ray's premultiplied colour over the background; the estimate is the
  * PSNR of the candidate's pixels against the converged ones over every ray (rays that miss
@@ -192,15 +192,11 @@ void ErrorModel::Integrate(
     this->Pixel(acc, pixel);
     return;
   }
-  // Segments [k - 1, k] and the tail [n, L]: the value linear between the ends, each end's
-  // gradient once, the segment shaded with their mean.
-  double front[3], frontGradient[3] = { 0, 0, 0 };
+  // Segments [k - 1, k] and the tail [n, L]: the value linear between the ends, shaded with
+  // the gradient at the segment's centroid (where its opacity is taken), as the mapper does.
+  double front[3];
   at(0.0, front);
   double frontValue = volume.Value(front);
-  if (this->Shade)
-  {
-    volume.Gradient(front, frontGradient);
-  }
   const double tail = std::max(0.0, ray.Length - n * step);
   for (int k = 1; k <= n + 1 && acc.Alpha < 0.999; ++k)
   {
@@ -209,22 +205,14 @@ void ErrorModel::Integrate(
     {
       break;
     }
-    double back[3], backGradient[3] = { 0, 0, 0 };
+    double back[3];
     at((k - 1) * step + length, back);
     const double backValue = volume.Value(back);
-    double g[3] = { 0, 0, 0 };
-    if (this->Shade)
-    {
-      volume.Gradient(back, backGradient);
-      for (int a = 0; a < 3; ++a)
-      {
-        g[a] = 0.5 * (frontGradient[a] + backGradient[a]);
-      }
-    }
     // The segment's table entry: its pieces composited front to back, then shaded as one.
     // As many pieces as table entries the value crosses (at least SubSegments), so that the
     // segment resolves the functions as the mapper's table does.
     Accumulator segment;
+    double moment = 0.0;
     const double entries = static_cast<double>(this->Rgba.size() / 4);
     const double span = this->Hi > this->Lo
       ? std::abs(backValue - frontValue) / (this->Hi - this->Lo) * entries
@@ -238,7 +226,9 @@ void ErrorModel::Integrate(
       this->Classify(v, rgba);
       if (rgba[3] > 0.0)
       {
+        const double before = segment.Alpha;
         segment.Under(rgba, this->Corrected(rgba[3], piece));
+        moment += (segment.Alpha - before) * (q + 0.5) / m;
       }
     }
     if (segment.Alpha > 0.0)
@@ -247,7 +237,13 @@ void ErrorModel::Integrate(
         segment.Rgb[2] / segment.Alpha };
       if (this->Shade)
       {
-        double shaded[3];
+        const double t = moment / segment.Alpha;
+        double p[3], g[3], shaded[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          p[a] = front[a] + t * (back[a] - front[a]);
+        }
+        volume.Gradient(p, g);
         this->ShadeColor(rgb, g, ray, shaded);
         rgb[0] = shaded[0];
         rgb[1] = shaded[1];
@@ -258,7 +254,6 @@ void ErrorModel::Integrate(
     for (int a = 0; a < 3; ++a)
     {
       front[a] = back[a];
-      frontGradient[a] = backGradient[a];
     }
     frontValue = backValue;
   }

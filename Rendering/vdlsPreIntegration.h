@@ -20,6 +20,13 @@
  * colour and extinction; on the diagonal (f = b) it is the point sample itself, equal to the
  * 1D table of opacity-corrected point classification. All in double; the result is float.
  *
+ * Beside each entry, its centroid: where along the segment (0: front, 1: back) its opacity
+ * is taken, the mean position weighted by each sub-cell's share of the segment's opacity
+ * (what it absorbs of the light that reaches it). A segment is shaded once, with the
+ * gradient there: where it crosses an opacity spike, not at its middle. On the diagonal the
+ * value is constant and the centroid that of exponential absorption, 1/x - 1/(e^x - 1) for
+ * x = -ln(1 - alpha) (1/2 for a transparent entry, 0 for an opaque one).
+ *
  * It does not read VTK's functions: the caller samples them (FunctionSamples()).
  */
 #ifndef vdlsPreIntegration_h
@@ -48,10 +55,15 @@ struct PreIntegration
   /**
    * The table: `rgba` holds FunctionSamples() non-premultiplied RGBA quadruples (in [0, 1])
    * at SamplePosition(k). Writes Entries x Entries premultiplied RGBA quadruples, row j
-   * (back value) by column i (front value): table[4 (j Entries + i) + c]. Returns false
-   * when the sizes do not fit.
+   * (back value) by column i (front value): table[4 (j Entries + i) + c], and when
+   * `centroid` is given, Entries x Entries centroids in the same order. Returns false when
+   * the sizes do not fit.
    */
-  bool Build(const std::vector<double>& rgba, std::vector<float>& table) const;
+  bool Build(const std::vector<double>& rgba, std::vector<float>& table,
+    std::vector<float>* centroid = nullptr) const;
+
+  /** The centroid of a constant segment of opacity `alpha` (see the file comment). */
+  static double ConstantCentroid(double alpha);
 
   /** The texture coordinate of normalised value t along an axis of the table (texel centres). */
   double TableCoordinate(double t) const { return (t * (Entries - 1) + 0.5) / Entries; }

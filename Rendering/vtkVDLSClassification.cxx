@@ -554,8 +554,8 @@ bool vtkVDLSClassification::BuildPreIntegrated(vtkOpenGLRenderWindow* context, c
       ? vdls::PiecewiseValue(opacity, std::min(opacityRange[1], std::max(opacityRange[0], v)))
       : 1.0;
   }
-  std::vector<float> table;
-  if (!pre.Build(rgba, table))
+  std::vector<float> table, centroids;
+  if (!pre.Build(rgba, table, &centroids))
   {
     this->Error = "cannot build the pre-integration table";
     return false;
@@ -563,7 +563,17 @@ bool vtkVDLSClassification::BuildPreIntegrated(vtkOpenGLRenderWindow* context, c
   this->PreIntegratedEntries = pre.Entries;
   this->PreIntegratedTable =
     vdls::MakeFloatTexture(context, pre.Entries, pre.Entries, 4, false, r.Linear, table.data());
-  if (!this->PreIntegratedTable)
+  // Where each segment is shaded (a quarter of the table's bytes, computed in the same
+  // loop; kept unshaded too, so that turning shading on needs no rebuild), times its
+  // opacity: interpolated as the table's opacity is, their ratio is the centroid of the
+  // opacity the lookup reads, not pulled towards the 1/2 of transparent neighbours.
+  for (size_t e = 0; e < centroids.size(); ++e)
+  {
+    centroids[e] *= table[4 * e + 3];
+  }
+  this->PreIntegratedCentroids =
+    vdls::MakeFloatTexture(context, pre.Entries, pre.Entries, 1, false, r.Linear, centroids.data());
+  if (!this->PreIntegratedTable || !this->PreIntegratedCentroids)
   {
     this->Error = "cannot create the pre-integration table (float textures)";
     return false;
@@ -630,9 +640,9 @@ double vtkVDLSClassification::MaxOpacity(int row, double v) const
 double vtkVDLSClassification::GetTextureBytes() const
 {
   double bytes = 0.0;
-  for (vtkTextureObject* t :
-    { this->ColorTable.Get(), this->GradientOpacityTable.Get(), this->LabelTable.Get(),
-      this->LabelGradientTable.Get(), this->Transfer2DTable.Get(), this->PreIntegratedTable.Get() })
+  for (vtkTextureObject* t : { this->ColorTable.Get(), this->GradientOpacityTable.Get(),
+         this->LabelTable.Get(), this->LabelGradientTable.Get(), this->Transfer2DTable.Get(),
+         this->PreIntegratedTable.Get(), this->PreIntegratedCentroids.Get() })
   {
     if (t)
     {
@@ -650,6 +660,7 @@ void vtkVDLSClassification::ReleaseGraphicsResources(vtkWindow* window)
   Release(this->LabelGradientTable, window);
   Release(this->Transfer2DTable, window);
   Release(this->PreIntegratedTable, window);
+  Release(this->PreIntegratedCentroids, window);
   this->BuiltContext = nullptr;
 }
 

@@ -100,6 +100,11 @@ public:
    * premultiplied, GetPreIntegratedEntries() texels along each axis over row 0's range.
    */
   vtkTextureObject* GetPreIntegrated() const { return this->PreIntegratedTable; }
+  /**
+   * Beside it, each segment's centroid (where along it, 0 front to 1 back, its opacity is
+   * taken, where shading and gradient opacity read its gradient) times its opacity (R32F).
+   */
+  vtkTextureObject* GetPreIntegratedCentroids() const { return this->PreIntegratedCentroids; }
   int GetPreIntegratedEntries() const { return this->PreIntegratedEntries; }
 
   /** Rows of the colour table. */
@@ -162,6 +167,7 @@ private:
   vtkSmartPointer<vtkTextureObject> LabelGradientTable;
   vtkSmartPointer<vtkTextureObject> Transfer2DTable;
   vtkSmartPointer<vtkTextureObject> PreIntegratedTable;
+  vtkSmartPointer<vtkTextureObject> PreIntegratedCentroids;
   int PreIntegratedEntries = 0;
   std::vector<std::array<double, 2>> RowRanges;
   std::vector<std::array<double, 2>> GradientRanges;

@@ -319,6 +319,11 @@ void vtkVDLSLayerPass::SetLayerUniforms(vtkShaderProgram* p)
     s.PreIntegrated->Activate();
     p->SetUniformi("u_preIntegrated", s.PreIntegrated->GetTextureUnit());
     p->SetUniform2f("u_preIntegratedMap", s.PreIntegratedMap);
+    if (s.PreIntegratedCentroids)
+    {
+      s.PreIntegratedCentroids->Activate();
+      p->SetUniformi("u_preIntegratedCentroids", s.PreIntegratedCentroids->GetTextureUnit());
+    }
   }
   p->SetUniform3f("u_invDims", s.InvDims);
   if (s.Partitioned)
@@ -575,7 +580,7 @@ void vtkVDLSLayerPass::DrawLayers(
   const Settings& c = this->Current;
   for (vtkTextureObject* t : { c.Volume, c.ColorTable, c.Occupancy, c.Extremes, c.Pages, c.Atlas,
          c.AtlasValues, c.MaskVolume, c.LabelTable, c.LabelGradientTable, c.Transfer2DTable,
-         c.YAxis, c.PreIntegrated })
+         c.YAxis, c.PreIntegrated, c.PreIntegratedCentroids })
   {
     if (t)
     {

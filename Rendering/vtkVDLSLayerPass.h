@@ -120,9 +120,11 @@ public:
     /**
      * Pre-integrated classification (composite, one component, 1D functions): the segment
      * table over (front value, back value), and the map from the normalised value (the 1D
-     * table's coordinate) to its texture coordinate. Null: point classification.
+     * table's coordinate) to its texture coordinate, and the segments' centroids beside it
+     * (where gradients are read). Null: point classification.
      */
     vtkTextureObject* PreIntegrated = nullptr;
+    vtkTextureObject* PreIntegratedCentroids = nullptr;
     float PreIntegratedMap[2] = { 1, 0 };
     float InvDims[3] = { 1, 1, 1 };
     float ValueToTable[2] = { 1, 0 };

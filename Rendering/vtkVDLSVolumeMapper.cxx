@@ -1776,6 +1776,8 @@ bool vtkVDLSVolumeMapper::SetUpAccelerations(Frame& f)
   s.MaskBlend = static_cast<float>(std::min(1.0f, std::max(0.0f, this->MaskBlendFactor)));
   s.Transfer2DTable = table->GetTransfer2D();
   s.PreIntegrated = preIntegrated ? table->GetPreIntegrated() : nullptr;
+  s.PreIntegratedCentroids =
+    preIntegrated && (s.Shade || s.GradientOpacity) ? table->GetPreIntegratedCentroids() : nullptr;
   if (s.PreIntegrated)
   {
     // The 1D table's coordinate (the normalised value) -> the segment table's texel centres.

@@ -689,13 +689,19 @@ bool under(inout vec4 acc, vec4 c, int k, inout float pickLayer)
 #if VDLS_PREINTEGRATE
 uniform sampler2D u_preIntegrated; // premultiplied RGBA of a segment over (front, back)
 uniform vec2 u_preIntegratedMap;   // 1D table coordinate -> the table's texture coordinate
-// Pre-integrated classification (composite, one component): the premultiplied colour and
-// opacity of the segment one sample distance long from a sample of value `front` to one of
-// value `back`. front = back: the point sample, as without pre-integration.
-vec4 segmentTable(float front, float back)
+// Pre-integrated classification (composite, one component). The tables' texture
+// coordinate of the segment from a sample of value `front` to one of value `back`.
+vec2 segmentCoordinate(float front, float back)
 {
   vec2 x = clamp(vec2(front, back) * u_valueToTable.x + u_valueToTable.y, 0.0, 1.0);
-  return texture(u_preIntegrated, x * u_preIntegratedMap.x + u_preIntegratedMap.y);
+  return x * u_preIntegratedMap.x + u_preIntegratedMap.y;
+}
+
+// The premultiplied colour and opacity of that segment, one sample distance long.
+// front = back: the point sample, as without pre-integration.
+vec4 segmentTable(float front, float back)
+{
+  return texture(u_preIntegrated, segmentCoordinate(front, back));
 }
 
 // The segment's colour (not premultiplied) from its table entry s (s.a > 0), with the
@@ -718,16 +724,12 @@ vec4 segmentColor(vec4 s, vec3 gIndex, vec3 p, vec3 viewDir)
   return c;
 }
 
-// One end of a segment: its value and position, and (gradients) its gradient.
+// One end of a segment: its value and position.
 struct SegmentEnd
 {
   float v;
   vec3 p;
   bool valid; // read: not cropped, masked out or NaN
-#if VDLS_GRADIENTS
-  vec3 g;
-  bool haveGradient;
-#endif
 };
 
 SegmentEnd segmentEnd(float v, vec3 p, bool valid)
@@ -736,17 +738,12 @@ SegmentEnd segmentEnd(float v, vec3 p, bool valid)
   e.v = v;
   e.p = p;
   e.valid = valid;
-#if VDLS_GRADIENTS
-  e.g = vec3(0.0);
-  e.haveGradient = false;
-#endif
   return e;
 }
 
-// The end at p read straight from the volume texture, without a gradient: the end of a
-// segment whose other end is a sample but which itself was skipped (an empty brick or atlas
-// page), so that the segment is integrated as without skipping.
-// Cropped, masked out and NaN ends stay invalid.
+// The end at p read straight from the volume texture: the end of a segment whose other end
+// is a sample but which itself was skipped (an empty brick or atlas page), so that the
+// segment is integrated as without skipping. Cropped, masked out and NaN ends stay invalid.
 SegmentEnd rawEnd(vec3 p, inout float evaluated)
 {
   if (cropped(p))
@@ -758,53 +755,71 @@ SegmentEnd rawEnd(vec3 p, inout float evaluated)
   return segmentEnd(v, p, !isnan(v));
 }
 
-// A sample read as one (not raw), as a segment end: its gradient computed now, once.
+// A sample read as one (not raw), as a segment end.
 SegmentEnd sampleEnd(float v, vec3 p, bool fetched)
 {
-  SegmentEnd e = segmentEnd(v, p, fetched && !isnan(v));
-#if VDLS_GRADIENTS
-  if (e.valid)
-  {
-    e.g = gradientAt(p);
-    e.haveGradient = true;
-  }
-#endif
-  return e;
+  return segmentEnd(v, p, fetched && !isnan(v));
 }
+
+#if VDLS_GRADIENTS
+uniform sampler2D u_preIntegratedCentroids; // where a segment's opacity is taken, times it
+
+// The index-space gradient anywhere (not only at the sample last fetched): from the atlas
+// where p's brick has a page, else by central differences on the volume texture (kept while
+// pre-integrating).
+vec3 gradientAnywhere(vec3 p)
+{
+#if VDLS_ATLAS && VDLS_BLEND == VDLS_BLEND_COMPOSITE
+  vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
+#if VDLS_ATLAS_PACKED
+  vec4 page = texelFetch(u_pages, ivec3(brick) * ivec3(2, 1, 1), 0);
+#else
+  vec4 page = texelFetch(u_pages, ivec3(brick), 0);
+#endif
+  if (page.x < 0.0)
+  {
+    return gradientIndex(p);
+  }
+  vec4 savedPage = g_page;
+  vec4 savedTexel = g_texel;
+  g_page = page;
+#if !VDLS_ATLAS_SPLIT
+  g_texel = texture(u_atlas, atlasCoordinate(p));
+#endif
+  vec3 g = gradientAt(p);
+  g_page = savedPage;
+  g_texel = savedTexel;
+  return g;
+#else
+  return gradientIndex(p);
+#endif
+}
+#endif
 
 // The colour (not premultiplied) of the segment from `front` to `back` (a valid end),
 // `fraction` of a sample distance long (1, or less for the ray's tail: VTK's opacity
 // correction of the table's entry). Where the front could not be read (cropped, masked out,
 // NaN) the segment is the point sample at the back, as without pre-integration. Gradient
-// opacity and shading take the mean of the gradients at the two ends (the segment's middle),
-// at the middle's position.
-vec4 preIntegratedColor(inout SegmentEnd front, inout SegmentEnd back, float fraction,
-  vec3 viewDir)
+// opacity and shading take the gradient at the segment's centroid (vdlsPreIntegration.h:
+// where its opacity is taken, e.g. where it crosses an opacity spike), computed only for
+// segments that show.
+vec4 preIntegratedColor(SegmentEnd front, SegmentEnd back, float fraction, vec3 viewDir)
 {
-  vec4 s = segmentTable(front.valid ? front.v : back.v, back.v);
+  float f = front.valid ? front.v : back.v;
+  vec4 s = segmentTable(f, back.v);
   if (s.a <= 0.0)
   {
     return vec4(0.0);
   }
 #if VDLS_GRADIENTS
-  // The mean of the ends' gradients (each computed when the end was read) at the middle;
-  // an end read from the volume texture (in a skipped brick) has none, and the other end's
-  // alone shades.
-  vec3 g = vec3(0.0);
   vec3 p = back.p;
-  float ends = 0.0;
-  if (back.haveGradient)
+  if (front.valid)
   {
-    g = back.g;
-    ends = 1.0;
+    // Stored times the opacity, interpolated as the table's opacity is.
+    float moment = texture(u_preIntegratedCentroids, segmentCoordinate(f, back.v)).r;
+    p = mix(front.p, back.p, clamp(moment / s.a, 0.0, 1.0));
   }
-  if (front.valid && front.haveGradient)
-  {
-    g += front.g;
-    p = ends > 0.0 ? 0.5 * (p + front.p) : front.p;
-    ends += 1.0;
-  }
-  vec4 c = segmentColor(s, g / max(ends, 1.0), p, viewDir);
+  vec4 c = segmentColor(s, gradientAnywhere(p), p, viewDir);
 #else
   vec4 c = segmentColor(s, vec3(0.0), back.p, viewDir);
 #endif
@@ -815,8 +830,8 @@ vec4 preIntegratedColor(inout SegmentEnd front, inout SegmentEnd back, float fra
   return c;
 }
 
-// The ray's end (its tail's back end): read as a sample, with its gradient; from the volume
-// texture where its brick is skipped.
+// The ray's end (its tail's back end): read as a sample; from the volume texture where its
+// brick is skipped.
 SegmentEnd tailEnd(vec3 p, vec3 dv, inout float evaluated)
 {
   int k = 0;

@@ -21,9 +21,11 @@ runs just that part (and the default row the times are relative to) and writes
 ``--preintegration`` runs the pre-integration study instead (PreIntegration off and on,
 beside vtkGPUVolumeRayCastMapper, over the sample distance): three transfer functions
 (a smooth ramp, a sharp opacity spike, a narrow band of colour) on three volumes (the CT
-phantom, Marschner-Lobb, Gaussian blobs), shaded, each against the float64 reference at a
-sixteenth of a voxel (fine point sampling: the exact integral within the PSNR shown by
-its convergence column). Writes ``tradeoff_preintegration.md``/``.png``/``.json``.
+phantom, Marschner-Lobb, Gaussian blobs), shaded, each against the float64 reference: the
+exact integral of piecewise-linear segments an eighth of a voxel long (``--reference
+points``: fine point sampling, which misses the sharp spike between samples; the
+convergence column says how far either is from itself at twice the distance). Writes
+``tradeoff_preintegration.md``/``.png``/``.json``.
 
 ``--target`` runs the accuracy-target study instead: SetTargetError at 25-40 dB on the
 pre-integration study's scenes (the model's calibration) and on scenes that did not
@@ -193,6 +195,33 @@ PRE_TFS = ("smooth ramp", "sharp spike", "narrow band")
 PRE_VOLUMES = ("CT phantom", "Marschner-Lobb", "blobs")
 
 
+def sharp_reference(renderer, volume, args):
+    """The pre-integration and target studies' reference: their sharp functions (a spike 2 %
+    of the range wide) are missed by point sampling between samples even at 1/16 voxel (the
+    CT phantom's spike: 37 dB against itself at 1/32), so the reference there is the exact
+    integral of piecewise-linear segments 1/8 voxel long (vdls_reference.render_segments;
+    62.7 dB against itself at 1/16 on that scene). Returns (image, PSNR against itself at
+    twice the distance, seconds)."""
+    t0 = time.perf_counter()
+    if args.reference == "points":
+        image = vdls_reference.render(renderer, volume, sample_distance=args.reference_distance)
+        seconds = time.perf_counter() - t0
+        coarse = vdls_reference.render(renderer, volume,
+                                       sample_distance=2 * args.reference_distance)
+    else:
+        image = vdls_reference.render_segments(renderer, volume, args.segment_distance)
+        seconds = time.perf_counter() - t0
+        coarse = vdls_reference.render_segments(renderer, volume, 2 * args.segment_distance)
+    return image, vdls_reference.psnr(coarse, image), seconds
+
+
+def reference_text(args):
+    if args.reference == "points":
+        return "point sampling at %.4g voxel" % args.reference_distance
+    return ("the exact integral of piecewise-linear segments %.4g voxel long"
+            % args.segment_distance)
+
+
 def pre_volume(kind, n):
     if kind == "CT phantom":
         return phantoms.ct_head((n,) * 3)
@@ -261,11 +290,8 @@ def preintegration_study(args):
             win, ren, vol = scenes.make_scene(vdls.vtkVDLSVolumeMapper(), image, size=args.size)
             set_transfer_function(vol, image, tf)
             win.Render()
-            t0 = time.perf_counter()
-            reference = vdls_reference.render(ren, vol, sample_distance=args.reference_distance)
-            ref_seconds = time.perf_counter() - t0
-            coarse = vdls_reference.render(ren, vol, sample_distance=2 * args.reference_distance)
-            notes.append((vol_kind, tf, ref_seconds, vdls_reference.psnr(coarse, reference)))
+            reference, conv, ref_seconds = sharp_reference(ren, vol, args)
+            notes.append((vol_kind, tf, ref_seconds, conv))
             for pre in (0, 1):
                 for d in vdls_distances:
                     progress("[%d/%d] %s, %s: VDLS PreIntegration %d, %g" % (
@@ -322,13 +348,13 @@ def preintegration_study(args):
     lines = ["# Speed against accuracy: pre-integrated classification", "",
              "%d^3 volumes, %dx%d, shaded composite, the transfer functions over the data "
              "range (TradeOffStudy.py --preintegration%s). Reference: the CPU float64 "
-             "renderer at %.4g voxel (fine point sampling of the same emission-absorption "
-             "model; \"ref. conv.\": its PSNR against itself at twice that distance). Time "
+             "renderer, %s (\"ref. conv.\": its PSNR against itself at twice that "
+             "distance). Time "
              "relative to VDLS without pre-integration at %g voxel on the same scene. A "
              "transfer-function edit (which rebuilds the tables) takes %.3f s without "
              "pre-integration and %.3f s with it (the 256 x 256 segment table)."
              % (args.shape, args.size, args.size, " --quick" if args.quick else "",
-                args.reference_distance, base_d, edit[0], edit[1]), "",
+                reference_text(args), base_d, edit[0], edit[1]), "",
              "| volume | transfer function | ref. conv. dB | mapper | sample distance | "
              "time (rel.) | PSNR dB | pre-integrated: PSNR vs exact segments dB |",
              "|---|---|---:|---|---:|---:|---:|---:|"]
@@ -451,7 +477,7 @@ def target_study(args):
         progress("[%d/%d] %s: reference" % (i + 1, len(cases), case[1]))
         win, ren, vol = scene(case, vdls.vtkVDLSVolumeMapper())
         win.Render()
-        reference = vdls_reference.render(ren, vol, sample_distance=args.reference_distance)
+        reference = sharp_reference(ren, vol, args)[0]
         m = vdls.vtkVDLSVolumeMapper()
         m.SetAutoAdjustSampleDistances(0)
         m.SetSampleDistance(1.0)
@@ -487,14 +513,14 @@ def target_study(args):
 
     lines = ["# Speed against accuracy: the accuracy target", "",
              "`SetTargetError(dB)`, %dx%d, shaded composite (TradeOffStudy.py --target%s). "
-             "Measured: PSNR against the float64 reference at %.4g voxel. Time: the chosen "
+             "Measured: PSNR against the float64 reference, %s. Time: the chosen "
              "setting's frame relative to VDLS at 1 voxel without pre-integration; first "
              "frame: the render that chooses (the model's CPU rays included). Calibration: "
              "the pre-integration study's scenes (%d^3), which set the model's one constant "
              "(its error floor, 46 dB); validation: scenes that did not (wavelet, shell, CT "
              "preset; vdls_target_scenes.py)." % (
                  args.size, args.size, " --quick" if args.quick else "",
-                 args.reference_distance, args.shape), "",
+                 reference_text(args), args.shape), "",
              "| set | estimate - measured: mean dB | RMS dB | worst dB | measured within 3 dB "
              "of the target |", "|---|---:|---:|---:|---:|"]
     for which in ("calibration", "validation"):
@@ -554,7 +580,12 @@ def main(argv=None):
     p.add_argument("--size", type=int, default=160)
     p.add_argument("--frames", type=int, default=3)
     p.add_argument("--reference-distance", type=float, default=0.0625,
-                   help="reference sample distance in voxels")
+                   help="reference sample distance in voxels (point sampling)")
+    p.add_argument("--reference", choices=("segments", "points"), default="segments",
+                   help="the --preintegration and --target studies' reference: exact "
+                        "piecewise-linear segments (default) or point sampling")
+    p.add_argument("--segment-distance", type=float, default=0.125,
+                   help="the segment reference's segment length in voxels")
     p.add_argument("--output-dir", default=os.path.join(os.path.dirname(__file__), "results"))
     p.add_argument("--quick", action="store_true")
     p.add_argument("--interactive-only", action="store_true",

@@ -992,15 +992,21 @@ class Scene:
         return 255.0 * out.reshape(self.height, self.width, 3)
 
     # ---------------------------------------------------------------------------------
-    def render_segments(self, sample_distance, chunk=128, resolution=1024, termination=1e-7):
+    def render_segments(self, sample_distance, chunk=128, resolution=1024, termination=1e-7,
+                        shade_at="centroid"):
         """Pre-integration's own integral, exactly (composite, one component, 1D functions,
         no clipping, cropping or mask): on the mapper's lattice (the entry, then samples k h,
         k = 1 .. n, then the exit), the value varying linearly along each segment between
         consecutive points, the segment's colour and opacity integrated in float64 at
         `resolution` sub-steps per data range crossed (at least 16; the midpoint rule on a
         piecewise-linear function that fine: exact to well below a grey level), then
-        weighted by gradient opacity and shaded with the mean of its ends' gradients at its
-        middle, as vtkVDLSVolumeMapper with PreIntegration does. The image as render()."""
+        weighted by gradient opacity and shaded with the gradient at its centroid (the mean
+        position of its sub-steps weighted by their share of its opacity), as
+        vtkVDLSVolumeMapper with PreIntegration does; shade_at="ends": with the mean of its
+        ends' gradients at its middle instead (what the mapper did before). At fine
+        distances (1/8 voxel) it is the converged integral: unlike point sampling it does
+        not miss the thin spikes of opacity a sample passes between. The image as
+        render()."""
         if (self.blend != 0 or self.components > 1 or self.table_2d is not None or
                 self.crop is not None or self.mask_field is not None or self.clip_planes):
             raise NotImplementedError("render_segments: composite, one component, 1D "
@@ -1050,8 +1056,16 @@ class Scene:
                                                   1.0 - al[:, :, :-1]], axis=2), axis=2)
             seg_c = np.sum((t_before * al)[..., None] * rgb, axis=2)  # premultiplied
             seg_a = 1.0 - t_before[:, :, -1] * (1.0 - al[:, :, -1])
-            mid = 0.5 * (pts[:, :-1] + pts[:, 1:])
-            g = 0.5 * (grad[:, :-1] + grad[:, 1:]) if grad is not None else None
+            if shade_at == "centroid" and grad is not None:
+                w = t_before * al
+                wsum = np.sum(w, axis=2)
+                tc = np.where(wsum > 0, np.sum(w * frac, axis=2) / np.where(wsum > 0, wsum, 1.0),
+                              0.5)
+                mid = pts[:, :-1] + tc[:, :, None] * (pts[:, 1:] - pts[:, :-1])
+                g = self.field(mid.reshape(-1, 3))[:, 1:4].reshape(m, k + 1, 3)
+            else:
+                mid = 0.5 * (pts[:, :-1] + pts[:, 1:])
+                g = 0.5 * (grad[:, :-1] + grad[:, 1:]) if grad is not None else None
             flat = lambda x: x.reshape((m * (k + 1),) + x.shape[2:])
             if self.gradient_opacity is not None:
                 gw = np.clip(self._gradient_weight(flat(g)), *self.gradient_range)

@@ -2,7 +2,8 @@
 // The pre-integration table (vdlsPreIntegration, no GL): constant functions give the
 // opacity-corrected point sample everywhere, the diagonal is the point sample, entries match
 // a brute-force integral of the emission-absorption model along a linear segment, two
-// half-length segments composite into the whole one, and front and back are not symmetric.
+// half-length segments composite into the whole one, front and back are not symmetric, and
+// the centroids (where along a segment its opacity is taken) match the brute force's.
 #include "vdlsPreIntegration.h"
 
 #include <algorithm>
@@ -39,9 +40,13 @@ std::vector<double> Sample(const vdls::PreIntegration& p)
   return rgba;
 }
 
-// The segment from value f to b over `length`, by fine point sampling (VTK's model).
-void BruteForce(double f, double b, double length, double unit, double out[4])
+// The segment from value f to b over `length`, by fine point sampling (VTK's model), and
+// its centroid: the mean position (0 front, 1 back) weighted by each step's share of the
+// opacity.
+void BruteForce(
+  double f, double b, double length, double unit, double out[4], double* centroid = nullptr)
 {
+  double moment = 0.0;
   const int steps = 200000;
   const double h = length / steps;
   double transmit = 1.0;
@@ -55,9 +60,14 @@ void BruteForce(double f, double b, double length, double unit, double out[4])
     {
       out[c] += transmit * a * rgba[c];
     }
+    moment += transmit * a * (s + 0.5) / steps;
     transmit *= 1.0 - a;
   }
   out[3] = 1.0 - transmit;
+  if (centroid)
+  {
+    *centroid = transmit < 1.0 ? moment / (1.0 - transmit) : 0.5;
+  }
 }
 
 const float* Entry(const std::vector<float>& t, int n, int front, int back)
@@ -104,30 +114,65 @@ int TestVDLSPreIntegration(int, char*[])
   p.Oversampling = 8;
   p.Length = 1.0;
   p.UnitDistance = 1.0;
-  std::vector<float> table;
-  if (!p.Build(Sample(p), table))
+  std::vector<float> table, centroids;
+  if (!p.Build(Sample(p), table, &centroids))
   {
     return Fail("build");
   }
-  double worst = 0.0;
+  double worst = 0.0, worstCentroid = 0.0;
   const int n = p.Entries;
   for (int i : { 0, 40, 63, 64, 65, 70, 127 })
   {
     for (int j : { 0, 30, 62, 64, 66, 90, 127 })
     {
-      double exact[4];
-      BruteForce(i / (n - 1.0), j / (n - 1.0), p.Length, p.UnitDistance, exact);
+      double exact[4], centroid;
+      BruteForce(i / (n - 1.0), j / (n - 1.0), p.Length, p.UnitDistance, exact, &centroid);
       const float* e = Entry(table, n, i, j);
       for (int c = 0; c < 4; ++c)
       {
         worst = std::max(worst, std::abs(e[c] - exact[c]));
       }
+      worstCentroid =
+        std::max(worstCentroid, std::abs(centroids[static_cast<size_t>(j) * n + i] - centroid));
     }
   }
   std::cout << "pre-integration: largest error against brute force " << worst << "\n";
   if (!(worst < 3e-3)) // the midpoint rule: h^2 of the sub-cells
   {
     return Fail("pre-integration against the brute-force integral");
+  }
+  std::cout << "pre-integration: largest centroid error against brute force " << worstCentroid
+            << "\n";
+  if (!(worstCentroid < 1e-2)) // a sub-cell is 1 / (8 |j - i|) of the segment
+  {
+    return Fail("centroids against the brute-force integral");
+  }
+  // Across the spike (entries 40 -> 90, spike at 63.5), its opacity is taken where the value
+  // crosses it: 0.47 of the way, not at the middle; coming back (90 -> 40), at 0.53.
+  const float across = centroids[static_cast<size_t>(90) * n + 40];
+  const float back = centroids[static_cast<size_t>(40) * n + 90];
+  std::cout << "pre-integration: centroids across the spike " << across << " " << back << "\n";
+  if (!(std::abs(across - 23.5 / 50.0) < 0.03) || !(std::abs(back - 26.5 / 50.0) < 0.03))
+  {
+    return Fail("the centroid of a segment across the spike is not at the spike");
+  }
+  // A constant opaque-ish segment takes its opacity near its front.
+  for (double alpha : { 0.0, 1e-9, 0.3, 0.95, 1.0 })
+  {
+    // Brute force of a constant segment: opacity alpha over the whole length.
+    const int steps = 100000;
+    double transmit = 1.0, moment = 0.0;
+    const double a = 1.0 - std::pow(1.0 - alpha, 1.0 / steps);
+    for (int s = 0; s < steps && alpha < 1.0; ++s)
+    {
+      moment += transmit * a * (s + 0.5) / steps;
+      transmit *= 1.0 - a;
+    }
+    const double centroid = alpha >= 1.0 ? 0.0 : (transmit < 1.0 ? moment / (1.0 - transmit) : 0.5);
+    if (std::abs(vdls::PreIntegration::ConstantCentroid(alpha) - centroid) > 1e-4)
+    {
+      return Fail("the centroid of a constant segment");
+    }
   }
   double point[4];
   Function(64 / (n - 1.0), point);

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """PreIntegration on a sharp opacity spike (Marschner-Lobb, shaded): closer to the float64
 reference than point classification at the same sample distance; a smooth ramp no less
-accurate (within 0.3 dB); the float64 reference's exact integral of the piecewise-linear
+accurate (within 0.3 dB, at 1 and 4 voxels); the float64 reference's exact integral of the piecewise-linear
 segments agrees with the picture; space leaping and brick skipping (with and without
 pre-integration), back-to-front traversal, gradients on the fly, the quadtree, early ray
 termination and the number of layers per pass leave the picture as it is (segments cross
@@ -49,15 +49,21 @@ def render(kind="spike", distance=1.0, **settings):
     return t.to_numpy(t.capture(win)), ren, vol
 
 
-# The issue's bound for smooth functions: pre-integration no less accurate (within 0.3 dB).
-for kind, gain in (("spike", 3.0), ("ramp", -0.3)):
-    off, ren, vol = render(kind)
-    reference = R.render(ren, vol, sample_distance=0.0625)
-    on, _, _ = render(kind, PreIntegration=1)
-    p_off, p_on = R.psnr(off, reference), R.psnr(on, reference)
-    print("%s at 1 voxel: %.2f dB off, %.2f dB on" % (kind, p_off, p_on))
+# The issue's bound for smooth functions: pre-integration no less accurate (within 0.3 dB),
+# also with segments 4 voxels long, each shaded at its centroid (the float64 model of the
+# shading before, with the mean of the ends' gradients, lost 3.6 dB to point sampling there
+# on the trade-off study's 64^3 Marschner-Lobb).
+references = {}
+for kind, gain, distance in (("spike", 3.0, 1.0), ("ramp", -0.3, 1.0), ("ramp", -0.3, 4.0)):
+    off, ren, vol = render(kind, distance)
+    if kind not in references:
+        references[kind] = R.render(ren, vol, sample_distance=0.0625)
+    on, _, _ = render(kind, distance, PreIntegration=1)
+    p_off, p_on = R.psnr(off, references[kind]), R.psnr(on, references[kind])
+    print("%s at %g voxel: %.2f dB off, %.2f dB on" % (kind, distance, p_off, p_on))
     if not p_on >= p_off + gain:
-        t.fail("%s: pre-integration %.2f dB against %.2f dB without" % (kind, p_on, p_off))
+        t.fail("%s at %g voxel: pre-integration %.2f dB against %.2f dB without" % (
+            kind, distance, p_on, p_off))
 
 # The implementation against its own model: the float64 reference integrates each segment
 # of the mapper's lattice exactly for a value varying linearly along it (render_segments).
