@@ -729,15 +729,17 @@ struct SegmentEnd
 {
   float v;
   vec3 p;
-  bool valid; // read: not cropped, masked out or NaN
+  bool valid;  // read: not cropped, masked out or NaN
+  bool stored; // read as a sample (from the atlas, where there is one), not raw
 };
 
-SegmentEnd segmentEnd(float v, vec3 p, bool valid)
+SegmentEnd segmentEnd(float v, vec3 p, bool valid, bool stored)
 {
   SegmentEnd e;
   e.v = v;
   e.p = p;
   e.valid = valid;
+  e.stored = stored;
   return e;
 }
 
@@ -748,45 +750,47 @@ SegmentEnd rawEnd(vec3 p, inout float evaluated)
 {
   if (cropped(p))
   {
-    return segmentEnd(0.0, p, false);
+    return segmentEnd(0.0, p, false, false);
   }
   float v = sampleValue(p);
   evaluated += 1.0;
-  return segmentEnd(v, p, !isnan(v));
+  return segmentEnd(v, p, !isnan(v), false);
 }
 
 // A sample read as one (not raw), as a segment end.
 SegmentEnd sampleEnd(float v, vec3 p, bool fetched)
 {
-  return segmentEnd(v, p, fetched && !isnan(v));
+  return segmentEnd(v, p, fetched && !isnan(v), fetched);
 }
 
 #if VDLS_GRADIENTS
 uniform sampler2D u_preIntegratedCentroids; // where a segment's opacity is taken, times it
 
-// The index-space gradient anywhere (not only at the sample last fetched): from the atlas
-// where p's brick has a page, else by central differences on the volume texture (kept while
-// pre-integrating).
-vec3 gradientAnywhere(vec3 p)
+// The index-space gradient at p, the centroid of the segment from `front` to `back`. With
+// the atlas: from the atlas, without a branch to central differences (llvmpipe would run
+// both): where p's brick has no page (p can lie just across the face of an empty brick
+// from a read end), at the closest point of the brick of an end that was read as a sample.
+vec3 segmentGradient(vec3 p, SegmentEnd front, SegmentEnd back)
 {
 #if VDLS_ATLAS && VDLS_BLEND == VDLS_BLEND_COMPOSITE
   vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
+  vec3 endBrick =
+    floor(clamp(back.stored ? back.p : front.p, vec3(0.0), u_maxIndex) / u_brickSize);
 #if VDLS_ATLAS_PACKED
-  vec4 page = texelFetch(u_pages, ivec3(brick) * ivec3(2, 1, 1), 0);
+  const ivec3 pageTexels = ivec3(2, 1, 1);
 #else
-  vec4 page = texelFetch(u_pages, ivec3(brick), 0);
+  const ivec3 pageTexels = ivec3(1, 1, 1);
 #endif
-  if (page.x < 0.0)
-  {
-    return gradientIndex(p);
-  }
+  bool paged = texelFetch(u_pages, ivec3(brick) * pageTexels, 0).x >= 0.0;
+  vec3 lo = endBrick * u_brickSize;
+  vec3 q = paged ? p : clamp(p, lo, lo + vec3(u_brickSize - 1e-3));
   vec4 savedPage = g_page;
   vec4 savedTexel = g_texel;
-  g_page = page;
+  g_page = texelFetch(u_pages, ivec3(paged ? brick : endBrick) * pageTexels, 0);
 #if !VDLS_ATLAS_SPLIT
-  g_texel = texture(u_atlas, atlasCoordinate(p));
+  g_texel = texture(u_atlas, atlasCoordinate(q));
 #endif
-  vec3 g = gradientAt(p);
+  vec3 g = gradientAt(q);
   g_page = savedPage;
   g_texel = savedTexel;
   return g;
@@ -819,7 +823,7 @@ vec4 preIntegratedColor(SegmentEnd front, SegmentEnd back, float fraction, vec3 
     float moment = texture(u_preIntegratedCentroids, segmentCoordinate(f, back.v)).r;
     p = mix(front.p, back.p, clamp(moment / s.a, 0.0, 1.0));
   }
-  vec4 c = segmentColor(s, gradientAnywhere(p), p, viewDir);
+  vec4 c = segmentColor(s, segmentGradient(p, front, back), p, viewDir);
 #else
   vec4 c = segmentColor(s, vec3(0.0), back.p, viewDir);
 #endif
@@ -855,7 +859,7 @@ vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout 
 #if VDLS_BACK_TO_FRONT
   // back: the sample after this front, when its segment belongs to this pass.
   SegmentEnd back =
-    tail ? tailEnd(tailPosition, ray.dv, evaluated) : segmentEnd(0.0, vec3(0.0), false);
+    tail ? tailEnd(tailPosition, ray.dv, evaluated) : segmentEnd(0.0, vec3(0.0), false, false);
   bool haveBack = tail;
   float fraction = tail ? ray.tail : 1.0;
   for (int k = ray.end - 1; k >= ray.first - 1; --k)
@@ -890,7 +894,7 @@ vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout 
       }
     }
     fraction = 1.0;
-    back = fetched ? front : segmentEnd(0.0, ray.entry + float(k) * ray.dv, false);
+    back = fetched ? front : segmentEnd(0.0, ray.entry + float(k) * ray.dv, false, false);
     haveBack = k >= ray.first;
   }
 #else
@@ -932,7 +936,7 @@ vec4 compositePreIntegrated(Ray ray, vec3 viewDir, inout float evaluated, inout 
         break;
       }
     }
-    front = fetched ? back : segmentEnd(0.0, ray.entry + float(k) * ray.dv, false);
+    front = fetched ? back : segmentEnd(0.0, ray.entry + float(k) * ray.dv, false, false);
   }
   if (tail && !done)
   {

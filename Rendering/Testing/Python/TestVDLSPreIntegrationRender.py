@@ -88,6 +88,18 @@ for pre in (0, 1):
         if p < 60.0:
             t.fail("PreIntegration %d: %s changes the picture (%.1f dB)" % (pre, name, p))
 
+# The gradient atlas (beside the volume texture while pre-integrating: memory for speed)
+# against gradients on the fly: the centroid's gradient read from the atlas, or where the
+# centroid lies across the face of an empty brick, from the read end's brick next to it.
+atlas, _, vol_atlas = render(PreIntegration=1, MaximumExtraVolumeBytesPerVoxel=1e6)
+if not vol_atlas.GetMapper().GetGradientAtlasUsedLastRender():
+    t.fail("pre-integration: the gradient atlas was not used")
+fly, _, _ = render(PreIntegration=1, MaximumExtraVolumeBytesPerVoxel=1e6, PrecomputedGradients=0)
+p = R.psnr(atlas, fly)
+print("gradient atlas against gradients on the fly: %.1f dB" % p)
+if p < 50.0:
+    t.fail("pre-integration: the gradient atlas %.1f dB from gradients on the fly" % p)
+
 same = {
     "back to front": dict(TraversalOrder=1),
     "no quadtree, no termination": dict(ScreenQuadtree=0, EarlyRayTermination=0),
