@@ -61,6 +61,15 @@ def defaults_text(mapper, sweeps):
 
 def frame_time(window, frames):
     window.Render()  # warm-up: uploads, shaders, regions
+    # VDLS builds its space-leaping regions on a worker thread: drawn until it uses them (at
+    # most 2 s), so that the worker does not share the cores with the timed frames.
+    mapper = window.GetRenderers().GetFirstRenderer().GetVolumes().GetLastProp().GetMapper()
+    if hasattr(mapper, "GetHullLastRender") and mapper.GetSpaceLeaping():
+        deadline = time.perf_counter() + 2.0
+        while (mapper.GetHullLastRender() != mapper.HULL_REGIONS and
+               time.perf_counter() < deadline):
+            window.Modified()
+            window.Render()
     times = []
     for _ in range(frames):
         t0 = time.perf_counter()
