@@ -105,9 +105,8 @@ void GradientAtlas::Quantise(const float* brick, size_t texels, const float lo[4
     steps[a] = s;
     page[4 + a] = s * u;
   }
-  const bool shorts = this->Format == Short10;
-  page[3] = shorts ? zero[0] + 1024.0f * zero[1] : zero[0] + 256.0f * zero[1] + 65536.0f * zero[2];
-  page[7] = shorts ? zero[2] : 0.0f;
+  page[3] = zero[0] + 1024.0f * zero[1];
+  page[7] = zero[2];
   for (size_t t = 0; t < texels; ++t)
   {
     const float* in = brick + 4 * t;
@@ -117,23 +116,11 @@ void GradientAtlas::Quantise(const float* brick, size_t texels, const float lo[4
     {
       g[a] = Level(in[1 + a], zero[a], steps[a], gl);
     }
-    if (shorts)
-    {
-      const std::uint16_t word = static_cast<std::uint16_t>(v);
-      const std::uint32_t packed = static_cast<std::uint32_t>(g[0]) |
-        (static_cast<std::uint32_t>(g[1]) << 10) | (static_cast<std::uint32_t>(g[2]) << 20);
-      std::memcpy(values + 2 * t, &word, 2);
-      std::memcpy(main + 4 * t, &packed, 4);
-    }
-    else
-    {
-      unsigned char* o = main + 4 * t;
-      o[0] = static_cast<unsigned char>(v);
-      for (int a = 0; a < 3; ++a)
-      {
-        o[1 + a] = static_cast<unsigned char>(g[a]);
-      }
-    }
+    const std::uint16_t word = static_cast<std::uint16_t>(v);
+    const std::uint32_t packed = static_cast<std::uint32_t>(g[0]) |
+      (static_cast<std::uint32_t>(g[1]) << 10) | (static_cast<std::uint32_t>(g[2]) << 20);
+    std::memcpy(values + 2 * t, &word, 2);
+    std::memcpy(main + 4 * t, &packed, 4);
   }
 }
 
@@ -142,8 +129,6 @@ float GradientAtlas::ReadTexel(
 {
   switch (this->Format)
   {
-    case Byte8:
-      return main[4 * t + ch] / 255.0f;
     case Short10:
     {
       if (ch == 0)

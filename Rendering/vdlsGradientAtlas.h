@@ -13,31 +13,25 @@
  * reads need, (BrickSize + 1)^3 texels, in an atlas; a page per brick says where its texels
  * are, or that it is empty (a sample there is transparent).
  *
- * Texels are (value, gradient x, y, z), in one of four encodings:
+ * Texels are (value, gradient x, y, z), in one of three encodings:
  * - Float32: texture units (those of the plain volume texture, vtkVDLSVolumeTexture),
  *   RGBA32F, 16 bytes a texel, exact.
  * - Half16 (8-bit data): byte units, which half floats hold exactly (values 0..255,
  *   gradients -127.5..127.5 in halves), RGBA16F, 8 bytes a texel, exact.
- * - Byte8 (compact, 4 bytes a texel; no longer chosen by the mapper: a brick's small
- *   gradients beside steep ones quantise to zero, dark rims where values saturate, 15 dB
- *   lost on clipped blobs): RGBA8: the value and each gradient
- *   component as a byte on a scale of its brick's own: the value from the brick's smallest
- *   to its largest value, each gradient component over the brick's range of it with zero on
- *   a step (so that flat regions keep no normal), component = (level - z) s. The full range
- *   per brick matters on llvmpipe, which interpolates 8-bit textures to whole bytes: integer
- *   steps of the gradient measured 48.6 dB against the float64 reference where a per-brick
- *   scale gives 52+ (on-the-fly 52.7, exact 57.8).
- * - Short10 (16-bit and float data, compact): the same scales with more levels, in two
- *   textures of one layout: the value as R16 (65536 levels), the gradient as RGB10_A2 (1024
- *   levels a component), 6 bytes a texel. Bytes are not enough there: on the 64^3 CT
- *   phantom in int16 a Byte8 atlas measured 54.2 dB against the float64 reference where
- *   gradients on the fly give 61.2 (6.5 dB of it from the gradient bytes).
- * A brick with a NaN (value or gradient) cannot be quantised: Byte8 and Short10 then give
- * way to the exact encoding.
- * Pages: four floats per brick (Float32, Half16: the slot) or eight (Byte8, Short10: slot,
- * value step and offset, then the zero levels and gradient steps, see ZeroLevels()).
+ * - Short10 (compact, every type): levels on scales of the brick's own, in two textures of
+ *   one layout: the value as R16 (65536 levels) from the brick's smallest to its largest
+ *   value, each gradient component as RGB10_A2 (1024 levels) over the brick's range of it
+ *   with zero on a level (so that flat regions keep no normal), component = (level - z) s;
+ *   6 bytes a texel. (Bytes, a 4-byte RGBA8 encoding on the same scales, were removed:
+ *   a brick's small gradients beside steep ones quantised to zero, dark rims where values
+ *   saturate, 15 dB lost on clipped blobs; on the 64^3 CT phantom in int16 54.2 dB against
+ *   the float64 reference where gradients on the fly give 61.2.)
+ * A brick with a NaN (value or gradient) cannot be quantised: Short10 then gives way to the
+ * exact encoding.
+ * Pages: four floats per brick (Float32, Half16: the slot) or eight (Short10: slot, value
+ * step and offset, then the zero levels and gradient steps, see ZeroLevels()).
  * Decoded in texture units: ValueDecode() and GradientDecode() give (a, b) with value or
- * component = texel * a + b, texel as the GPU reads it (in [0, 1] for Byte8 and Short10).
+ * component = texel * a + b, texel as the GPU reads it (in [0, 1] for Short10).
  * The atlas has room for m / 16 + 8 bricks beyond the m visible ones, for later edits, when
  * its budget allows.
  *
@@ -74,7 +68,6 @@ struct GradientAtlas
   {
     Float32,
     Half16,
-    Byte8,
     Short10
   };
   Encoding Format = Float32;
@@ -83,7 +76,7 @@ struct GradientAtlas
   /**
    * PageFloats() floats per brick (x fastest): its atlas slot (slot s sits at texel
    * (BrickSize + 1) * (s % Grid[0], s / Grid[0] % Grid[1], s / (Grid[0] Grid[1]))), -1 for
-   * an empty brick, and for Byte8 and Short10 its scales (see the file comment).
+   * an empty brick, and for Short10 its scales (see the file comment).
    */
   std::vector<float> Pages;
   std::vector<unsigned char> Main;   ///< Build(): MainBytes() per texel, x fastest
@@ -100,32 +93,26 @@ struct GradientAtlas
   std::vector<unsigned char> BlockMain;
   std::vector<unsigned char> BlockValues;
 
-  bool Quantised() const { return this->Format == Byte8 || this->Format == Short10; }
+  bool Quantised() const { return this->Format == Short10; }
   int PageFloats() const { return this->Quantised() ? 8 : 4; }
   /** Host bytes per texel of the main plane, and of the value plane (Short10). */
   int MainBytes() const { return this->Quantised() ? 4 : 16; }
   int ValueBytes() const { return this->Format == Short10 ? 2 : 0; }
-  /** Levels of the value and of a gradient component (Byte8, Short10). */
-  float ValueLevels() const { return this->Format == Short10 ? 65535.0f : 255.0f; }
-  float GradientLevels() const { return this->Format == Short10 ? 1023.0f : 255.0f; }
+  /** Levels of the value and of a gradient component (Short10). */
+  float ValueLevels() const { return 65535.0f; }
+  float GradientLevels() const { return 1023.0f; }
   /** Texture units per texel unit of the value and the gradient, for Float32 and Half16. */
   float ValueScale() const { return this->Format == Half16 ? 1.0f / 255.0f : 1.0f; }
 
   /**
-   * Brick c's zero levels of the three gradient components: Byte8 packs them as
-   * z0 + 256 z1 + 65536 z2 in page float 3; Short10 as z0 + 1024 z1 in float 3, z2 in 7.
+   * Brick c's zero levels of the three gradient components (Short10): z0 + 1024 z1 in page
+   * float 3, z2 in 7.
    */
   std::array<float, 3> ZeroLevels(size_t c) const
   {
     const float* page = &this->Pages[8 * c];
-    if (this->Format == Short10)
-    {
-      const float z1 = std::floor(page[3] / 1024.0f);
-      return { { page[3] - 1024.0f * z1, z1, page[7] } };
-    }
-    const float z2 = std::floor(page[3] / 65536.0f);
-    const float z1 = std::floor((page[3] - 65536.0f * z2) / 256.0f);
-    return { { page[3] - 65536.0f * z2 - 256.0f * z1, z1, z2 } };
+    const float z1 = std::floor(page[3] / 1024.0f);
+    return { { page[3] - 1024.0f * z1, z1, page[7] } };
   }
   /** (a, b) of brick c's value: value = texel * a + b (texture units). */
   std::array<float, 2> ValueDecode(size_t c) const
@@ -155,8 +142,6 @@ struct GradientAtlas
         return 16;
       case Half16:
         return 8;
-      case Byte8:
-        return 4;
       default:
         return 6;
     }

@@ -61,10 +61,6 @@ void MainFormat(vdls::GradientAtlas::Encoding e, int& internal, int& format, int
   format = GL_RGBA;
   switch (e)
   {
-    case vdls::GradientAtlas::Byte8:
-      internal = GL_RGBA8;
-      type = GL_UNSIGNED_BYTE;
-      break;
     case vdls::GradientAtlas::Short10:
       internal = GL_RGB10_A2;
       type = GL_UNSIGNED_INT_2_10_10_10_REV;
@@ -119,11 +115,9 @@ bool vtkVDLSGradientAtlasTexture::Update(vtkOpenGLRenderWindow* context, vtkData
   }
   const bool bytes = scalars->GetDataTypeSize() == 1;
   const auto exact = bytes ? vdls::GradientAtlas::Half16 : vdls::GradientAtlas::Float32;
-  // Compact: 16-bit values and 10-bit gradients on per-brick scales for every type. Bytes
-  // for 8-bit data (Byte8, 4 B a texel) quantise the small gradients of a brick that also
-  // holds steep ones to zero or to a few levels: dark rims where a value saturates
-  // (clipped blobs: 40.6 dB from the float64 reference, 55.3 with 10-bit gradients, the
-  // exact atlas's).
+  // Compact: 16-bit values and 10-bit gradients on per-brick scales for every type (bytes
+  // quantised the small gradients of a brick that also holds steep ones: dark rims where a
+  // value saturates, clipped blobs 40.6 dB from the float64 reference, 55.3 now).
   const auto quantised = vdls::GradientAtlas::Short10;
   int built = this->Build(context, scalars, dims, valueToData, brickSize, occupancy,
     compact ? quantised : exact, maxBytes, error);
@@ -227,7 +221,7 @@ int vtkVDLSGradientAtlasTexture::Build(vtkOpenGLRenderWindow* context, vtkDataAr
   }
   if (!ok)
   {
-    return 2; // a NaN in a brick: Byte8 cannot hold it
+    return 2; // a NaN in a brick: levels cannot hold it
   }
   if (!this->UploadPages(context))
   {

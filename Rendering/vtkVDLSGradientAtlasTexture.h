@@ -42,8 +42,8 @@ public:
   /**
    * Builds and uploads the atlas of the bricks `occupancy` marks visible, from `scalars`
    * (dims, one component) mapped to texture units by `valueToData` (data = texture value *
-   * [0] + [1]), unless the same inputs are resident; `compact`: 4 bytes a texel (value and
-   * gradients quantised per brick) instead of 8 (8-bit data) or 16, exact. At most
+   * [0] + [1]), unless the same inputs are resident; `compact`: 6 bytes a texel (value and
+   * gradients quantised per brick, Short10) instead of 8 (8-bit data) or 16, exact. At most
    * `maxBytes` of texture (pages and atlas; without the spare slots if need be): above it,
    * false with `overBudget` set and nothing held. False (and `error`) when it does not fit
    * the 3D texture size or cannot be created.
@@ -96,7 +96,7 @@ private:
   bool Refresh(vtkDataArray* scalars, const int dims[3], const double valueToData[2],
     const std::vector<unsigned char>& occupancy);
   /** Plans, creates and fills the atlas in `format`; 0 done, 1 over budget, 2 a NaN stopped
-   * Byte8, 3 failed (`error`). */
+   * Short10, 3 failed (`error`). */
   int Build(vtkOpenGLRenderWindow* context, vtkDataArray* scalars, const int dims[3],
     const double valueToData[2], int brickSize, const std::vector<unsigned char>& occupancy,
     vdls::GradientAtlas::Encoding format, double maxBytes, std::string& error);

@@ -22,8 +22,8 @@
 // over the segment's samples (every VDLS_COARSE_STRIDE-th) gives that extreme a head start.
 // VDLS_ATLAS: composite rays read value and gradient of the visible bricks from one atlas
 // (vdlsGradientAtlas.h), through a page per brick; empty pages are skipped as VDLS_BRICKS.
-// VDLS_ATLAS_PACKED: its values and gradients are levels on per-brick scales (Byte8,
-// Short10); VDLS_ATLAS_SPLIT: the values in a texture of their own (Short10).
+// VDLS_ATLAS_PACKED: its values and gradients are levels on per-brick scales (Short10);
+// VDLS_ATLAS_SPLIT: the values in a texture of their own (Short10).
 // VDLS_CELL_DATA: the volume texture holds one value per cell, at the cell's centre.
 // VDLS_COMPONENTS (1-4), VDLS_COMPONENT_MODE: several components (composite only),
 // independent (each through its own table row, functions, shading and weight, combined as
@@ -447,21 +447,14 @@ vec3 gradientAt(vec3 p)
 {
 #if VDLS_ATLAS && VDLS_BLEND == VDLS_BLEND_COMPOSITE
 #if VDLS_ATLAS_PACKED
-  // Levels on the brick's scales: component = (level - z) s, the steps s in the page's
-  // second texel, the zero levels z packed in its first (bytes: z0 + 256 z1 + 65536 z2;
-  // split: z0 + 1024 z1, z2 in the second texel's w).
+  // Levels on the brick's scales (Short10): component = (level - z) s, the steps s in the
+  // page's second texel, the zero levels z as z0 + 1024 z1 in its first, z2 in the second
+  // texel's w.
   vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
   vec4 scales = texelFetch(u_pages, ivec3(brick) * ivec3(2, 1, 1) + ivec3(1, 0, 0), 0);
-#if VDLS_ATLAS_SPLIT
   float z1 = floor((g_page.w + 0.5) / 1024.0);
   vec3 zero = vec3(g_page.w - 1024.0 * z1, z1, scales.w);
   vec3 levels = texture(u_atlas, atlasCoordinate(p)).rgb * 1023.0 - zero;
-#else
-  float z2 = floor((g_page.w + 0.5) / 65536.0);
-  float z1 = floor((g_page.w - 65536.0 * z2 + 0.5) / 256.0);
-  vec3 zero = vec3(g_page.w - 65536.0 * z2 - 256.0 * z1, z1, z2);
-  vec3 levels = g_texel.gba * 255.0 - zero;
-#endif
   // A zero decodes to float rounding noise; the smallest true value an interpolated level
   // gives is 1/256 of a level: keep zero a zero (no normal).
   return levels * step(vec3(1e-3), abs(levels)) * scales.xyz;

@@ -1051,7 +1051,7 @@ int TestVDLSPureAlgorithms(int, char*[])
   }
   // Gradient atlas: exact value and central-difference gradient, by trilinear reads, in
   // every visible brick (partial bricks at the far faces included), for floats in texture
-  // units and for bytes (byte units as Half16; quantised per brick as Byte8).
+  // units and for bytes (byte units as Half16; quantised per brick as Short10).
   {
     const int dims[3] = { 13, 10, 9 };
     std::mt19937 rng(11);
@@ -1093,7 +1093,7 @@ int TestVDLSPureAlgorithms(int, char*[])
         return Fail("gradient atlas: a NaN does not give the exact atlas");
       }
     }
-    // Smooth bytes (small ranges of differences per brick): finer Byte8 scales.
+    // Smooth bytes (small ranges of differences per brick): finer Short10 scales.
     std::vector<unsigned char> smooth(bytes.size());
     for (size_t i = 0; i < smooth.size(); ++i)
     {
@@ -1103,18 +1103,20 @@ int TestVDLSPureAlgorithms(int, char*[])
     const double er = AtlasError(f, dims, 4, 1.0, false, true);
     const double erc = AtlasError(smooth, dims, 4, 1.0 / 255.0, true, true);
     std::cout << "gradient atlas refreshed after a visibility change: largest error " << er
-              << " (Float32), " << erc << " (Byte8, smooth bytes)\n";
-    if (!(er < 1e-5) || !(erc < 0.22 / 510.0))
+              << " (Float32), " << erc << " (Short10, smooth bytes)\n";
+    // Smooth bytes: 100 .. 151, each gradient component over at most 51 bytes (0.2 in
+    // texture units): half a level of 0.2 / 1023 off at most.
+    const double smoothBound = 0.51 * 0.2 / 1023.0;
+    if (!(er < 1e-5) || !(erc <= smoothBound))
     {
       return Fail("gradient atlas refresh");
     }
     std::cout << "gradient atlas: largest error " << ef << " (Float32), " << eb << " (Half16), "
-              << ec << " (Byte8, random bytes), " << es << " (Byte8, smooth bytes)\n";
-    // Byte8: half a byte of the brick's scale k / 255 of d = 2 g off at most, k about the
-    // range of d: up to 511 for random bytes (1.0 / 510 in texture units), under 110 for
-    // the smooth ones (0.22 / 510).
-    if (!(ef < 1e-5) || !(eb < 1e-5) || !(ec <= 1.01 / 510.0) || !(ec > 1e-4) ||
-      !(es < 0.22 / 510.0))
+              << ec << " (Short10, random bytes), " << es << " (Short10, smooth bytes)\n";
+    // Short10: half a level of the brick's gradient range over 1023 levels off at most, the
+    // range at most 255 bytes (1 in texture units) for random bytes.
+    if (!(ef < 1e-5) || !(eb < 1e-5) || !(ec <= 0.51 / 1023.0) || !(ec > 1e-5) ||
+      !(es <= smoothBound))
     {
       return Fail("gradient atlas against on-the-fly central differences");
     }
