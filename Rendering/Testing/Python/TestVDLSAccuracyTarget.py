@@ -2,7 +2,8 @@
 """SetTargetError on scenes that did not calibrate the error model (the trade-off study's
 volumes and functions did): a wavelet with two opacity spikes, a spherical shell on
 anisotropic voxels with a narrow band, the CT phantom with the CT preset from below. Each
-still picture lands within 3 dB of the requested PSNR against the float64 reference, and
+still picture lands within 3 dB of the requested PSNR against the float64 reference's
+converged integral, and
 GetEstimatedErrorLastRender() within 3 dB of what was measured; a higher target takes a
 shorter sample distance; a target beyond reach and a blend mode the model does not cover
 each warn once, naming TargetError."""
@@ -32,7 +33,9 @@ def render(scene, **settings):
 for name, make in SCENES:
     scene = make()
     _, win, ren, vol = render(scene)
-    reference = R.render(ren, vol, sample_distance=0.0625)
+    # The converged integral (exact piecewise-linear segments 1/8 long), as the trade-off
+    # study measures: point sampling misses thin opacity spikes between its samples.
+    reference = R.render_segments(ren, vol, 0.125)
     distances = []
     for target in (32.0, 38.0):
         mapper, win, _, _ = render(scene, TargetError=target)
