@@ -96,6 +96,19 @@ def make_property(image, blend="composite", shade=True, interpolation="linear", 
     return prop
 
 
+def render_window(size, background=(0.1, 0.1, 0.15), offscreen=True, multisamples=0):
+    """A renderer of `background` in a `size` x `size` window of its own, offscreen and
+    single-sampled unless told otherwise. Returns (window, renderer)."""
+    renderer = vtkRenderer()
+    renderer.SetBackground(*background)
+    window = vtkRenderWindow()
+    window.SetOffScreenRendering(1 if offscreen else 0)
+    window.SetSize(size, size)
+    window.SetMultiSamples(multisamples)
+    window.AddRenderer(renderer)
+    return window, renderer
+
+
 def make_scene(mapper, image, blend="composite", size=256, shade=True, azimuth=35,
                elevation=25, parallel=False, inside=False, opaque=False,
                interpolation="linear", background=(0.1, 0.1, 0.15), offscreen=True,
@@ -109,9 +122,8 @@ def make_scene(mapper, image, blend="composite", size=256, shade=True, azimuth=3
     volume = vtkVolume()
     volume.SetMapper(mapper)
     volume.SetProperty(make_property(image, blend, shade, interpolation))
-    renderer = vtkRenderer()
+    window, renderer = render_window(size, background, offscreen, multisamples)
     renderer.AddVolume(volume)
-    renderer.SetBackground(*background)
     if opaque:
         b = image.GetBounds()
         sphere = vtkSphereSource()
@@ -125,11 +137,6 @@ def make_scene(mapper, image, blend="composite", size=256, shade=True, azimuth=3
         actor.SetMapper(m)
         actor.GetProperty().SetColor(0.3, 0.6, 1.0)
         renderer.AddActor(actor)
-    window = vtkRenderWindow()
-    window.SetOffScreenRendering(1 if offscreen else 0)
-    window.SetSize(size, size)
-    window.SetMultiSamples(multisamples)
-    window.AddRenderer(renderer)
     renderer.ResetCamera()
     camera = renderer.GetActiveCamera()
     camera.Azimuth(azimuth)

@@ -191,16 +191,11 @@ def make_mapper(kind, vtk, vdls):
     raise ValueError(kind)
 
 
-def offscreen_window(vtk):
+def offscreen_window():
     """A renderer in a SIZE x SIZE offscreen window (single-sampled), rendered once so that
     its GL context exists before anything is timed."""
-    renderer = vtk.vtkRenderer()
-    renderer.SetBackground(0.1, 0.1, 0.15)
-    window = vtk.vtkRenderWindow()
-    window.SetOffScreenRendering(1)
-    window.SetSize(SIZE, SIZE)
-    window.SetMultiSamples(0)
-    window.AddRenderer(renderer)
+    from vdls import scenes
+    window, renderer = scenes.render_window(SIZE)
     window.Render()
     return window, renderer
 
@@ -271,7 +266,7 @@ def worker(args):
 
     # The window and its context first (not part of the first frame).
     prop = scenes.make_property(image, "composite", shade=True)
-    window, renderer = offscreen_window(vtk)
+    window, renderer = offscreen_window()
     rss_before = rss_now()
     result["rss_before_bytes"] = rss_before
     result["peak_rss_source"] = "VmHWM"
@@ -352,7 +347,7 @@ def long_worker(kind, args):
             json.dump(result, f)
 
     image = phantoms.helix(*LONG_DIMS[:2])
-    window, renderer = offscreen_window(vtk)
+    window, renderer = offscreen_window()
     mapper = make_mapper(kind, vtk, vdls)
     errors = []
     mapper.AddObserver("ErrorEvent", lambda o, e: errors.append(e))

@@ -84,7 +84,7 @@ def worker(args):
     image.GetPointData().SetScalars(arrays[0])
 
     prop = scenes.make_property(image, "composite", shade=True)
-    window, renderer = offscreen_window(vtk)
+    window, renderer = offscreen_window()
     if kind.startswith("vdls"):
         mapper = vdls.vtkVDLSVolumeMapper()
         if kind == "vdls-fixed":

@@ -12,6 +12,8 @@ import numpy as np
 import vtk
 from vtk.util import numpy_support as ns
 
+from vdls import scenes
+
 N = 40  # default edge of the volumes
 COLORS = [(1.0, 0.25, 0.1), (0.1, 1.0, 0.3), (0.25, 0.35, 1.0), (1.0, 0.9, 0.2)]
 
@@ -233,13 +235,7 @@ def window_for(mapper, kind, n=None, size=96, use_mask=True, change=None):
     volume = vtk.vtkVolume()
     volume.SetMapper(mapper)
     volume.SetProperty(prop)
-    renderer = vtk.vtkRenderer()
+    window, renderer = scenes.render_window(size)
     renderer.AddVolume(volume)
-    renderer.SetBackground(0.1, 0.1, 0.15)
-    window = vtk.vtkRenderWindow()
-    window.SetOffScreenRendering(1)
-    window.SetSize(size, size)
-    window.SetMultiSamples(0)
-    window.AddRenderer(renderer)
     renderer.ResetCamera()
     return window, renderer, volume
