@@ -374,6 +374,17 @@ vec3 shade(vec4 k, vec3 color, vec3 gView, vec3 viewDir, vec3 pView)
 vec4 g_page;  // the atlas page and texel of the last sample fetched
 vec4 g_texel;
 
+// Texel `t` of brick `brick`'s page: packed pages have two (0: slot and value scale, 1: the
+// gradient scales), the others one.
+vec4 pageTexel(vec3 brick, int t)
+{
+#if VDLS_ATLAS_PACKED
+  return texelFetch(u_pages, ivec3(brick) * ivec3(2, 1, 1) + ivec3(t, 0, 0), 0);
+#else
+  return texelFetch(u_pages, ivec3(brick), 0);
+#endif
+}
+
 // The atlas texture coordinate of index-space point p, in the brick of page g_page.
 vec3 atlasCoordinate(vec3 p)
 {
@@ -403,11 +414,7 @@ bool fetchValue(vec3 p, vec3 dv, inout int k, out Value v)
   // Value and gradient from the brick's page; an empty page is skipped to its faces.
   vec3 q = clamp(p, vec3(0.0), u_maxIndex);
   vec3 brick = floor(q / u_brickSize);
-#if VDLS_ATLAS_PACKED
-  g_page = texelFetch(u_pages, ivec3(brick) * ivec3(2, 1, 1), 0); // two texels a page
-#else
-  g_page = texelFetch(u_pages, ivec3(brick), 0);
-#endif
+  g_page = pageTexel(brick, 0);
   if (g_page.x < 0.0)
   {
     k += layersToLeave(p, dv, brick);
@@ -451,7 +458,7 @@ vec3 gradientAt(vec3 p)
   // page's second texel, the zero levels z as z0 + 1024 z1 in its first, z2 in the second
   // texel's w.
   vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
-  vec4 scales = texelFetch(u_pages, ivec3(brick) * ivec3(2, 1, 1) + ivec3(1, 0, 0), 0);
+  vec4 scales = pageTexel(brick, 1);
   float z1 = floor((g_page.w + 0.5) / 1024.0);
   vec3 zero = vec3(g_page.w - 1024.0 * z1, z1, scales.w);
   vec3 levels = texture(u_atlas, atlasCoordinate(p)).rgb * 1023.0 - zero;
@@ -769,17 +776,12 @@ vec3 segmentGradient(vec3 p, SegmentEnd front, SegmentEnd back)
   vec3 brick = floor(clamp(p, vec3(0.0), u_maxIndex) / u_brickSize);
   vec3 endBrick =
     floor(clamp(back.stored ? back.p : front.p, vec3(0.0), u_maxIndex) / u_brickSize);
-#if VDLS_ATLAS_PACKED
-  const ivec3 pageTexels = ivec3(2, 1, 1);
-#else
-  const ivec3 pageTexels = ivec3(1, 1, 1);
-#endif
-  bool paged = texelFetch(u_pages, ivec3(brick) * pageTexels, 0).x >= 0.0;
+  bool paged = pageTexel(brick, 0).x >= 0.0;
   vec3 lo = endBrick * u_brickSize;
   vec3 q = paged ? p : clamp(p, lo, lo + vec3(u_brickSize - 1e-3));
   vec4 savedPage = g_page;
   vec4 savedTexel = g_texel;
-  g_page = texelFetch(u_pages, ivec3(paged ? brick : endBrick) * pageTexels, 0);
+  g_page = pageTexel(paged ? brick : endBrick, 0);
 #if !VDLS_ATLAS_SPLIT
   g_texel = texture(u_atlas, atlasCoordinate(q));
 #endif
